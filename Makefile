@@ -1,0 +1,26 @@
+# The workspace's commands. Every target runs `make setup` first, which is idempotent.
+#   make demo    the main job: learn from a demonstration and compare with reactive control
+#   make test    every test: lint, the pytest suites, the rostests; ends with `N passed, N failed`
+SHELL := /bin/bash
+ENV := tools/env.sh
+
+.PHONY: setup build test lint bench clean
+
+setup:
+	@tools/setup.sh
+
+build: setup
+
+test: setup
+	@$(ENV) python tools/run_tests.py
+
+lint: setup
+	@$(ENV) ruff check .
+	@$(ENV) catkin_lint -W2 --strict --quiet --ignore uninstalled_script --ignore package_path_name src tests
+
+bench: setup
+	@set -e; for script in tests/bench/bench_*.py; do \
+	  echo "== $$script"; $(ENV) python "$$script"; done
+
+clean:
+	rm -rf build devel install

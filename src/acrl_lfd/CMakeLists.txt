@@ -1,0 +1,15 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(acrl_lfd)
+
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs message_generation sensor_msgs std_msgs)
+
+catkin_python_setup()
+
+add_message_files(FILES EmgFeatures.msg GvfPredictions.msg LearnerStep.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_msgs)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+endif()

@@ -1,0 +1,1 @@
+"""CyberTouch II / CyberGlove data-glove bridge."""

@@ -1,0 +1,1 @@
+"""Delsys Trigno Wireless client core: the SDK command protocol and the data-stream readers."""

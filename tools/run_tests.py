@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Run every test of the workspace and print one summary line, `N passed, N failed`.
+
+Steps: lint (ruff, catkin_lint), the pytest suites of every package's core and of tests/unit, then the
+rostests through `catkin_make run_tests`. All results land as JUnit XML in build/test_results, which is
+also what `catkin_test_results` reads, so the summary counts exactly what the XML records.
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from xml.sax.saxutils import escape, quoteattr
+
+WORKSPACE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RESULTS = os.path.join(WORKSPACE, "build", "test_results")
+
+
+def run(step: str, command: list, log_name: str) -> tuple:
+    """Run one command, keep its output in build/test_logs, and return (exit code, seconds, output)."""
+    print(f"[test] {step}: {' '.join(command)}", flush=True)
+    start = time.monotonic()
+    proc = subprocess.run(command, cwd=WORKSPACE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True)
+    elapsed = time.monotonic() - start
+    log_dir = os.path.join(WORKSPACE, "build", "test_logs")
+    os.makedirs(log_dir, exist_ok=True)
+    with open(os.path.join(log_dir, log_name), "w") as log:
+        log.write(proc.stdout)
+    print(f"[test] {step}: exit {proc.returncode} in {elapsed:.1f} s", flush=True)
+    return proc.returncode, elapsed, proc.stdout
+
+
+def write_junit(path: str, suite: str, cases: list) -> None:
+    """Record non-JUnit steps (lint) as test cases: cases are (name, ok, output, seconds)."""
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    failures = sum(1 for _, ok, _, _ in cases if not ok)
+    lines = [f'<testsuite name={quoteattr(suite)} tests="{len(cases)}" failures="{failures}" errors="0">']
+    for name, ok, output, seconds in cases:
+        lines.append(f'  <testcase classname={quoteattr(suite)} name={quoteattr(name)} time="{seconds:.3f}">')
+        if not ok:
+            lines.append(f'    <failure message="{name} failed">{escape(output[-20000:])}</failure>')
+        lines.append("  </testcase>")
+    lines.append("</testsuite>")
+    with open(path, "w") as out:
+        out.write("\n".join(lines) + "\n")
+
+
+def lint() -> None:
+    cases = []
+    for name, command in (
+        ("ruff", ["ruff", "check", "."]),
+        ("catkin_lint", ["catkin_lint", "-W2", "--strict", "--quiet", "--ignore", "uninstalled_script",
+                         "src", "tests"]),
+    ):
+        code, seconds, output = run(f"lint {name}", command, f"lint_{name}.log")
+        if code != 0:
+            print(output[-4000:])
+        cases.append((name, code == 0, output, seconds))
+    write_junit(os.path.join(RESULTS, "lint", "lint.xml"), "lint", cases)
+
+
+def pytest_suites() -> None:
+    test_dirs = [*sorted(glob.glob(os.path.join("src", "*", "test", "unit"))), "tests/unit"]
+    junit = os.path.join(RESULTS, "pytest", "pytest.xml")
+    code, seconds, output = run(
+        "pytest", [sys.executable, "-m", "pytest", "-q", "--import-mode=importlib", "-p", "no:cacheprovider",
+                   f"--junitxml={junit}", "-o", "junit_family=xunit1", *test_dirs], "pytest.log")
+    print("\n".join(output.rstrip().splitlines()[-15:]))
+    if code not in (0, 1) or not os.path.exists(junit):
+        # Collection errors, an internal error or no tests at all: record it as a failed case.
+        write_junit(os.path.join(RESULTS, "pytest", "pytest_run.xml"), "pytest",
+                    [("pytest run", False, output, seconds)])
+
+
+def rostests(jobs: int) -> None:
+    code, seconds, output = run("rostest", ["catkin_make", "--source", ".", "run_tests", f"-j{jobs}"],
+                                "rostest.log")
+    if code != 0:
+        print(output[-6000:])
+        write_junit(os.path.join(RESULTS, "rostest", "run_tests.xml"), "rostest",
+                    [("catkin_make run_tests", False, output, seconds)])
+
+
+def summarize() -> int:
+    passed = failed = skipped = 0
+    failures = []
+    for path in sorted(glob.glob(os.path.join(RESULTS, "**", "*.xml"), recursive=True)):
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as error:
+            failed += 1
+            failures.append(f"{os.path.relpath(path, WORKSPACE)}: unreadable result file ({error})")
+            continue
+        for case in root.iter("testcase"):
+            name = f"{case.get('classname', '')}.{case.get('name', '')}"
+            if case.find("failure") is not None or case.find("error") is not None:
+                failed += 1
+                failures.append(f"{name} ({os.path.relpath(path, WORKSPACE)})")
+            elif case.find("skipped") is not None:
+                skipped += 1
+            else:
+                passed += 1
+    for failure in failures:
+        print(f"[test] FAILED {failure}")
+    suffix = f", {skipped} skipped" if skipped else ""
+    print(f"{passed} passed, {failed} failed{suffix}")
+    return 0 if failed == 0 and passed > 0 else 1
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--jobs", type=int, default=2, help="build jobs for catkin_make run_tests")
+    parser.add_argument("--skip-rostest", action="store_true", help="only lint and pytest")
+    args = parser.parse_args()
+    shutil.rmtree(RESULTS, ignore_errors=True)
+    os.makedirs(RESULTS)
+    lint()
+    pytest_suites()
+    if not args.skip_rostest:
+        rostests(args.jobs)
+    return summarize()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
