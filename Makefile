@@ -15,8 +15,7 @@ test: setup
 	@$(ENV) python tools/run_tests.py
 
 lint: setup
-	@$(ENV) ruff check .
-	@$(ENV) catkin_lint -W2 --strict --quiet --ignore uninstalled_script --ignore package_path_name src tests
+	@$(ENV) python tools/run_tests.py --lint-only
 
 bench: setup
 	@set -e; for script in tests/bench/bench_*.py; do \

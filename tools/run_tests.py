@@ -57,7 +57,7 @@ def lint() -> None:
     for name, command in (
         ("ruff", ["ruff", "check", "."]),
         ("catkin_lint", ["catkin_lint", "-W2", "--strict", "--quiet", "--ignore", "uninstalled_script",
-                         "src", "tests"]),
+                         "--ignore", "package_path_name", "src", "tests"]),
     ):
         code, seconds, output = run(f"lint {name}", command, f"lint_{name}.log")
         if code != 0:
@@ -118,10 +118,13 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=2, help="build jobs for catkin_make run_tests")
     parser.add_argument("--skip-rostest", action="store_true", help="only lint and pytest")
+    parser.add_argument("--lint-only", action="store_true", help="only ruff and catkin_lint")
     args = parser.parse_args()
     shutil.rmtree(RESULTS, ignore_errors=True)
     os.makedirs(RESULTS)
     lint()
+    if args.lint_only:
+        return summarize()
     pytest_suites()
     if not args.skip_rostest:
         rostests(args.jobs)
