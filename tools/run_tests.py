@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Run every test of the workspace and print one summary line, `N passed, N failed`.
 
-Steps: lint (ruff, catkin_lint), the pytest suites of every package's core and of tests/unit, then the
-rostests through `catkin_make run_tests`. All results land as JUnit XML in build/test_results, which is
-also what `catkin_test_results` reads, so the summary counts exactly what the XML records.
+Steps: lint (ruff, vermin for Python 3.8, catkin_lint), the pytest suites of every package's core
+and of tests/unit, then the rostests through `catkin_make run_tests`. All results land as JUnit XML in
+build/test_results, which is also what `catkin_test_results` reads, so the summary counts exactly what
+the XML records.
 """
 
 from __future__ import annotations
@@ -56,6 +57,9 @@ def lint() -> None:
     cases = []
     for name, command in (
         ("ruff", ["ruff", "check", "."]),
+        # ROS Noetic runs Python 3.8: nothing may need a newer interpreter.
+        ("vermin", ["vermin", "--target=3.8-", "--violations", "--no-tips", "--exclude-regex",
+                    r"(^|/)(build|devel|install|\.venv)/", "src", "tests", "tools"]),
         ("catkin_lint", ["catkin_lint", "-W2", "--strict", "--quiet", "--ignore", "uninstalled_script",
                          "--ignore", "package_path_name", "src", "tests"]),
     ):
