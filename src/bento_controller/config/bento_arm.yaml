@@ -14,6 +14,7 @@ bus:
   return_delay_us: 0            # factory 500 us caps the bus near 250 cycles/s; written only if different
   shutdown: hold                # hold | torque_off (torque_off drops the arm: support the gripper first)
   watchdog_timeout: 0.25        # VELOCITY commands expire after this [s]
+  torque_on_start: true         # safe torque-on (goal = present position, slow) at start-up
   torque_on_speed: 0.06         # safe torque-on speed, 5 Moving Speed units [rad/s]
   temperature_warn: 65
   temperature_error: 80

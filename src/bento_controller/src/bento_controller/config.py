@@ -16,6 +16,7 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
       return_delay_us: null       # * write Return Delay Time [us, 0-508, even] at start-up; null = leave
       shutdown: hold              # what the arm does when the driver stops: hold | torque_off
       watchdog_timeout: 0.25      # a VELOCITY command older than this is replaced by a hold [s]
+      torque_on_start: true       # * do a safe torque-on at start-up and after a reconnect
       torque_on_speed: 0.06       # * speed of the goal = present position step of a safe torque-on [rad/s]
       temperature_warn: 65        # * diagnostics WARN at or above [degC]
       temperature_error: 80       # * diagnostics ERROR at or above [degC]
@@ -24,7 +25,8 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
     joints:                       # one entry per servo, in bus order
       - name: shoulder_rotation   # joint name used on every topic
         id: 1                     # Dynamixel ID [1-252]
-        model: MX-64              # MX-28 | MX-64 | MX-106; checked against Model Number at start-up
+        model: MX-64              # MX-28 | MX-64 | MX-106 (the protocol picks the firmware's
+                                  # Model Number, checked at start-up)
         min: 1028                 # lowest commanded Goal Position [ticks, 0-4095]
         max: 3073                 # highest commanded Goal Position [ticks, 0-4095], > min
         direction: 1              # +1 or -1: sign of the joint angle relative to the servo's ticks
@@ -46,25 +48,25 @@ from typing import Any, Mapping, Sequence
 
 import yaml
 
-PROTOCOLS = (1.0, 2.0)
+from bento_controller import control_table
+
+PROTOCOLS = control_table.PROTOCOLS
 SHUTDOWN_BEHAVIOURS = ("hold", "torque_off")
 # Rates the SDK's PortHandler accepts (anything else makes setBaudRate fail).
 BAUD_RATES = (9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, 921600, 1000000,
               1152000, 2000000, 2500000, 3000000, 3500000, 4000000)
-TICKS_MIN = 0
-TICKS_MAX = 4095
+TICKS_MIN = control_table.MIN_TICK
+TICKS_MAX = control_table.MAX_TICK
 ID_MIN = 1
 ID_MAX = 252
 # The bound every learner and mapping in the stack respects; a configuration may only narrow it.
 VELOCITY_BOUND = 2.0  # [rad/s]
 RETURN_DELAY_MAX_US = 508
-# Servo models and the protocols their firmware speaks (register facts live in control_table).
-MODEL_PROTOCOLS: dict[str, tuple[float, ...]] = {
-    "MX-28": (1.0, 2.0), "MX-64": (1.0, 2.0), "MX-106": (1.0, 2.0)}
 
 BUS_DEFAULTS: dict[str, Any] = {
     "diagnostics_rate": 1.0,
     "return_delay_us": None,
+    "torque_on_start": True,
     "torque_on_speed": 0.06,
     "temperature_warn": 65.0,
     "temperature_error": 80.0,
@@ -95,6 +97,7 @@ class BusConfig:
     watchdog_timeout: float
     diagnostics_rate: float = 1.0
     return_delay_us: int | None = None
+    torque_on_start: bool = True
     torque_on_speed: float = 0.06
     temperature_warn: float = 65.0
     temperature_error: float = 80.0
@@ -158,8 +161,7 @@ def load_arm_config(source: str | os.PathLike | Mapping[str, Any]) -> ArmConfig:
         raise ConfigError(["the configuration must be a mapping with 'bus' and 'joints'"])
     problems: list[str] = []
     bus = _parse_bus(data.get("bus"), problems)
-    protocol = bus.protocol if bus is not None else None
-    joints = _parse_joints(data.get("joints"), protocol, problems)
+    joints = _parse_joints(data.get("joints"), problems)
     if problems:
         raise ConfigError(problems)
     assert bus is not None
@@ -223,6 +225,8 @@ def _parse_bus(entry: Any, problems: list[str]) -> BusConfig | None:
     if delay is not None and (not _integer(delay) or not 0 <= delay <= RETURN_DELAY_MAX_US or delay % 2):
         bad(f"return_delay_us {delay!r} must be null or an even number of microseconds in "
             f"0-{RETURN_DELAY_MAX_US}")
+    if not isinstance(values["torque_on_start"], bool):
+        bad(f"torque_on_start must be true or false, got {values['torque_on_start']!r}")
     for key in ("temperature_warn", "temperature_error"):
         if not _number(values[key]):
             bad(f"{key} must be a number, got {values[key]!r}")
@@ -244,6 +248,7 @@ def _parse_bus(entry: Any, problems: list[str]) -> BusConfig | None:
         shutdown=values["shutdown"], watchdog_timeout=float(values["watchdog_timeout"]),
         diagnostics_rate=float(values["diagnostics_rate"]),
         return_delay_us=None if delay is None else int(delay),
+        torque_on_start=values["torque_on_start"],
         torque_on_speed=float(values["torque_on_speed"]),
         temperature_warn=float(values["temperature_warn"]),
         temperature_error=float(values["temperature_error"]),
@@ -252,7 +257,7 @@ def _parse_bus(entry: Any, problems: list[str]) -> BusConfig | None:
     )
 
 
-def _parse_joints(entries: Any, protocol: float | None, problems: list[str]) -> list[JointConfig]:
+def _parse_joints(entries: Any, problems: list[str]) -> list[JointConfig]:
     if not isinstance(entries, (list, tuple)) or not entries:
         problems.append("joints: missing, empty or not a list")
         return []
@@ -266,7 +271,7 @@ def _parse_joints(entries: Any, protocol: float | None, problems: list[str]) -> 
             continue
         if isinstance(entry.get("name"), str) and entry["name"]:
             label = f"joint '{entry['name']}'"
-        joint = _parse_joint(label, entry, protocol, problems)
+        joint = _parse_joint(label, entry, problems)
         if joint is None:
             continue
         if joint.name in names:
@@ -281,8 +286,7 @@ def _parse_joints(entries: Any, protocol: float | None, problems: list[str]) -> 
     return joints
 
 
-def _parse_joint(label: str, entry: Mapping[str, Any], protocol: float | None,
-                 problems: list[str]) -> JointConfig | None:
+def _parse_joint(label: str, entry: Mapping[str, Any], problems: list[str]) -> JointConfig | None:
     if not _check_keys(label, entry, JOINT_REQUIRED, (), problems):
         return None
     start = len(problems)
@@ -294,11 +298,11 @@ def _parse_joint(label: str, entry: Mapping[str, Any], protocol: float | None,
         bad(f"name must be a non-empty string, got {entry['name']!r}")
     if not _integer(entry["id"]) or not ID_MIN <= entry["id"] <= ID_MAX:
         bad(f"id {entry['id']!r} is not an integer in {ID_MIN}-{ID_MAX}")
-    model = entry["model"]
-    if model not in MODEL_PROTOCOLS:
-        bad(f"unknown model {model!r} (known: {', '.join(MODEL_PROTOCOLS)})")
-    elif protocol is not None and protocol not in MODEL_PROTOCOLS[model]:
-        bad(f"model {model} has no Protocol {protocol} firmware")
+    try:
+        model = control_table.normalize_model(entry["model"])
+    except ValueError:
+        model = None
+        bad(f"unknown model {entry['model']!r} (known: {', '.join(control_table.MODELS)})")
     for key in ("min", "max"):
         if not _integer(entry[key]) or not TICKS_MIN <= entry[key] <= TICKS_MAX:
             bad(f"{key} {entry[key]!r} is outside {TICKS_MIN}-{TICKS_MAX} ticks")
