@@ -1,0 +1,82 @@
+# Learning presets (tile coder + learner parameters) from the thesis's two studies and its GVFs.
+# Loaded with acrl_lfd.presets.load_preset(name). Step sizes are numerators: the code divides them by the
+# number of active features m of the preset's tile coder (m = tilings x history + 1 bias).
+#
+# tiles:   num_signals      normalized input signals per learner (each in [0, 1], clamped)
+#          levels           one entry per resolution level: tilings, and resolution (int, or one per signal)
+#          history          how many of the latest observations are coded (each lag has its own tiles)
+#          memory_size      hash slots (null: tile ids used unhashed); the bias has its own extra slot
+#          hash_seed        seed of the deterministic hash (stored with every policy)
+#          offsets          uniform (RLPark) or asymmetric (tiles3's 1, 3, 5, ... displacement)
+#          bias             add the always-active bias feature
+# acrl:    alpha_v, alpha_mu            critic and mean step sizes, times m
+#          alpha_sigma_over_alpha_mu    alpha_sigma = this x alpha_mu
+#          gamma, lambda                discount and trace decay per update
+#          sigma_c                      deviation of a fresh policy
+#          sigma_min                    floor on sigma (the thesis's 0.01)
+#          sigma_max                    numerical ceiling on sigma (guards exp() against overflow only)
+#          trace_cutoff                 traces below this magnitude are dropped
+# td:      alpha (times m), gamma, lambda, trace_cutoff, true_online
+
+study1:
+  description: "Study 1 (able-bodied): 25 tilings at resolutions 4 and 8 over 4 signals, hashed to 2048 + bias"
+  tiles:
+    num_signals: 4
+    levels:
+      - {tilings: 25, resolution: 4}
+      - {tilings: 25, resolution: 8}
+    history: 1
+    memory_size: 2048
+    hash_seed: 1
+    offsets: uniform
+    bias: true
+  acrl:
+    alpha_v: 0.1
+    alpha_mu: 0.02
+    alpha_sigma_over_alpha_mu: 0.25
+    gamma: 0.96
+    lambda: 0.7
+    sigma_c: 1.0
+    sigma_min: 0.01
+    sigma_max: 1000.0
+    trace_cutoff: 1.0e-6
+
+study2:
+  description: "Study 2 (amputee): last 5 observations x 64 tilings at 10x4x8x12 + bias, unhashed"
+  tiles:
+    num_signals: 4
+    levels:
+      - {tilings: 64, resolution: [10, 4, 8, 12]}
+    history: 5
+    memory_size: null
+    hash_seed: 1
+    offsets: uniform
+    bias: true
+  acrl:
+    alpha_v: 0.1
+    alpha_mu: 0.01
+    alpha_sigma_over_alpha_mu: 0.5
+    gamma: 0.99
+    lambda: 0.7
+    sigma_c: 1.0
+    sigma_min: 0.01
+    sigma_max: 1000.0
+    trace_cutoff: 1.0e-6
+
+gvf:
+  description: "GVFs: 32 tilings at resolution 10 over 4 signals, hashed to 8192 + bias"
+  tiles:
+    num_signals: 4
+    levels:
+      - {tilings: 32, resolution: 10}
+    history: 1
+    memory_size: 8192
+    hash_seed: 1
+    offsets: uniform
+    bias: true
+  td:
+    alpha: 0.1
+    gamma: 0.99
+    lambda: 0.7
+    trace_cutoff: 1.0e-6
+    true_online: false

@@ -1,0 +1,73 @@
+"""GVF predictions on TD(lambda), and the learning presets."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from acrl_lfd.gvf import Horde
+from acrl_lfd.learners import ACRL
+from acrl_lfd.presets import load_preset, preset_names
+from acrl_lfd.tiles import TileCoder
+
+
+def test_presets_carry_the_thesis_parameters():
+    assert {"study1", "study2", "gvf"} <= set(preset_names())
+    s1, s2, g = load_preset("study1"), load_preset("study2"), load_preset("gvf")
+    assert s1["acrl"]["gamma"] == 0.96 and s2["acrl"]["gamma"] == 0.99
+    assert s1["acrl"]["lambda"] == s2["acrl"]["lambda"] == 0.7
+    assert s1["acrl"]["sigma_min"] == 0.01
+    c2 = TileCoder.from_config(s2["tiles"])
+    learner = ACRL.from_config(s2["acrl"], c2.size, c2.num_active)
+    assert learner.alpha_v == pytest.approx(0.1 / 321)
+    assert learner.alpha_mu == pytest.approx(0.01 / 321)
+    assert learner.alpha_sigma == pytest.approx(0.5 * 0.01 / 321)
+    assert g["td"]["gamma"] == 0.99
+    with pytest.raises(KeyError, match="study1"):
+        load_preset("study3")
+
+
+def test_load_preset_from_a_user_file(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text(
+        "tiny:\n  tiles: {num_signals: 1, levels: [{tilings: 2, resolution: 3}]}\n  td: {alpha: 0.1}\n"
+    )
+    assert load_preset("tiny", path)["tiles"]["num_signals"] == 1
+    path.write_text("broken:\n  acrl: {}\n")
+    with pytest.raises(ValueError, match="tiles"):
+        load_preset("broken", path)
+
+
+def test_gvf_normalized_prediction_returns_to_signal_units():
+    horde = Horde.from_preset(load_preset("gvf"), ["wrist_flexion"], ["wrist_flexion/angle"])
+    assert horde.coder.num_active == 33
+    rng = np.random.default_rng(0)
+    for _ in range(3000):
+        horde.update(rng.random(4) * 0.05 + 0.5, [0.7])
+    g = horde.gvfs[0]
+    assert g.prediction == pytest.approx(0.7 / (1 - 0.99), rel=0.05)
+    assert horde.normalized()[0] == pytest.approx(0.7, rel=0.05)
+    assert g.timescale(0.04) == pytest.approx(4.0)
+
+
+def test_gvf_anticipates_a_periodic_cumulant():
+    """Predicting a sine from its phase: P(1-gamma) leads the signal, as a discounted future average."""
+    preset = load_preset("gvf")
+    horde = Horde.from_preset(preset, ["angle"], ["angle"])
+    period, gamma = 200, preset["td"]["gamma"]
+    cum = lambda t: 0.5 + 0.4 * math.sin(2 * math.pi * t / period)  # noqa: E731
+    state = lambda t: [(t % period) / period, 0.5, 0.5, 0.5]  # noqa: E731
+    for t in range(period * 60):
+        horde.update(state(t), [cum(t)])
+    # analytic: sum_k (1 - gamma) gamma^k c(t + 1 + k) for a sine has amplitude 0.4 (1-g)/|1 - g e^{iw}|
+    w = 2 * math.pi / period
+    gain = (1 - gamma) / abs(1 - gamma * complex(math.cos(w), math.sin(w)))
+    preds, truths = [], []
+    for t in range(period * 60, period * 62):
+        preds.append(horde.update(state(t), [cum(t)])[0])
+        truths.append(sum((1 - gamma) * gamma**k * cum(t + 1 + k) for k in range(2000)))
+    err = np.abs(np.array(preds) - np.array(truths)).max()
+    assert err < 0.1 * 0.4 * gain + 0.02
+    assert np.ptp(preds) == pytest.approx(2 * 0.4 * gain, rel=0.2)

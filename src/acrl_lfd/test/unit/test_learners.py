@@ -1,0 +1,299 @@
+"""TD(lambda) and ACRL: gradients, sparse traces against dense ones, the sigma floor, learning."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from acrl_lfd.learners import ACRL, TDLambda
+from acrl_lfd.presets import load_preset
+from acrl_lfd.tiles import TileCoder
+
+
+class DenseACRL:
+    """The same algorithm written plainly: dense traces over every feature, no cutoff."""
+
+    def __init__(self, n, alpha_v, alpha_mu, alpha_sigma, gamma, lambda_, sigma_c, sigma_min):
+        self.w, self.u_mu, self.u_sigma = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.e_v, self.e_mu, self.e_sigma = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.a_v, self.a_mu, self.a_s = alpha_v, alpha_mu, alpha_sigma
+        self.gamma, self.lam, self.sigma_c, self.sigma_min, self.n = gamma, lambda_, sigma_c, sigma_min, n
+
+    def policy(self, x):
+        mu = self.u_mu @ x
+        return mu, max(math.exp(self.u_sigma @ x + math.log(self.sigma_c)), self.sigma_min)
+
+    def update(self, ids, a, r, ids_next):
+        x = np.bincount(ids, minlength=self.n).astype(float)
+        x1 = np.bincount(ids_next, minlength=self.n).astype(float)
+        mu, sigma = self.policy(x)
+        delta = r + self.gamma * self.w @ x1 - self.w @ x
+        gl = self.gamma * self.lam
+        self.e_v = gl * self.e_v + x
+        self.w += self.a_v * delta * self.e_v
+        self.e_mu = gl * self.e_mu + (a - mu) * x
+        self.u_mu += self.a_mu * delta * self.e_mu
+        self.e_sigma = gl * self.e_sigma + ((a - mu) ** 2 - sigma**2) * x
+        self.u_sigma += self.a_s * delta * self.e_sigma
+        return delta
+
+
+class DenseTD:
+    def __init__(self, n, alpha, gamma, lambda_, true_online):
+        self.w, self.e, self.n = np.zeros(n), np.zeros(n), n
+        self.alpha, self.gamma, self.lam, self.true_online, self.v_old = (
+            alpha,
+            gamma,
+            lambda_,
+            true_online,
+            0.0,
+        )
+
+    def update(self, ids, c, ids_next):
+        x = np.bincount(ids, minlength=self.n).astype(float)
+        x1 = np.bincount(ids_next, minlength=self.n).astype(float)
+        v, v1 = self.w @ x, self.w @ x1
+        delta = c + self.gamma * v1 - v
+        gl = self.gamma * self.lam
+        if self.true_online:
+            self.e = gl * self.e + (1 - self.alpha * gl * (self.e @ x)) * x
+            self.w += self.alpha * (delta + v - self.v_old) * self.e - self.alpha * (v - self.v_old) * x
+            self.v_old = v1
+        else:
+            self.e = gl * self.e + x
+            self.w += self.alpha * delta * self.e
+        return delta
+
+
+def _stream(coder, steps, seed):
+    """Slowly drifting normalized signals, like a joint state sampled every 40 ms."""
+    rng = np.random.default_rng(seed)
+    s = rng.random(coder.num_signals)
+    for _ in range(steps):
+        s = np.clip(s + rng.normal(0.0, 0.03, coder.num_signals), 0.0, 1.0)
+        yield s.copy()
+
+
+def _params():
+    return dict(alpha_v=0.1 / 21, alpha_mu=0.05 / 21, alpha_sigma=0.02 / 21, gamma=0.95, lambda_=0.8)
+
+
+@pytest.mark.parametrize("cutoff,tol", [(1e-14, 1e-10), (1e-4, 2e-3)])
+def test_sparse_traces_match_dense(cutoff, tol):
+    # a small hash memory, so that collisions (repeated indices) are exercised too
+    coder = TileCoder(2, [(10, 5), (10, 3)], memory_size=97, hash_seed=3)
+    sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=cutoff, seed=11, **_params())
+    dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **_params())
+    states = list(_stream(coder, 400, 2))
+    ids = coder.active(states[0])
+    sparse.start(ids)
+    collided = False
+    for s in states[1:]:
+        ids_next = coder.active(s)
+        collided |= np.unique(ids_next).size < ids_next.size
+        a = sparse.act()
+        r = -abs(s[0] - s[1])
+        d_dense = dense.update(ids, a, r, ids_next)
+        d_sparse = sparse.update(r, ids_next)
+        assert d_sparse == pytest.approx(d_dense, abs=tol)
+        ids = ids_next
+    assert collided
+    got = sparse.state_dict()
+    np.testing.assert_allclose(got["w"], dense.w, atol=tol)
+    np.testing.assert_allclose(got["u_mu"], dense.u_mu, atol=tol)
+    np.testing.assert_allclose(got["u_sigma"], dense.u_sigma, atol=tol)
+    mu, sigma = dense.policy(np.bincount(ids, minlength=coder.size).astype(float))
+    assert sparse.mu == pytest.approx(mu, abs=tol)
+    assert sparse.sigma == pytest.approx(sigma, abs=tol)
+    if cutoff > 1e-10:
+        traced = sparse._set.dense_traces()
+        for mine, theirs in zip(traced, (dense.e_v, dense.e_mu, dense.e_sigma)):
+            assert np.abs(mine - theirs).max() < 10 * cutoff
+        assert sparse.num_traced < coder.size
+
+
+@pytest.mark.parametrize("true_online", [False, True])
+def test_sparse_td_matches_dense(true_online):
+    coder = TileCoder(2, [(8, 4)], memory_size=61, hash_seed=5)
+    sparse = TDLambda(coder.size, 0.3 / 9, 0.9, 0.8, trace_cutoff=1e-14, true_online=true_online)
+    dense = DenseTD(coder.size, 0.3 / 9, 0.9, 0.8, true_online)
+    states = list(_stream(coder, 300, 4))
+    ids = coder.active(states[0])
+    sparse.start(ids)
+    for s in states[1:]:
+        ids_next = coder.active(s)
+        assert sparse.update(s[0], ids_next) == pytest.approx(dense.update(ids, s[0], ids_next), abs=1e-10)
+        ids = ids_next
+    np.testing.assert_allclose(sparse.state_dict()["w"], dense.w, atol=1e-10)
+
+
+def test_grad_log_pi_matches_finite_differences():
+    coder = TileCoder(2, [(4, 3)], memory_size=None)
+    rng = np.random.default_rng(0)
+    base = ACRL(coder.size, 0.01, 0.01, 0.01, 0.9, 0.7, sigma_c=0.7, seed=0)
+    arrays = {k: rng.normal(0, 0.1, coder.size) for k in ("w", "u_mu", "u_sigma")}
+    learner = ACRL.from_arrays(base.config(), arrays)
+    x = coder.active([0.3, 0.8])
+    a = 0.4
+    g_mu, g_sigma = learner.grad_log_pi(a, x)
+    eps = 1e-6
+    for key, grad in (("u_mu", g_mu), ("u_sigma", g_sigma)):
+        for i in [*x[:3], int(np.setdiff1d(np.arange(coder.size), x)[0])]:
+            plus = {k: v.copy() for k, v in arrays.items()}
+            minus = {k: v.copy() for k, v in arrays.items()}
+            plus[key][i] += eps
+            minus[key][i] -= eps
+            fd = (
+                ACRL.from_arrays(base.config(), plus).log_prob(a, x)
+                - ACRL.from_arrays(base.config(), minus).log_prob(a, x)
+            ) / (2 * eps)
+            assert grad[i] == pytest.approx(fd, rel=1e-6, abs=1e-8)
+    # the learner's actor features are the gradient scaled by sigma^2
+    mu, sigma = learner.policy(x)
+    assert g_mu[x[0]] * sigma**2 == pytest.approx(a - mu)
+    assert g_sigma[x[0]] * sigma**2 == pytest.approx((a - mu) ** 2 - sigma**2)
+
+
+def test_sigma_never_below_floor():
+    coder = TileCoder(2, [(8, 4)], memory_size=None)
+    # a large deviation step and a reward that punishes exploration drive sigma down hard
+    learner = ACRL(coder.size, 0.1 / 9, 0.01 / 9, 5.0 / 9, 0.9, 0.7, sigma_c=1.0, sigma_min=0.01, seed=2)
+    states = list(_stream(coder, 3000, 7))
+    learner.start(coder.active(states[0]))
+    lowest = np.inf
+    for s in states[1:]:
+        a = learner.act()
+        learner.update(-abs(a - learner.mu) * 10.0, coder.active(s))
+        lowest = min(lowest, learner.sigma, learner.policy(coder.active(s))[1])
+    assert lowest >= 0.01
+    assert lowest == pytest.approx(0.01)  # the floor was actually reached
+    floored = ACRL.from_arrays(
+        learner.config(),
+        {"w": np.zeros(coder.size), "u_mu": np.zeros(coder.size), "u_sigma": np.full(coder.size, -50.0)},
+    )
+    assert floored.policy(coder.active([0.5, 0.5]))[1] == 0.01
+
+
+def _track(learner, coder, steps, learn, t0):
+    """Drive one joint to a target that is a function of the (elbow) state; return the mean |error|."""
+    dt, vmax = 0.04, 2.0
+    elbow = lambda t: 0.5 + 0.4 * math.sin(2 * math.pi * t * dt / 4.0)  # noqa: E731
+    theta = 0.5
+    learner.start(coder.active([elbow(t0), theta]))
+    errors = []
+    for t in range(t0, t0 + steps):
+        a = learner.act() if learn else learner.mu
+        theta = min(max(theta + min(max(a, -vmax), vmax) * dt, 0.0), 1.0)
+        target = 1.0 - elbow(t + 1)
+        r = -abs(target - theta)
+        errors.append(-r)
+        x = coder.active([elbow(t + 1), theta])
+        if learn:
+            learner.update(r, x)
+        else:
+            learner.start(x)
+    return float(np.mean(errors))
+
+
+def test_acrl_learns_a_tracking_task():
+    coder = TileCoder(2, [(16, 6)])
+    m = coder.num_active
+    learner = ACRL(coder.size, 0.1 / m, 0.3 / m, 0.1 / m, gamma=0.9, lambda_=0.7, sigma_c=0.5, seed=0)
+    before = _track(learner, coder, 500, False, 0)
+    for episode in range(10):
+        _track(learner, coder, 1000, True, 1000 * episode)
+    after = _track(learner, coder, 500, False, 7)
+    assert before > 0.2
+    assert after < 0.05  # rad, mean absolute tracking error of the deterministic policy
+    assert after < 0.25 * before
+
+
+def test_td_converges_to_the_analytic_value_on_a_chain():
+    """A deterministic 5-state ring with rewards r_i: v = (I - gamma P)^-1 r."""
+    n, gamma = 5, 0.8
+    rewards = np.array([1.0, 0.0, -0.5, 2.0, 0.3])
+    p = np.roll(np.eye(n), 1, axis=1)
+    expected = np.linalg.solve(np.eye(n) - gamma * p, p @ rewards)
+    for true_online in (False, True):
+        td = TDLambda(n, 0.1, gamma, 0.7, trace_cutoff=1e-12, true_online=true_online)
+        s = 0
+        td.start(np.array([s]))
+        for _ in range(5000):
+            s1 = (s + 1) % n
+            td.update(rewards[s1], np.array([s1]))
+            s = s1
+        got = np.array([td.predict(np.array([i])) for i in range(n)])
+        np.testing.assert_allclose(got, expected, atol=1e-6)
+
+
+def test_td_random_walk_chain():
+    """A 7-state random walk with reflecting ends and a reward for entering the right end."""
+    n, gamma = 7, 0.9
+    p = np.zeros((n, n))
+    for i in range(n):
+        p[i, max(i - 1, 0)] += 0.5
+        p[i, min(i + 1, n - 1)] += 0.5
+    r_in = np.zeros(n)
+    r_in[-1] = 1.0
+    expected = np.linalg.solve(np.eye(n) - gamma * p, p @ r_in)
+    rng = np.random.default_rng(0)
+    td = TDLambda(n, 0.01, gamma, 0.5, trace_cutoff=1e-10)
+    s = 3
+    td.start(np.array([s]))
+    for _ in range(60000):
+        s1 = min(max(s + (1 if rng.random() < 0.5 else -1), 0), n - 1)
+        td.update(r_in[s1], np.array([s1]))
+        s = s1
+    got = np.array([td.predict(np.array([i])) for i in range(n)])
+    np.testing.assert_allclose(got, expected, atol=0.1 * expected.max())
+
+
+def test_round_trip_and_reproducibility():
+    preset = load_preset("study1")
+    coder = TileCoder.from_config(preset["tiles"])
+
+    def run(seed):
+        learner = ACRL.from_config(preset["acrl"], coder.size, coder.num_active, seed=seed)
+        states = list(_stream(coder, 200, 1))
+        learner.start(coder.active(states[0]))
+        actions = []
+        for s in states[1:]:
+            actions.append(learner.act())
+            learner.update(-abs(s[3] - 0.5), coder.active(s))
+        return learner, actions
+
+    a, acts_a = run(4)
+    _, acts_b = run(4)
+    _, acts_c = run(5)
+    assert acts_a == acts_b
+    assert acts_a != acts_c
+    config = json.loads(json.dumps(a.config()))
+    restored = ACRL.from_arrays(config, a.state_dict())
+    x = coder.active(np.full(4, 0.4))
+    assert restored.policy(x) == a.policy(x)
+    assert restored.predict(x) == a.predict(x)
+    assert a.config()["alpha_v"] == pytest.approx(0.1 / 51)
+    assert a.config()["alpha_sigma"] == pytest.approx(0.25 * 0.02 / 51)
+
+
+def test_bad_input_gives_clear_errors():
+    learner = ACRL(10, 0.1, 0.1, 0.1, 0.9, 0.7)
+    with pytest.raises(RuntimeError, match="start"):
+        learner.act()
+    learner.start(np.array([1, 2]))
+    with pytest.raises(RuntimeError, match="act"):
+        learner.update(0.0, np.array([1, 2]))
+    learner.act()
+    with pytest.raises(ValueError, match="finite"):
+        learner.update(float("nan"), np.array([1, 2]))
+    with pytest.raises(ValueError, match="range"):
+        learner.update(0.0, np.array([1, 10]))
+    with pytest.raises(ValueError, match="integer"):
+        learner.update(0.0, np.array([0.5]))
+    with pytest.raises(ValueError, match="shape"):
+        ACRL.from_arrays(learner.config(), {"w": np.zeros(3), "u_mu": np.zeros(10), "u_sigma": np.zeros(10)})
+    with pytest.raises(ValueError, match="gamma"):
+        TDLambda(10, 0.1, 1.5, 0.7)
