@@ -1,0 +1,733 @@
+"""The servo bus owner: one thread, one lock, one state read and one sync write per cycle.
+
+Protocol 1.0 reads the Torque Limit..Temperature block of every servo with one BULK READ;
+Protocol 2.0 reads its state block with one SYNC READ. Both are sent with the packet handler's
+``bulkReadTx``/``syncReadTx`` and the replies collected packet by packet, rather than through
+``GroupBulkRead``/``GroupSyncRead``: the SDK's P1 GroupBulkRead raises TypeError from 3.8.2 on, the
+group classes drop the status error byte the alarms need, and they abandon the remaining servos at
+the first missing reply. Waiting for the replies blocks in ``select`` instead of the SDK's
+busy-wait, which keeps the node's CPU use low.
+
+Goal position and goal speed of every torque-enabled servo go out in one SYNC WRITE per cycle, and
+also as soon as a new command arrives, so a command reaches the bus without waiting a whole cycle.
+
+Faults: a servo that does not answer or answers garbage is counted and marked stale; an alarm
+(status error bits, or Torque Limit 0 after an alarm shutdown) latches its joint out of command
+until the servo reports clear; a vanished port (USB unplugged) is reopened with exponential backoff
+and the arm resumes holding where it is. No ROS here: the node wires this to topics and services.
+"""
+
+from __future__ import annotations
+
+import collections
+import contextlib
+import logging
+import select
+import threading
+import time
+from dataclasses import dataclass, field, replace
+from typing import Callable, Sequence
+
+import dynamixel_sdk as sdk
+from dynamixel_sdk import protocol1_packet_handler as sdk_p1
+from dynamixel_sdk import protocol2_packet_handler as sdk_p2
+from serial import SerialException
+
+from bento_controller import control_table as ct
+from bento_controller.commands import CommandState
+from bento_controller.config import ArmConfig
+from bento_controller.units import load_fraction, rad_s_per_unit, speed_to_units, ticks_to_rad, units_to_speed
+
+LOG = logging.getLogger("bento_controller.bus")
+
+# Status packet layout as the SDK returns it: (error byte index, first data byte index, overhead).
+_STATUS_LAYOUT = {
+    ct.PROTOCOL_1: (sdk_p1.PKT_ERROR, sdk_p1.PKT_PARAMETER0, sdk_p1.PKT_PARAMETER0 + 1),
+    ct.PROTOCOL_2: (sdk_p2.PKT_ERROR, sdk_p2.PKT_PARAMETER0 + 1, sdk_p2.PKT_PARAMETER0 + 3),
+}
+_P1_ALARM_BITS = ct.ERROR_INPUT_VOLTAGE | ct.ERROR_ANGLE_LIMIT | ct.ERROR_OVERHEATING | ct.ERROR_OVERLOAD
+# The SDK's own reply timeout: two USB latency periods plus 2 ms, on top of the wire time.
+_SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
+_PING_ATTEMPTS = 3
+_REQUEST_TIMEOUT_S = 5.0
+_LATENCY_SAMPLES = 2000
+
+
+class StartupError(RuntimeError):
+    """The bus cannot be brought up as configured (missing servo, wrong model, bad port)."""
+
+
+class BusDisconnectedError(RuntimeError):
+    """An operation needed the bus while the port was gone."""
+
+
+@dataclass
+class ServoState:
+    """One servo as last read, in raw and joint units."""
+
+    name: str
+    id: int
+    model_number: int = 0
+    position: int | None = None  # [ticks]
+    speed: int = 0  # [raw, signed]
+    load: float = 0.0  # [fraction, joint direction]
+    voltage: float = 0.0  # [V]
+    temperature: float = 0.0  # [degC]
+    error: int = 0  # P1 status error bits; P2 Hardware Error Status
+    torque_limit: int = ct.P1_MAX_TORQUE_LIMIT
+    torque_enabled: bool = False
+    moving: bool = False
+    goal_position: int | None = None
+    goal_speed: int = 0
+    angle: float = 0.0  # [rad]
+    velocity: float = 0.0  # [rad/s]
+    alarm: bool = False
+    alarm_reasons: tuple[str, ...] = ()
+    stale: bool = True
+    timeouts: int = 0
+    corrupt: int = 0
+    reached: bool = False
+    mode: str = "HOLD"
+    alert: bool = False  # Protocol 2.0 status alert bit: Hardware Error Status has the reason
+
+    @property
+    def comm_errors(self) -> int:
+        return self.timeouts + self.corrupt
+
+
+@dataclass
+class BusSnapshot:
+    """Everything the node publishes, copied out of the bus thread in one piece."""
+
+    stamp: float  # wall-clock time of the state read [s since the epoch]
+    servos: list[ServoState]
+    connected: bool
+    loop_rate: float  # measured full cycles per second
+    cycles: int
+    reconnects: int
+    rejected: int
+    last_rejection: str
+    watchdog_expiries: int
+    port: str
+    protocol: float
+    shutdown: str
+    last_error: str = ""
+
+
+@dataclass
+class _Request:
+    action: Callable[[], tuple[bool, str]]
+    done: threading.Event = field(default_factory=threading.Event)
+    result: tuple[bool, str] = (False, "not run")
+
+
+class ServoBus:
+    """Owns the serial port; every transaction happens on its thread, under ``lock``."""
+
+    def __init__(self, arm: ArmConfig, on_publish: Callable[[BusSnapshot], None] | None = None,
+                 port_factory: Callable[[str], sdk.PortHandler] = sdk.PortHandler,
+                 clock: Callable[[], float] = time.monotonic):
+        self.lock = threading.RLock()
+        self._port_factory = port_factory
+        self._clock = clock
+        self._on_publish = on_publish
+        self._stop = threading.Event()
+        self._wake = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._requests: collections.deque[_Request] = collections.deque()
+        self._port: sdk.PortHandler | None = None
+        self.connected = False
+        self.reconnects = 0
+        self.cycles = 0
+        self.last_error = ""
+        self._rate_window: collections.deque[float] = collections.deque()
+        self._pending_since: float | None = None
+        # Command-to-bus latency samples [s]: from submit() to the sync write carrying it.
+        self.latencies: collections.deque[float] = collections.deque(maxlen=_LATENCY_SAMPLES)
+        self.cycle_times: collections.deque[float] = collections.deque(maxlen=_LATENCY_SAMPLES)
+        self._setup(arm)
+
+    # -- configuration -------------------------------------------------------------------------
+    def _setup(self, arm: ArmConfig) -> None:
+        self.arm = arm
+        self.protocol = arm.bus.protocol
+        self.tables = [ct.get_table(j.model, self.protocol) for j in arm.joints]
+        self._ph = sdk.PacketHandler(self.protocol)
+        reference = self.tables[0]
+        self.speed_unit = rad_s_per_unit(reference)
+        max_units = ct.P1_MAX_MOVING_SPEED if self.protocol == ct.PROTOCOL_1 else \
+            int(reference["velocity_limit"].default or ct.P1_MAX_MOVING_SPEED)
+        self.commands = CommandState(arm, self.speed_unit, max_units, arm.bus.watchdog_timeout)
+        self.servos = [ServoState(name=j.name, id=j.id) for j in arm.joints]
+        self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
+        self._state_addr, self._state_len = reference.state_block
+        self._command_addr, self._command_len = reference.command_block
+        self._publish_every = max(1, round(arm.bus.loop_rate / arm.bus.publish_rate))
+        self._period = 1.0 / arm.bus.loop_rate
+        self._byte_time = 10.0 / arm.bus.baud
+        self._read_stamp = 0.0
+
+    def can_reconfigure(self, arm: ArmConfig) -> bool:
+        """Whether ``arm`` differs only in joint limits/speeds/rates (no new port, protocol or servos)."""
+        old, new = self.arm.bus, arm.bus
+        same_bus = (old.port, old.baud, old.protocol) == (new.port, new.baud, new.protocol)
+        same_servos = [(j.name, j.id, j.model) for j in self.arm.joints] == \
+            [(j.name, j.id, j.model) for j in arm.joints]
+        return same_bus and same_servos
+
+    def reconfigure(self, arm: ArmConfig) -> tuple[bool, str]:
+        """Apply new limits/speeds on the bus thread; every joint then holds where it is."""
+        if not self.can_reconfigure(arm):
+            return False, "port, baud, protocol or servos changed: the bus has to be restarted"
+
+        def action() -> tuple[bool, str]:
+            self.arm = arm
+            self.commands.reconfigure(arm, self._present())
+            self._publish_every = max(1, round(arm.bus.loop_rate / arm.bus.publish_rate))
+            self._period = 1.0 / arm.bus.loop_rate
+            return True, "configuration reloaded; every joint holds"
+
+        return self._call(action)
+
+    # -- life cycle ----------------------------------------------------------------------------
+    def connect(self, timeout: float) -> None:
+        """Open the port (waiting up to ``timeout`` for it to appear) and check every servo.
+
+        Raises StartupError naming the joint for a missing servo or a wrong model.
+        """
+        deadline = self._clock() + timeout
+        backoff = self.arm.bus.reconnect_backoff[0]
+        while True:
+            try:
+                self._open()
+                break
+            except (OSError, SerialException) as exc:
+                if self._clock() + backoff > deadline:
+                    raise StartupError(f"cannot open {self.arm.bus.port}: {exc}") from exc
+                LOG.warning("waiting for %s: %s", self.arm.bus.port, exc)
+                time.sleep(backoff)
+                backoff = min(2 * backoff, self.arm.bus.reconnect_backoff[1])
+        try:
+            with self.lock:
+                self._check_servos(strict=True)
+                self._configure_servos()
+                self._read_state()
+                self.commands.hold(self._present())
+                if self.arm.bus.torque_on_start:
+                    ok, message = self._torque_on()
+                    if not ok:
+                        raise StartupError(message)
+        except (OSError, SerialException) as exc:
+            self._close()
+            raise StartupError(f"lost {self.arm.bus.port} during start-up: {exc}") from exc
+        except StartupError:
+            self._close()
+            raise
+        self.connected = True
+
+    def start(self) -> None:
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name="servo_bus", daemon=True)
+        self._thread.start()
+
+    def stop(self, shutdown: str | None = None) -> str:
+        """Stop the bus thread, apply the shutdown behaviour (default: the configured one), close."""
+        behaviour = shutdown or self.arm.bus.shutdown
+        self._stop.set()
+        self._wake.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+            self._thread = None
+        message = "port already closed; the servos keep their last goal"
+        with self.lock:
+            if self._port is not None and self.connected:
+                try:
+                    if behaviour == "torque_off":
+                        _, message = self._torque_off()
+                    else:
+                        self.commands.hold(self._present())
+                        self._write_goals(force=False)
+                        message = "holding every joint at its present position; torque stays on"
+                except (OSError, SerialException) as exc:
+                    message = f"shutdown behaviour {behaviour!r} failed, port lost: {exc}"
+            self._close()
+        LOG.info("shutdown (%s): %s", behaviour, message)
+        return message
+
+    # -- services (run on the bus thread) ------------------------------------------------------
+    def torque_enable(self, enable: bool) -> tuple[bool, str]:
+        return self._call(self._torque_on if enable else self._torque_off)
+
+    def hold(self) -> tuple[bool, str]:
+        def action() -> tuple[bool, str]:
+            self.commands.hold(self._present())
+            self._write_goals()
+            return True, "every joint holds its present position"
+
+        return self._call(action)
+
+    def submit(self, names: Sequence[str], modes: Sequence[int], positions: Sequence[float],
+               velocities: Sequence[float]) -> list[str]:
+        """Apply a JointCommand (CommandRejectedError if it is bad); returns joints latched by alarms."""
+        latched = self.commands.submit(names, modes, positions, velocities, self._clock(), self._present())
+        if self._pending_since is None:
+            self._pending_since = self._clock()
+        self._wake.set()
+        return latched
+
+    def snapshot(self) -> BusSnapshot:
+        with self.lock:
+            return self._snapshot(time.time())
+
+    def _call(self, action: Callable[[], tuple[bool, str]]) -> tuple[bool, str]:
+        if self._thread is None or not self._thread.is_alive():
+            with self.lock:
+                return self._guarded(action)
+        request = _Request(action)
+        self._requests.append(request)
+        self._wake.set()
+        if not request.done.wait(_REQUEST_TIMEOUT_S):
+            return False, "the bus thread did not answer in time"
+        return request.result
+
+    def _guarded(self, action: Callable[[], tuple[bool, str]]) -> tuple[bool, str]:
+        if not self.connected and self._port is None:
+            return False, f"{self.arm.bus.port} is disconnected"
+        try:
+            return action()
+        except (OSError, SerialException) as exc:
+            self._lost(exc)
+            return False, f"port lost: {exc}"
+
+    # -- the thread ----------------------------------------------------------------------------
+    def _run(self) -> None:
+        next_cycle = self._clock()
+        while not self._stop.is_set():
+            if not self.connected:
+                self._reconnect()
+                next_cycle = self._clock()
+                continue
+            with self.lock:
+                self._run_requests()
+                try:
+                    self._cycle()
+                except (OSError, SerialException) as exc:
+                    self._lost(exc)
+                    continue
+            next_cycle += self._period
+            now = self._clock()
+            if next_cycle < now:
+                next_cycle = now  # an overrun (timeouts): start again from now rather than burst
+            self._wait_until(next_cycle)
+
+    def _wait_until(self, deadline: float) -> None:
+        while not self._stop.is_set():
+            remaining = deadline - self._clock()
+            if remaining <= 0:
+                return
+            if self._wake.wait(remaining):
+                self._wake.clear()
+                with self.lock:
+                    self._run_requests()
+                    if self._pending_since is not None and self.connected:
+                        try:
+                            self._write_goals()
+                        except (OSError, SerialException) as exc:
+                            self._lost(exc)
+                            return
+
+    def _run_requests(self) -> None:
+        while self._requests:
+            request = self._requests.popleft()
+            request.result = self._guarded(request.action)
+            request.done.set()
+
+    def _cycle(self) -> None:
+        start = self._clock()
+        self._read_state()
+        self._update_alarms()
+        self._write_goals()
+        self.cycles += 1
+        now = self._clock()
+        self.cycle_times.append(now - start)
+        self._rate_window.append(now)
+        while self._rate_window and now - self._rate_window[0] > 1.0:
+            self._rate_window.popleft()
+        if self._on_publish is not None and self.cycles % self._publish_every == 0:
+            self._on_publish(self._snapshot(time.time()))
+
+    @property
+    def loop_rate(self) -> float:
+        window = self._rate_window
+        if len(window) < 2:
+            return 0.0
+        return (len(window) - 1) / max(window[-1] - window[0], 1e-9)
+
+    def _snapshot(self, stamp: float) -> BusSnapshot:
+        for index, servo in enumerate(self.servos):
+            servo.reached = self.commands.reached(index, servo.position)
+            servo.mode = self.commands.mode_name(index)
+        return BusSnapshot(
+            stamp=self._read_stamp or stamp, servos=[replace(s) for s in self.servos],
+            connected=self.connected, loop_rate=self.loop_rate, cycles=self.cycles,
+            reconnects=self.reconnects, rejected=self.commands.rejected,
+            last_rejection=self.commands.last_rejection, watchdog_expiries=self.commands.watchdog_expiries,
+            port=self.arm.bus.port, protocol=self.protocol, shutdown=self.arm.bus.shutdown,
+            last_error=self.last_error)
+
+    # -- port ----------------------------------------------------------------------------------
+    def _open(self) -> None:
+        port = self._port_factory(self.arm.bus.port)
+        if not port.setBaudRate(self.arm.bus.baud):
+            raise StartupError(f"baud {self.arm.bus.baud} is not supported by the serial driver")
+        self._port = port
+
+    def _close(self) -> None:
+        if self._port is not None:
+            with contextlib.suppress(OSError, SerialException, AttributeError):
+                self._port.closePort()
+        self._port = None
+        self.connected = False
+
+    def _lost(self, exc: BaseException) -> None:
+        self.last_error = f"port lost: {exc}"
+        LOG.error("%s: %s; reconnecting", self.arm.bus.port, exc)
+        self._close()
+        for servo in self.servos:
+            servo.stale = True
+
+    def _reconnect(self) -> None:
+        low, high = self.arm.bus.reconnect_backoff
+        backoff = low
+        while not self._stop.is_set():
+            try:
+                with self.lock:
+                    self._open()
+                    self._check_servos(strict=False)
+                    self._read_state()
+                    self.commands.hold(self._present())
+                    self.connected = True
+                    self.reconnects += 1
+                    wanted_torque = any(s.torque_enabled for s in self.servos) or self.arm.bus.torque_on_start
+                    if wanted_torque:
+                        self._torque_on()
+                    self._run_requests()
+                LOG.info("%s reconnected; every joint holds its present position", self.arm.bus.port)
+                self.last_error = ""
+                return
+            except (OSError, SerialException, StartupError) as exc:
+                self._close()
+                self.last_error = f"reconnecting to {self.arm.bus.port}: {exc}"
+                LOG.warning("%s; next attempt in %.1f s", self.last_error, backoff)
+            with self.lock:
+                self._run_requests()  # services answer "disconnected" instead of hanging
+            self._stop.wait(backoff)
+            backoff = min(2.0 * backoff, high)
+
+    # -- start-up checks -----------------------------------------------------------------------
+    def _check_servos(self, strict: bool) -> None:
+        problems = []
+        for joint, table, servo in zip(self.arm.joints, self.tables, self.servos):
+            model, result, _ = 0, sdk.COMM_RX_TIMEOUT, 0
+            for _ in range(_PING_ATTEMPTS):
+                model, result, _ = self._ph.ping(self._port, joint.id)
+                if result == sdk.COMM_SUCCESS:
+                    break
+            if result != sdk.COMM_SUCCESS:
+                problems.append(f"joint '{joint.name}' (id {joint.id}): no reply to ping "
+                                f"({self._ph.getTxRxResult(result)})")
+                continue
+            servo.model_number = model
+            if model != table.model_number:
+                try:
+                    found = ct.table_for_model_number(model)
+                    reported = f"{found.model} on Protocol {found.protocol:.1f}"
+                except ValueError:
+                    reported = "an unknown model"
+                problems.append(f"joint '{joint.name}' (id {joint.id}): configured {joint.model} "
+                                f"(model number {table.model_number}) but the servo reports {model} "
+                                f"({reported})")
+        if problems and strict:
+            raise StartupError("servo check failed:\n  " + "\n  ".join(problems))
+        for problem in problems:
+            LOG.warning(problem)
+
+    def _read_register(self, index: int, name: str) -> int | None:
+        table, joint = self.tables[index], self.arm.joints[index]
+        reg = table[name]
+        value, result, _ = self._ph.readTxRx(self._port, joint.id, reg.address, reg.size)
+        if result != sdk.COMM_SUCCESS or len(value) != reg.size:
+            return None
+        return int.from_bytes(bytes(value), "little")
+
+    def _write_register(self, index: int, name: str, value: int) -> tuple[bool, str]:
+        table, joint = self.tables[index], self.arm.joints[index]
+        reg = table[name]
+        data = list(int(value).to_bytes(reg.size, "little"))
+        result, error = self._ph.writeTxRx(self._port, joint.id, reg.address, reg.size, data)
+        if result != sdk.COMM_SUCCESS:
+            return False, f"joint '{joint.name}': writing {name} failed ({self._ph.getTxRxResult(result)})"
+        # Alarm bits ride along on every status packet; only instruction errors mean "refused".
+        refused = error & ct.P2_ERROR_CODE_MASK if self.protocol == ct.PROTOCOL_2 else error & ~_P1_ALARM_BITS
+        if refused:
+            return False, f"joint '{joint.name}': writing {name} refused ({self._ph.getRxPacketError(error)})"
+        return True, ""
+
+    def _configure_servos(self) -> None:
+        """Torque state, Max Torque, angle-limit sanity and the optional Return Delay Time."""
+        delay = self.arm.bus.return_delay_us
+        for index, joint in enumerate(self.arm.joints):
+            enabled = self._read_register(index, "torque_enable")
+            self.servos[index].torque_enabled = bool(enabled)
+            if self.protocol == ct.PROTOCOL_1:
+                max_torque = self._read_register(index, "max_torque")
+                if max_torque:
+                    self._max_torque[index] = max_torque
+            low = self._read_register(index, "min_position_limit")
+            high = self._read_register(index, "max_position_limit")
+            if low is not None and high is not None and (joint.min < low or joint.max > high):
+                LOG.warning("joint '%s' (id %d): configured limits %d-%d exceed the servo's own %d-%d; "
+                            "goals outside them raise the angle-limit alarm", joint.name, joint.id,
+                            joint.min, joint.max, low, high)
+            if delay is None:
+                continue
+            units = int(delay / (ct.RETURN_DELAY_UNIT_S * 1e6))
+            current = self._read_register(index, "return_delay_time")
+            if current == units:
+                continue
+            if self.protocol == ct.PROTOCOL_2 and enabled:
+                LOG.warning("joint '%s': Return Delay Time left at %s units (an EEPROM write on "
+                            "Protocol 2.0 needs torque off)", joint.name, current)
+                continue
+            ok, message = self._write_register(index, "return_delay_time", units)
+            if ok:
+                LOG.info("joint '%s': Return Delay Time %s -> %d us", joint.name,
+                         "?" if current is None else int(current * ct.RETURN_DELAY_UNIT_S * 1e6), delay)
+            else:
+                LOG.warning(message)
+
+    # -- torque --------------------------------------------------------------------------------
+    def _torque_on(self) -> tuple[bool, str]:
+        """Safe torque-on: goal = present position at a slow speed first, then Torque Enable."""
+        self._read_state()
+        present = self._present()
+        failures = [s.name for s, p in zip(self.servos, present) if p is None]
+        if failures:
+            return False, f"no present position for {', '.join(failures)}: torque left as it was"
+        self.commands.hold(present, speed=self.arm.bus.torque_on_speed)
+        if self.protocol == ct.PROTOCOL_1:
+            for index, servo in enumerate(self.servos):
+                if servo.torque_limit == 0:
+                    ok, message = self._write_register(index, "torque_limit", self._max_torque[index])
+                    if ok:
+                        LOG.info("joint '%s': Torque Limit restored after an alarm shutdown", servo.name)
+                    else:
+                        LOG.warning(message)
+        self._write_goals(force=True)
+        problems = []
+        for index, servo in enumerate(self.servos):
+            ok, message = self._write_register(index, "torque_enable", 1)
+            if ok:
+                servo.torque_enabled = True
+            else:
+                problems.append(message)
+        if problems:
+            return False, "; ".join(problems)
+        return True, "torque on; every joint holds its present position"
+
+    def _torque_off(self) -> tuple[bool, str]:
+        problems = []
+        for index, servo in enumerate(self.servos):
+            ok, message = self._write_register(index, "torque_enable", 0)
+            if ok:
+                servo.torque_enabled = False
+            else:
+                problems.append(message)
+        if problems:
+            return False, "; ".join(problems)
+        return True, f"torque off on {len(self.servos)} servos"
+
+    # -- the cycle -----------------------------------------------------------------------------
+    def _present(self) -> list[int | None]:
+        return [s.position for s in self.servos]
+
+    def _read_state(self) -> None:
+        """One BULK READ (P1) or SYNC READ (P2) for every servo, replies collected by ID."""
+        port, ph = self._port, self._ph
+        ids = [j.id for j in self.arm.joints]
+        port.ser.reset_input_buffer()
+        if self.protocol == ct.PROTOCOL_1:
+            param = []
+            for servo_id in ids:
+                param += [self._state_len, servo_id, self._state_addr]
+            result = ph.bulkReadTx(port, param, len(param))
+        else:
+            result = ph.syncReadTx(port, self._state_addr, self._state_len, ids, len(ids))
+        self._read_stamp = time.time()
+        if result != sdk.COMM_SUCCESS:
+            port.is_using = False
+            raise SerialException(f"sending the state read failed ({ph.getTxRxResult(result)})")
+        error_at, data_at, overhead = _STATUS_LAYOUT[self.protocol]
+        reply_len = overhead + self._state_len
+        deadline = self._clock() + self._reply_timeout(reply_len * len(ids))
+        pending = {servo_id: k for k, servo_id in enumerate(ids)}
+        order = list(ids)
+        received = 0
+        while pending:
+            remaining = deadline - self._clock()
+            self._await_bytes(reply_len * (len(ids) - received), remaining)
+            port.setPacketTimeoutMillis(max(remaining, 0.0) * 1000.0)
+            packet, result = ph.rxPacket(port)
+            received += 1
+            if result == sdk.COMM_SUCCESS and packet[sdk_p1.PKT_ID if self.protocol == ct.PROTOCOL_1
+                                                       else sdk_p2.PKT_ID] in pending:
+                servo_id = packet[sdk_p1.PKT_ID if self.protocol == ct.PROTOCOL_1 else sdk_p2.PKT_ID]
+                index = pending.pop(servo_id)
+                order.remove(servo_id)
+                data = packet[data_at:data_at + self._state_len]
+                if len(data) != self._state_len:
+                    self._mark_failed(index, corrupt=True)
+                else:
+                    self._decode(index, bytes(data), packet[error_at])
+            elif result == sdk.COMM_SUCCESS:
+                continue  # a stray reply (an ID we did not ask): skip it
+            elif result == sdk.COMM_RX_CORRUPT:
+                servo_id = order.pop(0)  # replies come in request order: the next one was garbled
+                self._mark_failed(pending.pop(servo_id), corrupt=True)
+            else:
+                for servo_id in order:
+                    self._mark_failed(pending.pop(servo_id), corrupt=False)
+                order.clear()
+        port.is_using = False
+        if self.protocol == ct.PROTOCOL_2:
+            self._read_hardware_errors()
+
+    def _reply_timeout(self, reply_bytes: int) -> float:
+        if self.arm.bus.comm_timeout is not None:
+            return self.arm.bus.comm_timeout
+        return reply_bytes * self._byte_time + _SDK_TIMEOUT_MARGIN_S
+
+    def _await_bytes(self, count: int, timeout: float) -> None:
+        """Block (not spin) until ``count`` bytes are buffered or ``timeout`` passes."""
+        ser = self._port.ser
+        deadline = self._clock() + timeout
+        while True:
+            waiting = ser.in_waiting
+            remaining = deadline - self._clock()
+            if waiting >= count or remaining <= 0:
+                return
+            if waiting == 0:
+                select.select([ser.fileno()], [], [], remaining)
+            else:
+                time.sleep(min(remaining, (count - waiting) * self._byte_time))
+
+    def _mark_failed(self, index: int, corrupt: bool) -> None:
+        servo = self.servos[index]
+        servo.stale = True
+        if corrupt:
+            servo.corrupt += 1
+        else:
+            servo.timeouts += 1
+
+    def _decode(self, index: int, block: bytes, status_error: int) -> None:
+        table, joint, servo = self.tables[index], self.arm.joints[index], self.servos[index]
+        raw = table.decode_state(block)
+        servo.position = raw["present_position"] & 0xFFFF if self.protocol == ct.PROTOCOL_1 else \
+            ct.to_signed(raw["present_position"], 32)
+        servo.speed = table.decode_speed(raw["present_speed"])
+        servo.load = load_fraction(table, raw["present_load"], joint.direction)
+        servo.voltage = raw["present_voltage"] * ct.VOLTAGE_UNIT_V
+        servo.temperature = float(raw["present_temperature"])
+        servo.angle = ticks_to_rad(servo.position, joint.direction, joint.offset)
+        servo.velocity = units_to_speed(servo.speed, self.speed_unit, joint.direction)
+        if self.protocol == ct.PROTOCOL_1:
+            servo.torque_limit = raw["torque_limit"]
+            servo.error = status_error
+            servo.moving = servo.speed != 0
+        else:
+            servo.moving = bool(raw["moving"])
+            if not status_error & ct.P2_ERROR_ALERT:
+                servo.error = 0
+            servo.torque_limit = 0 if status_error & ct.P2_ERROR_ALERT else ct.P1_MAX_TORQUE_LIMIT
+            servo.alert = bool(status_error & ct.P2_ERROR_ALERT)
+        servo.stale = False
+
+    def _read_hardware_errors(self) -> None:
+        for index, servo in enumerate(self.servos):
+            if servo.alert and not servo.stale:
+                status = self._read_register(index, "hardware_error_status")
+                if status is not None:
+                    servo.error = status
+
+    def _update_alarms(self) -> None:
+        for index, servo in enumerate(self.servos):
+            if servo.stale:
+                continue
+            if self.protocol == ct.PROTOCOL_1:
+                reasons = ct.describe_p1_error(servo.error & _P1_ALARM_BITS)
+                if servo.torque_limit == 0:
+                    reasons.append("alarm shutdown (Torque Limit 0)")
+            else:
+                reasons = ct.describe_hardware_error(servo.error)
+                if servo.alert and not reasons:
+                    reasons = ["hardware alert"]
+            if reasons and not servo.alarm:
+                LOG.error("joint '%s' (id %d) alarm: %s; it is held and takes no commands until it clears",
+                          servo.name, servo.id, ", ".join(reasons))
+                self.commands.latch(index, servo.position)
+            elif not reasons and servo.alarm:
+                LOG.info("joint '%s' (id %d): alarm cleared; holding until the next command", servo.name,
+                         servo.id)
+                self.commands.release(index)
+            servo.alarm = bool(reasons)
+            servo.alarm_reasons = tuple(reasons)
+
+    def _write_goals(self, force: bool = False) -> None:
+        """One SYNC WRITE of goal position + goal speed for every torque-enabled servo."""
+        pending = self._pending_since
+        targets = self.commands.targets(self._clock(), self._present())
+        param = []
+        for servo, table, target in zip(self.servos, self.tables, targets):
+            if target is None or not (servo.torque_enabled or force):
+                continue
+            goal, speed = target
+            param.append(servo.id)
+            param += list(table.encode_command(goal, speed))
+            servo.goal_position, servo.goal_speed = goal, speed
+        if param:
+            result = self._ph.syncWriteTxOnly(self._port, self._command_addr, self._command_len, param,
+                                              len(param))
+            self._port.is_using = False
+            if result != sdk.COMM_SUCCESS:
+                raise SerialException(f"sync write failed ({self._ph.getTxRxResult(result)})")
+        if pending is not None:
+            self.latencies.append(self._clock() - pending)
+            self._pending_since = None
+
+
+def wire_limit(arm: ArmConfig, return_delay_us: float) -> float:
+    """Full cycles per second the wire allows: the state read, every reply and the sync write.
+
+    Counts 10 bits per byte at the configured baud plus one Return Delay Time per reply; USB and
+    host latency come on top on real hardware.
+    """
+    table = ct.get_table(arm.joints[0].model, arm.bus.protocol)
+    n = len(arm.joints)
+    _, state_len = table.state_block
+    _, command_len = table.command_block
+    if arm.bus.protocol == ct.PROTOCOL_1:
+        request = 7 + 3 * n
+        replies = n * (6 + state_len)
+        write = 8 + n * (1 + command_len)
+    else:
+        request = 14 + n
+        replies = n * (11 + state_len)
+        write = 14 + n * (1 + command_len)
+    seconds = (request + replies + write) * 10.0 / arm.bus.baud + n * return_delay_us * 1e-6
+    return 1.0 / seconds
+
+
+def speed_units_for(arm: ArmConfig, rad_s: float) -> int:
+    """Goal speed register value for ``rad_s`` on this arm's firmware (tests and tools)."""
+    table = ct.get_table(arm.joints[0].model, arm.bus.protocol)
+    return speed_to_units(rad_s, rad_s_per_unit(table), ct.P1_MAX_MOVING_SPEED)
