@@ -5,11 +5,21 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs dynamic_reconfigure mess
 
 catkin_python_setup()
 
-add_message_files(FILES JointCommand.msg MotorState.msg MotorStateArray.msg)
+add_message_files(FILES EmgProcessed.msg JointCommand.msg MotorState.msg MotorStateArray.msg)
 generate_messages(DEPENDENCIES std_msgs)
+
+# bento_trigno's online tuning (rqt_reconfigure); must come before catkin_package().
+generate_dynamic_reconfigure_options(cfg/BentoTrigno.cfg)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs dynamic_reconfigure message_runtime sensor_msgs std_msgs std_srvs)
 
+catkin_install_python(PROGRAMS nodes/bento_trigno
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  add_rostest(test/bento_trigno.test)
 endif()

@@ -15,7 +15,9 @@
   <depend>std_srvs</depend>
   <depend>dynamic_reconfigure</depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>delsys_trigno</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping, MutableMapping, Sequence
 
 import numpy as np
 
@@ -43,6 +43,7 @@ class TrignoCommandLoop:
         self.last_arrival: float | None = None
         self.newest_sample_time: float | None = None
         self.live = False
+        self.last_command: Command | None = None
         self._next_sample: int | None = None
 
     def on_batch(
@@ -97,10 +98,12 @@ class TrignoCommandLoop:
             self.mapping.reset()
         self.live = live
         names = self.mapping.joint_names
-        if not live:
-            return Command(names, np.zeros(len(names)), False, None)
-        _, velocities = self.mapping.joint_velocities()
-        return Command(names, velocities, True, self.newest_sample_time)
+        if live:
+            _, velocities = self.mapping.joint_velocities()
+            self.last_command = Command(names, velocities, True, self.newest_sample_time)
+        else:
+            self.last_command = Command(names, np.zeros(len(names)), False, None)
+        return self.last_command
 
 
 def channel_slots(config_defaults: Mapping[str, Any]) -> int:
@@ -119,14 +122,16 @@ def reconfigure_values(mapping: EmgMapping, slots: int) -> dict[str, float]:
     return values
 
 
-def apply_reconfigure(mapping: EmgMapping, config: Mapping[str, Any], slots: int) -> tuple[dict, list[str]]:
+def apply_reconfigure(
+    mapping: EmgMapping, config: MutableMapping[str, Any], slots: int
+) -> tuple[MutableMapping[str, Any], list[str]]:
     """Apply a dynamic_reconfigure request to the mapping's channels.
 
     Returns (the accepted configuration, errors). A slot whose new values are invalid (max not above
-    threshold, gain <= 0) keeps its previous values, which the accepted configuration reports back, so
-    rqt_reconfigure shows what is really in force.
+    threshold, gain <= 0) keeps its previous values, which are written back into ``config`` (updated in
+    place, as the dynamic_reconfigure server expects), so rqt_reconfigure shows what is really in force.
     """
-    accepted = dict(config)
+    accepted = config
     errors = []
     for i, channel in enumerate(mapping.channels[:slots]):
         keys = (f"ch{i}_gain", f"ch{i}_threshold", f"ch{i}_max")
