@@ -48,7 +48,7 @@ class Packet:
     ``instruction`` is set for instruction packets and ``error`` for status packets (on 2.0 the
     status instruction 0x55 is implied by ``error`` being set). ``params`` are unstuffed.
     ``valid`` is False when the header and length were sound but the checksum/CRC was not: the
-    bytes are kept so a servo can answer with its checksum/CRC error.
+    packet is still returned so a servo can answer with its checksum/CRC error.
     """
 
     protocol: float
@@ -57,6 +57,7 @@ class Packet:
     instruction: int | None = None
     error: int | None = None
     valid: bool = True
+    size: int = 0  # bytes the packet took on the wire, stuffing included
 
     @property
     def is_status(self) -> bool:
@@ -251,8 +252,8 @@ class PacketParser:
                 self.corrupt += 1
                 self._skip(1)
             if self.status:
-                return Packet(PROTOCOL_1, packet_id, params, error=code, valid=valid)
-            return Packet(PROTOCOL_1, packet_id, params, instruction=code, valid=valid)
+                return Packet(PROTOCOL_1, packet_id, params, error=code, valid=valid, size=total)
+            return Packet(PROTOCOL_1, packet_id, params, instruction=code, valid=valid, size=total)
 
     def _next_p2(self) -> Packet | None:
         buf = self._buf
@@ -283,8 +284,8 @@ class PacketParser:
                 self.corrupt += 1
                 self._skip(1)
             if self.status:
-                return Packet(PROTOCOL_2, packet_id, payload[2:], error=payload[1], valid=valid)
-            return Packet(PROTOCOL_2, packet_id, payload[1:], instruction=payload[0], valid=valid)
+                return Packet(PROTOCOL_2, packet_id, payload[2:], error=payload[1], valid=valid, size=total)
+            return Packet(PROTOCOL_2, packet_id, payload[1:], instruction=payload[0], valid=valid, size=total)
 
 
 def wire_bytes(protocol: object, n_params: int, status: bool = False) -> int:
