@@ -9,10 +9,10 @@ filter:
   type: exponential       # exponential (the thesis: s = (1 - tau) s + tau |x|) | window (sliding MAV)
   tau: 0.037              # per 2 kHz sample: time constant ~27 samples (13.5 ms)
 channels:                 # the thesis's placement: two sensors over the biceps, two over the triceps
-  - {name: biceps_1, sensor: 1, gain: 1000.0, threshold: 0.05, max: 0.5}    # amplified = mV at gain 1000
-  - {name: biceps_2, sensor: 2, gain: 1000.0, threshold: 0.05, max: 0.5}
-  - {name: triceps_1, sensor: 3, gain: 1000.0, threshold: 0.05, max: 0.5}
-  - {name: triceps_2, sensor: 4, gain: 1000.0, threshold: 0.05, max: 0.5}
+  - {name: biceps_1, sensor: 1, gain: 1000.0, threshold: 0.05, max: 1.0}    # amplified = mV at gain 1000
+  - {name: biceps_2, sensor: 2, gain: 1000.0, threshold: 0.05, max: 1.0}
+  - {name: triceps_1, sensor: 3, gain: 1000.0, threshold: 0.05, max: 1.0}
+  - {name: triceps_2, sensor: 4, gain: 1000.0, threshold: 0.05, max: 1.0}
 groups:
   - name: elbow
     positive: [biceps_1, biceps_2]     # biceps flexes the elbow (+)

@@ -5,7 +5,7 @@
        roslaunch bento_controller emg_control.launch sim:=true arm:=false     (no arm driver) -->
   <arg name="sim" default="false" doc="emulate the Trigno base station and the servo bus"/>
   <arg name="arm" default="true" doc="also start the Bento Arm driver (bento_arm.launch)"/>
-  <arg name="host" default="localhost" doc="Trigno Control Utility host (ignored with sim:=true)"/>
+  <arg name="host" default="127.0.0.1" doc="Trigno Control Utility host (ignored with sim:=true)"/>
   <arg name="config" default="$(find bento_controller)/config/bento_trigno.yaml" doc="bento_trigno preset"/>
   <arg name="save_file" default="" doc="where ~save_config writes the tuned mapping (empty: config)"/>
 

@@ -111,39 +111,39 @@ class TestBentoTrignoNode(unittest.TestCase):
         self.elbow(lambda v: v == 0.0, "zero velocity before any EMG")
 
     def test_2_biceps_positive_triceps_negative(self):
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity from biceps")
-        self.activate(0.0, 0.0003)
+        self.activate(0.0, 0.0006)
         self.elbow(lambda v: v < -0.4, "negative elbow velocity from triceps")
-        self.activate(0.0003, 0.0003)
+        self.activate(0.0006, 0.0006)
         self.elbow(lambda v: abs(v) < 1e-6, "no motion on co-contraction")
         self.activate(0.01, 0.0)
         self.elbow(lambda v: v == 1.0, "full scale at max (scale 1 rad/s) and no further")
 
     def test_3_processed_signals_for_plotting(self):
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         msg = self.wait_for(
-            lambda m: 0.25 < m.amplified[0] < 0.35, self.processed, "amplified biceps signal near 0.3"
+            lambda m: 0.55 < m.amplified[0] < 0.65, self.processed, "amplified biceps signal near 0.6"
         )
         self.assertEqual(msg.name, ["biceps_1", "biceps_2", "triceps_1", "triceps_2"])
         self.assertAlmostEqual(msg.threshold[0], 0.05)
-        self.assertAlmostEqual(msg.maximum[0], 0.5)
+        self.assertAlmostEqual(msg.maximum[0], 1.0)
         self.assertTrue(0.0 < msg.output[0] < 1.0)
 
     def test_4_reconfigure_threshold_changes_output_live(self):
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity before retuning")
         try:
-            self.reconfigure.update_configuration({"ch0_threshold": 0.4, "ch1_threshold": 0.4})
+            self.reconfigure.update_configuration({"ch0_threshold": 0.8, "ch1_threshold": 0.8})
             self.elbow(lambda v: v == 0.0, "zero once the threshold is above the activation")
             refused = self.reconfigure.update_configuration({"ch0_max": 0.1})
-            self.assertEqual(refused["ch0_max"], 0.5, "max below threshold must be refused")
+            self.assertEqual(refused["ch0_max"], 1.0, "max below threshold must be refused")
         finally:
             self.reconfigure.update_configuration({"ch0_threshold": 0.05, "ch1_threshold": 0.05})
         self.elbow(lambda v: v > 0.4, "positive elbow velocity after restoring")
 
     def test_5_watchdog_zeroes_on_stall_and_recovers(self):
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity")
         self.source.running = False
         self.elbow(lambda v: v == 0.0, "zero velocity after the EMG stalls")
@@ -152,11 +152,11 @@ class TestBentoTrignoNode(unittest.TestCase):
             self.diagnostics,
             "a diagnostics warning about the stall",
         )
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "control resumed")
 
     def test_6_malformed_batches_are_rejected_and_reported(self):
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity")
         self.source.malformed = True
         self.elbow(lambda v: v == 0.0, "zero velocity while every batch is malformed")
@@ -167,7 +167,7 @@ class TestBentoTrignoNode(unittest.TestCase):
         )
         values = {kv.key: kv.value for s in status.status for kv in s.values}
         self.assertIn("100 values", values["last rejection"])
-        self.activate(0.0003, 0.0)
+        self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "control resumed after good batches")
 
     def test_7_save_config_writes_tuned_values(self):

@@ -53,11 +53,11 @@ def test_no_emg_yet_gives_zero(loop):
 
 
 def test_biceps_positive_triceps_negative(loop):
-    now = stream(loop, {1: 0.0003, 2: 0.0003}, 20)
+    now = stream(loop, {1: 0.0006, 2: 0.0006}, 20)
     up = loop.command(now)
     assert up.live and up.velocities[0] > 0.3
     assert up.emg_time == pytest.approx((19 * FRAME + FRAME - 1) / RATE)
-    now = stream(loop, {3: 0.0003, 4: 0.0003}, 20, t0=now, start=20)
+    now = stream(loop, {3: 0.0006, 4: 0.0006}, 20, t0=now, start=20)
     assert loop.command(now).velocities[0] < -0.3
 
 
@@ -100,6 +100,6 @@ def test_reconfigure_applies_and_refuses_invalid(loop):
     request = dict(values, ch0_threshold=0.2, ch1_max=0.01)
     accepted, errors = apply_reconfigure(loop.mapping, request, 16)
     assert loop.mapping.channels[0].threshold == 0.2
-    assert loop.mapping.channels[1].maximum == 0.5  # refused: max below threshold
-    assert accepted["ch1_max"] == 0.5
+    assert loop.mapping.channels[1].maximum == 1.0  # refused: max below threshold
+    assert accepted["ch1_max"] == 1.0
     assert len(errors) == 1 and "biceps_2" in errors[0]
