@@ -23,6 +23,7 @@ import collections
 import contextlib
 import logging
 import select
+import termios
 import threading
 import time
 from dataclasses import dataclass, field, replace
@@ -50,6 +51,9 @@ _P1_ALARM_BITS = ct.ERROR_INPUT_VOLTAGE | ct.ERROR_ANGLE_LIMIT | ct.ERROR_OVERHE
 _SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
 _PING_ATTEMPTS = 3
 _REQUEST_TIMEOUT_S = 5.0
+# What a vanished port raises: pyserial errors, OS errors (EIO) and termios errors from tcflush.
+_PORT_ERRORS = (OSError, SerialException, termios.error)
+_REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
 
 
@@ -201,7 +205,7 @@ class ServoBus:
             try:
                 self._open()
                 break
-            except (OSError, SerialException) as exc:
+            except _PORT_ERRORS as exc:
                 if self._clock() + backoff > deadline:
                     raise StartupError(f"cannot open {self.arm.bus.port}: {exc}") from exc
                 LOG.warning("waiting for %s: %s", self.arm.bus.port, exc)
@@ -217,7 +221,7 @@ class ServoBus:
                     ok, message = self._torque_on()
                     if not ok:
                         raise StartupError(message)
-        except (OSError, SerialException) as exc:
+        except _PORT_ERRORS as exc:
             self._close()
             raise StartupError(f"lost {self.arm.bus.port} during start-up: {exc}") from exc
         except StartupError:
@@ -248,7 +252,7 @@ class ServoBus:
                         self.commands.hold(self._present())
                         self._write_goals(force=False)
                         message = "holding every joint at its present position; torque stays on"
-                except (OSError, SerialException) as exc:
+                except _PORT_ERRORS as exc:
                     message = f"shutdown behaviour {behaviour!r} failed, port lost: {exc}"
             self._close()
         LOG.info("shutdown (%s): %s", behaviour, message)
@@ -295,7 +299,7 @@ class ServoBus:
             return False, f"{self.arm.bus.port} is disconnected"
         try:
             return action()
-        except (OSError, SerialException) as exc:
+        except _PORT_ERRORS as exc:
             self._lost(exc)
             return False, f"port lost: {exc}"
 
@@ -311,7 +315,7 @@ class ServoBus:
                 self._run_requests()
                 try:
                     self._cycle()
-                except (OSError, SerialException) as exc:
+                except _PORT_ERRORS as exc:
                     self._lost(exc)
                     continue
             next_cycle += self._period
@@ -332,7 +336,7 @@ class ServoBus:
                     if self._pending_since is not None and self.connected:
                         try:
                             self._write_goals()
-                        except (OSError, SerialException) as exc:
+                        except _PORT_ERRORS as exc:
                             self._lost(exc)
                             return
 
@@ -384,7 +388,7 @@ class ServoBus:
 
     def _close(self) -> None:
         if self._port is not None:
-            with contextlib.suppress(OSError, SerialException, AttributeError):
+            with contextlib.suppress(*_PORT_ERRORS, AttributeError):
                 self._port.closePort()
         self._port = None
         self.connected = False
@@ -415,7 +419,7 @@ class ServoBus:
                 LOG.info("%s reconnected; every joint holds its present position", self.arm.bus.port)
                 self.last_error = ""
                 return
-            except (OSError, SerialException, StartupError) as exc:
+            except (*_PORT_ERRORS, StartupError) as exc:
                 self._close()
                 self.last_error = f"reconnecting to {self.arm.bus.port}: {exc}"
                 LOG.warning("%s; next attempt in %.1f s", self.last_error, backoff)
@@ -510,6 +514,9 @@ class ServoBus:
     def _torque_on(self) -> tuple[bool, str]:
         """Safe torque-on: goal = present position at a slow speed first, then Torque Enable."""
         self._read_state()
+        if self.protocol == ct.PROTOCOL_2 and any(s.alert for s in self.servos):
+            self._reboot_shut_down()
+            self._read_state()
         present = self._present()
         failures = [s.name for s, p in zip(self.servos, present) if p is None]
         if failures:
@@ -534,6 +541,19 @@ class ServoBus:
         if problems:
             return False, "; ".join(problems)
         return True, "torque on; every joint holds its present position"
+
+    def _reboot_shut_down(self) -> None:
+        """Protocol 2.0 keeps an alarm shutdown until REBOOT; a torque-on request is that request."""
+        for servo in self.servos:
+            if not servo.alert:
+                continue
+            result, _ = self._ph.reboot(self._port, servo.id)
+            LOG.info("joint '%s': reboot after an alarm shutdown (%s)", servo.name,
+                     self._ph.getTxRxResult(result))
+            deadline = self._clock() + _REBOOT_TIMEOUT_S
+            while self._clock() < deadline:
+                if self._ph.ping(self._port, servo.id)[1] == sdk.COMM_SUCCESS:
+                    break
 
     def _torque_off(self) -> tuple[bool, str]:
         problems = []

@@ -1,0 +1,254 @@
+"""The bus owner driven through the real dynamixel_sdk against the pty servo-bus emulator."""
+
+from __future__ import annotations
+
+import inspect
+import os
+import time
+from typing import Callable
+
+import dynamixel_sdk
+import pytest
+import yaml
+
+from bento_controller import control_table as ct
+from bento_controller.bus import ServoBus, StartupError, wire_limit
+from bento_controller.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
+from bento_controller.config import load_arm_config
+from bento_controller.dynamixel_sim import DynamixelSim
+from bento_controller.units import rad_to_ticks
+
+CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
+BENTO = os.path.join(CONFIG_DIR, "bento_arm.yaml")
+MX2 = os.path.join(CONFIG_DIR, "mx2_arm.yaml")
+TIMEOUT = 10.0  # generous: the machine may be loaded
+
+
+def wait_for(condition: Callable[[], bool], timeout: float = TIMEOUT) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.01)
+    return condition()
+
+
+def _data(path: str) -> dict:
+    with open(path) as stream:
+        return yaml.safe_load(stream)
+
+
+@pytest.fixture
+def rig(tmp_path):
+    """rig(config) -> (sim, bus): an emulator on a pty link and a connected, running ServoBus."""
+    made = []
+
+    def make(config=BENTO, sim_config=None, return_delay_us=0, start=True, **bus_overrides):
+        data = _data(config) if isinstance(config, str) else config
+        data = dict(data, bus=dict(data["bus"], **bus_overrides))
+        link = str(tmp_path / f"ttyBENTO{len(made)}")
+        sim = DynamixelSim.from_arm_config(sim_config or data, link=link, return_delay_us=return_delay_us)
+        sim.start()
+        arm = load_arm_config(data).with_port(link)
+        bus = ServoBus(arm)
+        made.append((sim, bus))
+        if start:
+            bus.connect(timeout=5.0)
+            bus.start()
+        return sim, bus
+
+    yield make
+    for sim, bus in made:
+        bus.stop(shutdown="hold")
+        sim.stop()
+
+
+def _servo(bus: ServoBus, name: str):
+    return bus.snapshot().servos[bus.arm.names.index(name)]
+
+
+@pytest.mark.parametrize("config", [BENTO, MX2])
+def test_reads_every_servo_with_its_model(rig, config: str) -> None:
+    sim, bus = rig(config)
+    assert wait_for(lambda: bus.snapshot().cycles > 20)
+    snap = bus.snapshot()
+    for servo, joint in zip(snap.servos, bus.arm.joints):
+        assert not servo.stale and servo.comm_errors == 0
+        assert servo.model_number == ct.get_table(joint.model, bus.protocol).model_number
+        assert servo.position == sim.bus.servo(joint.id).present_position
+        assert servo.torque_enabled and sim.bus.servo(joint.id).torque_enabled
+        assert 11.0 < servo.voltage < 13.0
+    assert snap.loop_rate > 0.5 * bus.arm.bus.loop_rate
+
+
+@pytest.mark.parametrize("config", [BENTO, MX2])
+def test_position_command_reaches_the_target(rig, config: str) -> None:
+    sim, bus = rig(config)
+    bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION_VELOCITY], [0.3, 0.5], [0.0, 1.5])
+    goal_elbow, goal_hand = rad_to_ticks(0.3), rad_to_ticks(0.5)
+    assert wait_for(lambda: abs(sim.bus.servo(2).present_position - goal_elbow) <= 2
+                    and abs(sim.bus.servo(5).present_position - goal_hand) <= 2)
+    assert wait_for(lambda: _servo(bus, "elbow_flexion").reached and _servo(bus, "hand").reached)
+    assert sim.bus.servo(2).goal_speed == round(0.54 / (bus.speed_unit))
+
+
+def test_velocity_runs_to_the_limit_direction_then_watchdog_holds(rig) -> None:
+    sim, bus = rig(BENTO, watchdog_timeout=0.3)
+    bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
+    assert sim.bus.servo(4).goal_position in (2048, 3328)
+    assert wait_for(lambda: sim.bus.servo(4).goal_position == 3328, timeout=2.0)
+    assert wait_for(lambda: _servo(bus, "wrist_flexion").mode == "HOLD")
+    stopped = sim.bus.servo(4).present_position
+    assert 2048 < stopped < 3328  # it moved, then the watchdog stopped it short of the limit
+    assert bus.snapshot().watchdog_expiries == 1
+    time.sleep(0.3)
+    assert abs(sim.bus.servo(4).present_position - stopped) <= 20  # deceleration only
+
+
+def test_bad_command_moves_nothing(rig) -> None:
+    sim, bus = rig(BENTO)
+    before = [s.goal_position for s in sim.bus.servos]
+    with pytest.raises(CommandRejectedError):
+        bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION], [0.2, float("nan")], [])
+    with pytest.raises(CommandRejectedError):
+        bus.submit(["elbow"], [POSITION], [0.2], [])
+    time.sleep(0.1)
+    assert [s.goal_position for s in sim.bus.servos] == before
+    assert bus.snapshot().rejected == 2
+
+
+def test_missing_servo_stops_start_up_naming_the_joint(rig) -> None:
+    sim, bus = rig(BENTO, start=False)
+    sim.inject("missing", servo_id=4)
+    with pytest.raises(StartupError, match=r"joint 'wrist_flexion' \(id 4\): no reply"):
+        bus.connect(timeout=2.0)
+
+
+def test_wrong_model_stops_start_up(rig) -> None:
+    data = _data(BENTO)
+    wrong = _data(BENTO)
+    wrong["joints"][1]["model"] = "MX-28"
+    _, bus = rig(data, sim_config=wrong, start=False)
+    expected = r"joint 'elbow_flexion' \(id 2\): configured MX-106 .* reports 29"
+    with pytest.raises(StartupError, match=expected):
+        bus.connect(timeout=2.0)
+
+
+def test_return_delay_written_at_start_up(rig) -> None:
+    sim, _ = rig(BENTO, return_delay_us=None)  # the emulator starts at the factory 500 us
+    assert all(s.get("return_delay_time") == 0 for s in sim.bus.servos)
+
+
+def test_dropped_and_corrupt_replies_are_counted_and_marked_stale(rig) -> None:
+    sim, bus = rig(BENTO)
+    sim.inject("drop", servo_id=3, count=-1)
+    assert wait_for(lambda: _servo(bus, "wrist_rotation").timeouts >= 3)
+    snap = bus.snapshot()
+    assert snap.servos[2].stale
+    assert not any(s.stale for i, s in enumerate(snap.servos) if i != 2)
+    sim.inject("clear")
+    sim.inject("corrupt", servo_id=5, count=3)
+    assert wait_for(lambda: _servo(bus, "hand").corrupt == 3)
+    assert wait_for(lambda: not _servo(bus, "hand").stale and not _servo(bus, "wrist_rotation").stale)
+
+
+def test_alarm_latches_the_joint_until_it_clears(rig) -> None:
+    sim, bus = rig(BENTO)
+    sim.inject("alarm", servo_id=2, alarm="overload")
+    assert wait_for(lambda: _servo(bus, "elbow_flexion").alarm)
+    servo = _servo(bus, "elbow_flexion")
+    assert "overload" in servo.alarm_reasons and servo.torque_limit == 0
+    latched = bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION], [0.4, 0.4], [])
+    assert latched == ["elbow_flexion"]
+    time.sleep(0.1)
+    assert sim.bus.servo(2).goal_position != rad_to_ticks(0.4)
+    assert sim.bus.servo(5).goal_position == rad_to_ticks(0.4)
+    sim.inject("clear_alarm", servo_id=2)
+    ok, message = bus.torque_enable(True)  # restores Torque Limit after the shutdown
+    assert ok, message
+    assert wait_for(lambda: not _servo(bus, "elbow_flexion").alarm)
+    bus.submit(["elbow_flexion"], [POSITION], [0.4], [])
+    assert wait_for(lambda: sim.bus.servo(2).goal_position == rad_to_ticks(0.4))
+
+
+def test_p2_alarm_shutdown_and_reboot_on_torque_on(rig) -> None:
+    sim, bus = rig(MX2)
+    sim.inject("alarm", servo_id=3, alarm="overheat")
+    assert wait_for(lambda: _servo(bus, "wrist_rotation").alarm)
+    assert "overheating" in _servo(bus, "wrist_rotation").alarm_reasons
+    sim.inject("clear_alarm", servo_id=3)
+    ok, message = bus.torque_enable(True)
+    assert ok, message
+    assert wait_for(lambda: not _servo(bus, "wrist_rotation").alarm)
+    assert sim.bus.servo(3).torque_enabled
+
+
+def test_torque_off_stops_goal_writes_and_torque_on_holds(rig) -> None:
+    sim, bus = rig(BENTO)
+    ok, _ = bus.torque_enable(False)
+    assert ok and not any(s.torque_enabled for s in sim.bus.servos)
+    bus.submit(["shoulder_rotation"], [POSITION], [0.5], [])
+    time.sleep(0.1)
+    assert sim.bus.servo(1).goal_position != rad_to_ticks(0.5)
+    ok, _ = bus.torque_enable(True)
+    assert ok and all(s.torque_enabled for s in sim.bus.servos)
+    assert sim.bus.servo(1).goal_position == sim.bus.servo(1).present_position
+    assert sim.bus.servo(1).goal_speed == 5  # the slow torque-on speed
+
+
+def test_vanished_port_reconnects_and_resumes(rig) -> None:
+    sim, bus = rig(BENTO, reconnect_backoff=[0.05, 0.2])
+    bus.submit(["hand"], [VELOCITY], [], [0.5])
+    sim.inject("vanish", value=0.5)
+    assert wait_for(lambda: not bus.snapshot().connected)
+    assert bus.snapshot().servos[4].stale
+    assert wait_for(lambda: bus.snapshot().connected and bus.snapshot().reconnects == 1)
+    assert wait_for(lambda: not any(s.stale for s in bus.snapshot().servos))
+    assert _servo(bus, "hand").mode == "HOLD"  # no stale command resumes after a reconnect
+    bus.submit(["hand"], [POSITION], [0.3], [])
+    assert wait_for(lambda: abs(sim.bus.servo(5).present_position - rad_to_ticks(0.3)) <= 2)
+
+
+@pytest.mark.parametrize("behaviour, torque", [("hold", True), ("torque_off", False)])
+def test_shutdown_behaviour(rig, behaviour: str, torque: bool) -> None:
+    sim, bus = rig(BENTO, shutdown=behaviour)
+    bus.submit(["shoulder_rotation"], [VELOCITY], [], [0.8])
+    time.sleep(0.2)
+    message = bus.stop()
+    assert all(s.torque_enabled == torque for s in sim.bus.servos), message
+    if torque:
+        servo = sim.bus.servo(1)
+        assert wait_for(lambda: abs(servo.goal_position - servo.present_position) <= 15
+                        and servo.goal_position < 3073)
+
+
+def test_state_read_does_not_use_group_bulk_read(rig, monkeypatch) -> None:
+    """SDK >= 3.8.2 calls the P1 bulkReadTx with an extra argument; the bus must not depend on it."""
+
+    def broken(*_args, **_kwargs):
+        raise TypeError("Protocol1PacketHandler.bulkReadTx() takes 4 positional arguments but 5 were given")
+
+    monkeypatch.setattr(dynamixel_sdk, "GroupBulkRead", broken)
+    monkeypatch.setattr(dynamixel_sdk, "GroupSyncRead", broken)
+    params = list(inspect.signature(dynamixel_sdk.Protocol1PacketHandler.bulkReadTx).parameters)
+    assert params == ["self", "port", "param", "param_length"]
+    _, bus = rig(BENTO)
+    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos))
+
+
+def test_reconfigure_applies_new_limits(rig) -> None:
+    sim, bus = rig(BENTO)
+    data = _data(BENTO)
+    data["joints"][4]["max"] = 2400
+    ok, message = bus.reconfigure(load_arm_config(data).with_port(bus.arm.bus.port))
+    assert ok, message
+    bus.submit(["hand"], [POSITION], [3.0], [])
+    assert wait_for(lambda: sim.bus.servo(5).goal_position == 2400)
+    data["bus"]["protocol"] = 2.0
+    assert not bus.can_reconfigure(load_arm_config(data))
+
+
+def test_wire_limit_matches_the_bus_arithmetic() -> None:
+    arm = load_arm_config(BENTO)
+    assert 700 < wire_limit(arm, 0) < 760
+    assert 240 < wire_limit(arm, 500) < 270
