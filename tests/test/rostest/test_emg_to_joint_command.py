@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""EMG control end to end: emulated muscle activation on the Trigno sensors moves the elbow command.
+
+trigno_sim (the base station's TCP protocol) -> trigno -> /trigno/emg -> bento_trigno ->
+/bento/joint_command, with the thesis's placement: sensors 1-2 over the biceps, 3-4 over the triceps.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray
+from dynamic_reconfigure.client import Client
+
+from bento_controller.msg import JointCommand
+from delsys_trigno.srv import InjectFault, Query, SetActivation
+
+TIMEOUT = 30.0
+BICEPS = (1, 2)
+TRICEPS = (3, 4)
+# Emulated EMG RMS is 3 mV x activation; its mean absolute value ~0.8 RMS. At 0.2 the amplified
+# biceps signal is ~0.48 against the preset's threshold 0.05 and max 1.0: a mid-range output.
+ACTIVE = 0.2
+
+
+class Latest:
+    """The newest messages of a topic, thread-safe."""
+
+    def __init__(self, topic: str, msg_type) -> None:
+        self.lock = threading.Lock()
+        self.messages: list = []
+        rospy.Subscriber(topic, msg_type, self._keep, queue_size=100)
+
+    def _keep(self, msg) -> None:
+        with self.lock:
+            self.messages.append(msg)
+            del self.messages[:-400]
+
+    def snapshot(self) -> list:
+        with self.lock:
+            return list(self.messages)
+
+
+def wait_for(predicate, what: str, timeout: float = TIMEOUT):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not rospy.is_shutdown():
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.02)
+    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+
+
+class TestEmgToJointCommand(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls) -> None:
+        rospy.init_node("test_emg_to_joint_command")
+        cls.commands = Latest("/bento/joint_command", JointCommand)
+        cls.diagnostics = Latest("/diagnostics", DiagnosticArray)
+        for service in ("/trigno_sim/set_activation", "/trigno_sim/inject_fault", "/trigno/query"):
+            rospy.wait_for_service(service, timeout=60.0)
+        cls.set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
+        cls.inject_fault = rospy.ServiceProxy("/trigno_sim/inject_fault", InjectFault)
+        cls.query = rospy.ServiceProxy("/trigno/query", Query)
+        cls.reconfigure = Client("/bento_trigno", timeout=60.0)
+
+    def setUp(self) -> None:
+        self.activate(0.0, 0.0)
+
+    def activate(self, biceps: float, triceps: float) -> None:
+        reply = self.set_activation(sensors=list(BICEPS + TRICEPS), levels=[biceps] * 2 + [triceps] * 2)
+        self.assertTrue(reply.success, reply.message)
+
+    def elbow(self, predicate, what: str, timeout: float = TIMEOUT) -> float:
+        def latest_matches():
+            messages = self.commands.snapshot()
+            if not messages or messages[-1].name != ["elbow_flexion"]:
+                return None
+            msg = messages[-1]
+            self.assertEqual(list(msg.mode), [JointCommand.VELOCITY])
+            return [msg.velocity[0]] if predicate(msg.velocity[0]) else None
+
+        return wait_for(latest_matches, what, timeout)[0]
+
+    def status(self, prefix: str):
+        for array in reversed(self.diagnostics.snapshot()):
+            for status in array.status:
+                if status.name.startswith(prefix):
+                    return status.level, status.message, {kv.key: kv.value for kv in status.values}
+        return None
+
+    def inject(self, fault: str, **fields) -> None:
+        reply = self.inject_fault(fault=fault, **fields)
+        self.assertTrue(reply.success, reply.message)
+
+    def test_1_rest_gives_zero(self):
+        wait_for(
+            lambda: (self.status("bento_trigno") or (None,))[0] == 0,
+            "bento_trigno diagnostics OK (EMG arriving)",
+        )
+        self.elbow(lambda v: v == 0.0, "zero elbow velocity with the muscles at rest")
+
+    def test_2_biceps_flex_triceps_extend(self):
+        self.activate(ACTIVE, 0.0)
+        self.elbow(lambda v: 0.1 < v < 1.0, "a proportional positive elbow velocity from the biceps")
+        self.activate(0.0, ACTIVE)
+        self.elbow(lambda v: -1.0 < v < -0.1, "a proportional negative elbow velocity from the triceps")
+        self.activate(1.0, 0.0)
+        self.elbow(lambda v: v == 1.0, "full scale (1 rad/s) with a strong biceps contraction")
+        self.activate(0.0, 0.0)
+        self.elbow(lambda v: v == 0.0, "zero again at rest")
+
+    def test_3_reconfigured_threshold_changes_the_output_live(self):
+        self.activate(ACTIVE, 0.0)
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity before retuning")
+        try:
+            self.reconfigure.update_configuration({"ch0_threshold": 0.95, "ch1_threshold": 0.95})
+            self.elbow(lambda v: v == 0.0, "zero once the biceps threshold is above the activation")
+        finally:
+            self.reconfigure.update_configuration({"ch0_threshold": 0.05, "ch1_threshold": 0.05})
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity with the threshold restored")
+
+    def test_4_dropped_connection_is_reported_and_recovered(self):
+        self.activate(ACTIVE, 0.0)
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity before the drop")
+        _, _, before = wait_for(lambda: self.status("trigno:"), "trigno diagnostics")
+        self.inject("close")
+        wait_for(
+            lambda: int(self.status("trigno:")[2]["sessions"]) > int(before["sessions"]),
+            "the trigno node to reconnect (a new session)",
+        )
+        _, _, after = self.status("trigno:")
+        self.assertGreater(int(after["connection errors"]), int(before["connection errors"]))
+        self.assertTrue(after["last error"], "the drop must be reported in diagnostics")
+        wait_for(lambda: self.status("trigno:")[1].startswith("streaming"), "trigno streaming again")
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity after the reconnection")
+
+    def test_5_stall_trips_the_watchdog_to_zero(self):
+        self.activate(ACTIVE, 0.0)
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity before the stall")
+        self.inject("stall", duration=2.0)
+        self.elbow(lambda v: v == 0.0, "zero elbow velocity while the EMG stream stalls", timeout=1.9)
+        wait_for(
+            lambda: "no EMG" in self.status("bento_trigno")[1], "bento_trigno diagnostics reporting the stall"
+        )
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity once data flows again")
+
+    def test_6_malformed_reply_gives_a_clear_error(self):
+        self.activate(ACTIVE, 0.0)
+        self.inject("malformed_reply", reply="\u00ff\u00fe\r\n\r\n")
+        reply = self.query(command="VERSION?")
+        self.assertFalse(reply.success)
+        self.assertIn("non-ASCII", reply.reply)
+        # The client drops the session that answered garbage and opens a new one: control resumes.
+        wait_for(lambda: self.query(command="VERSION?").success, "queries answered again after the bad reply")
+        self.elbow(lambda v: v > 0.1, "positive elbow velocity after the bad reply")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("bento_lfd_tests", "emg_to_joint_command", TestEmgToJointCommand)
