@@ -1,0 +1,220 @@
+#!/usr/bin/env python3
+"""Benchmark: EMG to JointCommand latency of the EMG control chain, on its real transports.
+
+trigno_sim (emulated base station, loopback TCP) -> trigno -> /trigno/emg -> bento_trigno ->
+/bento/joint_command, on a private roscore. Measured:
+
+* age of each EMG batch's newest sample when the batch reaches a subscriber of /trigno/emg;
+* age of the newest EMG sample behind each JointCommand (its header stamp) when the command is received:
+  the EMG-to-command latency, whose goal is one 13.5 ms frame plus the command period;
+* onset latency: from asking the emulator for a biceps contraction to the first non-zero command
+  (the emulator applies it from its next frame, so this includes up to one frame of waiting);
+* CPU use of the bento_trigno process.
+
+    tools/env.sh python tests/bench/bench_bento_trigno.py [--duration 30] [--steps 20]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import xmlrpc.client
+
+import numpy as np
+
+FRAME_S = 27 / 2000.0
+BICEPS_AND_TRICEPS = [1, 2, 3, 4]
+
+LAUNCH = """<launch>
+  <node pkg="delsys_trigno" type="trigno_sim" name="trigno_sim">
+    <rosparam command="load" file="$(find delsys_trigno)/config/trigno_sim.yaml"/>
+    <param name="command_port" value="0"/>
+    <param name="emg_port" value="0"/>
+    <param name="acc_port" value="0"/>
+    <param name="im_emg_port" value="0"/>
+    <param name="im_aux_port" value="0"/>
+  </node>
+  <node pkg="delsys_trigno" type="trigno" name="trigno">
+    <rosparam command="load" file="$(find delsys_trigno)/config/trigno.yaml"/>
+    <param name="ports_param" value="/trigno_sim/bound_ports"/>
+  </node>
+  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno">
+    <param name="config_file" value="$(find bento_controller)/config/bento_trigno.yaml"/>
+  </node>
+</launch>
+"""
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def summary(name: str, values_s) -> str:
+    ms = np.asarray(values_s) * 1000.0
+    if ms.size == 0:
+        return f"{name:<44} no samples"
+    p50, p95, p99 = np.percentile(ms, [50, 95, 99])
+    return (
+        f"{name:<44} n={ms.size:<6d} mean {ms.mean():6.2f}  p50 {p50:6.2f}  p95 {p95:6.2f}  "
+        f"p99 {p99:6.2f}  max {ms.max():6.2f} ms"
+    )
+
+
+def process_cpu_seconds(pid: int) -> float:
+    with open(f"/proc/{pid}/stat") as stat:
+        fields = stat.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=30.0, help="steady-state measurement [s]")
+    parser.add_argument("--steps", type=int, default=20, help="contraction onsets to time")
+    parser.add_argument("--activation", type=float, default=0.2, help="biceps activation while measuring")
+    args = parser.parse_args()
+
+    port = free_port()
+    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+    os.environ.setdefault("ROS_HOSTNAME", "127.0.0.1")
+    work = tempfile.mkdtemp(prefix="bench_bento_trigno.")
+    launch_file = os.path.join(work, "chain.launch")
+    with open(launch_file, "w") as out:
+        out.write(LAUNCH)
+    log = open(os.path.join(work, "roslaunch.log"), "w")  # noqa: SIM115 (kept open for the child)
+    launch = subprocess.Popen(
+        ["roslaunch", "--port", str(port), launch_file],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+    try:
+        return run(args, work)
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        try:
+            launch.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(launch.pid, signal.SIGKILL)
+        log.close()
+
+
+def run(args, work: str) -> int:
+    import rosgraph
+    import rospy
+    from rospkg import RosPack
+
+    from bento_controller.emg_config import load_mapping
+    from bento_controller.msg import JointCommand
+    from delsys_trigno.msg import EmgBatch
+    from delsys_trigno.srv import SetActivation
+
+    deadline = time.monotonic() + 60.0
+    while not rosgraph.is_master_online():
+        if time.monotonic() > deadline:
+            print(f"roscore did not come up; see {work}/roslaunch.log")
+            return 1
+        time.sleep(0.2)
+    rospy.init_node("bench_bento_trigno", disable_signals=True)
+    rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
+    set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
+
+    lock = threading.Lock()
+    emg_ages, command_ages, command_times = [], [], []
+    recording = threading.Event()
+
+    def on_emg(msg) -> None:
+        now = time.time()
+        if recording.is_set():
+            newest = msg.header.stamp.to_sec() + (msg.samples - 1) / msg.rate
+            with lock:
+                emg_ages.append(now - newest)
+
+    def on_command(msg) -> None:
+        now = time.time()
+        if "elbow_flexion" not in msg.name:
+            return
+        velocity = msg.velocity[msg.name.index("elbow_flexion")]
+        with lock:
+            command_times.append((now, velocity))
+            if recording.is_set() and velocity != 0.0:
+                command_ages.append(now - msg.header.stamp.to_sec())
+
+    rospy.Subscriber("/trigno/emg", EmgBatch, on_emg, queue_size=100, tcp_nodelay=True)
+    rospy.Subscriber("/bento/joint_command", JointCommand, on_command, queue_size=100, tcp_nodelay=True)
+
+    def activate(level: float) -> None:
+        reply = set_activation(sensors=BICEPS_AND_TRICEPS, levels=[level, level, 0.0, 0.0])
+        if not reply.success:
+            raise RuntimeError(reply.message)
+
+    def wait_velocity(predicate, timeout: float) -> float | None:
+        end = time.monotonic() + timeout
+        with lock:
+            seen = len(command_times)  # only commands received from now on
+        while time.monotonic() < end:
+            with lock:
+                fresh = command_times[seen:]
+                seen = len(command_times)
+            for received, velocity in fresh:
+                if predicate(velocity):
+                    return received
+            time.sleep(0.001)
+        return None
+
+    activate(args.activation)
+    if wait_velocity(lambda v: v > 0.0, 60.0) is None:
+        print(f"no elbow command from the chain; see {work}/roslaunch.log")
+        return 1
+    uri = rosgraph.Master("/bench_bento_trigno").lookupNode("/bento_trigno")
+    bento_pid = int(xmlrpc.client.ServerProxy(uri).getPid("/bench")[2])
+    cpu0, wall0 = process_cpu_seconds(bento_pid), time.monotonic()
+    recording.set()
+    time.sleep(args.duration)
+    recording.clear()
+    cpu = (process_cpu_seconds(bento_pid) - cpu0) / (time.monotonic() - wall0)
+
+    onsets = []
+    for _ in range(args.steps):
+        activate(0.0)
+        if wait_velocity(lambda v: v == 0.0, 10.0) is None:
+            break
+        time.sleep(0.3 + np.random.uniform(0.0, FRAME_S))
+        start = time.time()
+        activate(0.5)
+        received = wait_velocity(lambda v: v > 0.0, 10.0)
+        if received is not None:
+            onsets.append(received - start)
+
+    rate = load_mapping(
+        os.path.join(RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
+    ).rate
+    print(
+        "EMG -> JointCommand latency (trigno_sim -> trigno -> bento_trigno, loopback, shared 2-core machine)"
+    )
+    print(
+        f"  command period {1000.0 / rate:.1f} ms, EMG frame {FRAME_S * 1000.0:.1f} ms, "
+        f"{args.duration:.0f} s run"
+    )
+    with lock:
+        print("  " + summary("EMG newest-sample age at /trigno/emg", emg_ages))
+        print("  " + summary("EMG newest-sample age at /bento/joint_command", command_ages))
+    print("  " + summary("contraction onset -> first non-zero command", onsets))
+    goal = FRAME_S + 1.0 / rate
+    with lock:
+        within = np.mean(np.asarray(command_ages) <= goal) * 100.0 if command_ages else 0.0
+    print(f"  goal: under {goal * 1000.0:.1f} ms (one frame + one command period): {within:.1f}% of commands")
+    print(f"  bento_trigno CPU: {cpu * 100.0:.1f}% of one core")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
