@@ -10,10 +10,11 @@ Start it with an arm configuration and point the driver (or any Dynamixel tool) 
 
 or from a shell: ``python -m bento_controller.dynamixel_sim --config config/bento_arm.yaml``.
 
-Wire time. A pseudo-terminal moves bytes instantly, so the emulator holds every reply back until
-the moment it would have finished arriving on a real half-duplex bus: the instruction's bytes, then
-per replying servo its Return Delay Time and its status packet, at 10 bits per byte at the
-configured baud rate, each transfer starting when the bus is free. Sync write + bulk read of five
+Wire time. A pseudo-terminal moves bytes instantly, so the emulator holds the replies back until
+the moment they would have finished arriving on a real half-duplex bus: the instruction's bytes,
+then per replying servo its Return Delay Time and its status packet, at 10 bits per byte at the
+configured baud rate, each transfer starting when the bus is free. The replies to one instruction
+are written together when the last one is complete. Sync write + bulk read of five
 servos at 1 Mbps therefore takes the ~1.4 ms it takes on the wire, not the ~0.2 ms of the pty.
 USB adapter latency is not modelled (add it with the ``latency`` fault).
 
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import ctypes
 import errno
 import logging
 import os
@@ -48,7 +50,10 @@ LOG = logging.getLogger(__name__)
 
 BITS_PER_BYTE = 10  # start + 8 data + stop
 ADVANCE_PERIOD_S = 0.002  # servos are moved forward at least this often
+DISPATCH_ADVANCE_S = 0.001  # state older than this is brought up to date before answering
 IDLE_RESYNC_S = 0.003  # held bytes this old with no new input are rescanned as garbage
+PR_SET_TIMERSLACK = 29  # prctl option (linux/prctl.h)
+TIMER_SLACK_NS = 1000
 FAULTS = ("missing", "restore", "alarm", "clear_alarm", "drop", "corrupt", "latency", "vanish", "clear")
 
 
@@ -290,6 +295,7 @@ class DynamixelSim:
 
     # ------------------------------------------------------------------ the serving thread
     def _serve(self) -> None:
+        _tighten_timer_slack()
         while True:
             with self.lock:
                 if not self._running:
@@ -375,7 +381,7 @@ class DynamixelSim:
     def _dispatch(self, packets: Sequence[pr.Packet], now: float) -> None:
         if not packets:
             return
-        if now - self._last_advance > 0.0005:
+        if now - self._last_advance >= DISPATCH_ADVANCE_S:
             self.bus.advance(now - self._last_advance)
             self._last_advance = now
         per_byte = BITS_PER_BYTE / float(self.bus.baud)
@@ -390,10 +396,28 @@ class DynamixelSim:
             t = max(now, self._bus_free_at) + packet.size * per_byte
             for reply in replies:
                 t += reply.delay_s + len(reply.data) * per_byte
-                self._outbox.append((t, reply.data))
                 self.stats["replies"] += 1
+            if replies:
+                # One write when the last reply is complete: the host adapter hands over
+                # received bytes in USB-sized chunks anyway, and one wake-up per instruction
+                # keeps the emulator's own scheduling out of the timing.
+                self._outbox.append((t, b"".join(r.data for r in replies)))
             self._bus_free_at = t
         self._flush_due(time.monotonic())
+
+
+def _tighten_timer_slack() -> None:
+    """Ask Linux for 1 us timer slack on this thread, so replies leave close to their wire time.
+
+    The default 50 us slack lets each reply's wake-up drift; other systems keep their default.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_TIMERSLACK, TIMER_SLACK_NS, 0, 0, 0)
+    except (OSError, AttributeError):
+        LOG.debug("could not lower the timer slack; reply timing may drift by ~50 us")
 
 
 def _need(servo_id: int | None, fault: str) -> int:

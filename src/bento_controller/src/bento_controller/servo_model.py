@@ -108,6 +108,11 @@ class SimulatedServo:
         if not MIN_TICK <= min_position <= max_position <= MAX_TICK:
             raise ValueError(f"position limits {min_position}..{max_position} are not inside 0..4095")
         self.memory = bytearray(self.table.size)
+        # name -> (address, end, sign bits or 0): the hot path of advance() reads registers by name.
+        self._layout = {
+            name: (reg.address, reg.end, 8 * reg.size if reg.signed else 0)
+            for name, reg in self.table.registers.items()
+        }
         self.ambient_temperature = float(ambient_temperature)
         self.nominal_voltage = float(supply_voltage)
         self.supply_voltage = float(supply_voltage)
@@ -323,13 +328,19 @@ class SimulatedServo:
             self._set("torque_limit", self._get("max_torque"))
 
     def _get(self, name: str) -> int:
-        reg = self.table[name]
-        value = int.from_bytes(bytes(self.memory[reg.address : reg.end]), "little")
-        return to_signed(value, 8 * reg.size) if reg.signed else value
+        try:
+            address, end, bits = self._layout[name]
+        except KeyError:
+            self.table[name]  # raises the table's KeyError naming model and protocol
+            raise
+        value = int.from_bytes(self.memory[address:end], "little")
+        return to_signed(value, bits) if bits else value
 
     def _set(self, name: str, value: int) -> None:
-        reg = self.table[name]
-        self.memory[reg.address : reg.end] = _pack(reg, int(value))
+        address, end, _ = self._layout[name]
+        self.memory[address:end] = (int(value) & ((1 << (8 * (end - address))) - 1)).to_bytes(
+            end - address, "little"
+        )
 
     def _registers_in(self, start: int, end: int) -> list[Register]:
         seen = {}
