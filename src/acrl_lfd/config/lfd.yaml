@@ -1,0 +1,65 @@
+# The learning-from-demonstration pipeline: what the learners observe, the simulated arm they act on in
+# offline training, and how they are scored. Learner parameters (tile coding, step sizes) are presets in
+# presets.yaml; the virtual subject that synthesizes demonstrations is configured in subject.yaml.
+# Schema: docs/acrl_lfd.md.
+
+learned_joints: [wrist_rotation, wrist_flexion, hand]
+elbow_joint: elbow_flexion
+# The arm whose joint limits bound the simulated plant (a file in bento_controller's config/).
+arm_config: bento_arm.yaml
+
+topics:                                   # the record phase's topics, as they appear in a bag
+  emg: /trigno/emg                        # delsys_trigno/EmgBatch
+  imu: /trigno/imu                        # delsys_trigno/AuxBatch, orientation mode (quat_w..z)
+  glove: /cyberglove/calibrated/joint_states   # sensor_msgs/JointState, 18 G_* joints [rad]
+  joint_states: /bento/joint_states       # sensor_msgs/JointState [rad, rad/s]
+  targets: /lfd/targets                   # sensor_msgs/JointState, demonstrated learned-joint angles [rad]
+
+emg:                                      # the thesis's placement (as in bento_trigno.yaml)
+  biceps_sensors: [1, 2]                  # Trigno sensor numbers over the biceps (averaged)
+  triceps_sensors: [3, 4]                 # Trigno sensor numbers over the triceps (averaged)
+  filter: {type: exponential, tau: 0.037} # per 2 kHz sample: s = (1 - tau) s + tau |x|
+
+# The demonstration mapping: how the training arm's glove and wrist IMU give the learned joints' target
+# angles, in the arm's joint frame (0 rad at servo tick 2048).
+demonstration:
+  # wrist_rotation = 2 pi - roll in servo angles (tick 0 = 0 rad), shifted into the joint frame.
+  servo_center_angle: 3.141592653589793   # servo angle of tick 2048 [rad]
+  imu_sensor: 5                           # Trigno sensor number on the training wrist
+  wrist_pitch_joint: G_WristPitch         # wrist_flexion = sign * glove wrist pitch
+  wrist_pitch_sign: 1.0
+  finger_joints: [G_IndexMPJ, G_IndexPIJ, G_MiddleMPJ, G_MiddlePIJ, G_RingMPJ, G_RingPIJ,
+                  G_PinkieMPJ, G_PinkiePIJ]
+  finger_flexion_open: 0.15               # mean finger flexion of an open hand [rad]
+  finger_flexion_closed: 1.25             # mean finger flexion of a closed fist [rad]
+  hand_open: 0.0                          # hand joint angle when open [rad]
+  hand_closed: 1.0                        # hand joint angle when closed [rad]
+
+# State signals, each mapped linearly from [lo, hi] to [0, 1] and clamped. null = the joint's limits
+# from the arm configuration.
+normalization:
+  emg_differential: [-0.0005, 0.0005]     # s_BI - s_TRI [V]
+  elbow_angle: null                       # [rad]
+  elbow_velocity: [-2.0, 2.0]             # [rad/s]
+  joint_angle: null                       # each learned joint's own angle [rad]
+
+plant:
+  update_period: 0.04                     # one learning update [s]
+  action_period: 0.075                    # a sampled action is held at least this long [s]
+  velocity_bound: 2.0                     # |joint velocity| bound of every action [rad/s]
+  servo_lag: 0.0                          # first-order velocity response time constant [s]; 0 = none
+  start: target                           # learned joints start at: target (the first target) | center
+
+alignment:
+  max_gap: 0.5                            # a stream silent longer than this [s] is reported as a gap
+  elbow_velocity: joint_states            # joint_states (its velocity field) | differentiate
+
+training:
+  preset: study1
+  duration_minutes: 45.0                  # simulated training time, by repeated cycles of the data
+  runs: 10                                # independent seeds
+  seed: 0                                 # run k uses seed + k
+  window_minutes: 2.0                     # error averaging window
+  test_checkpoints: 6                     # held-out evaluations spread over training (plus the end)
+  test_action: mean                       # mean | sample: the action a frozen policy takes on test data
+  trajectory_seconds: 20.0                # length of the early/late/test trajectory excerpts

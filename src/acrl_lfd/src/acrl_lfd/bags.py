@@ -1,0 +1,398 @@
+"""Demonstration bags: writing a synthesized session, and reading the record phase's streams back.
+
+Reading never modifies the user's file and never needs the workspace's message classes (rosbag builds
+them from the definitions stored in the bag). A bag whose recording was cut off (no index: ``rosbag
+record`` was killed, the disk filled) is reindexed in a temporary copy and whatever is readable is used;
+the report says so. Samples holding NaN or infinity are skipped and counted in the report.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from acrl_lfd.messages import message_class
+from acrl_lfd.subject import Session
+
+
+class BagError(RuntimeError):
+    """A bag that cannot be used at all; the message says which and why."""
+
+
+@dataclass
+class BagReport:
+    """What reading one bag found: message counts, skipped samples, recovery from truncation."""
+
+    path: str
+    counts: dict[str, int] = field(default_factory=dict)
+    skipped: dict[str, int] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+    reindexed: bool = False
+
+    def skip(self, topic: str, count: int, what: str) -> None:
+        if count:
+            self.skipped[topic] = self.skipped.get(topic, 0) + int(count)
+            self.notes.append(f"{topic}: skipped {count} {what} with NaN or infinite values")
+
+    def lines(self) -> list[str]:
+        counts = ", ".join(f"{topic} {n}" for topic, n in sorted(self.counts.items()))
+        head = f"{self.path}: {counts or 'empty'}"
+        return [head] + ["  " + n for n in self.notes]
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Writing
+
+
+def _stamp(seconds: float) -> Any:
+    import genpy
+
+    return genpy.Time.from_sec(seconds)
+
+
+def write_session(
+    session: Session,
+    path: str,
+    topics: Mapping[str, str],
+    compression: str = "bz2",
+) -> dict[str, int]:
+    """Write ``session`` as a bag with the record phase's topics and types; returns messages per topic.
+
+    Batches are stamped with the time of their first sample and recorded when their last sample has
+    arrived, as the Trigno driver does.
+    """
+    import rosbag
+
+    emg_batch = message_class("delsys_trigno/EmgBatch")
+    aux_batch = message_class("delsys_trigno/AuxBatch")
+    joint_state = message_class("sensor_msgs/JointState")
+    t0 = session.start_time
+    records = []  # (receive time, order, topic, message)
+
+    frame = session.emg_frame_samples
+    n_frames = session.emg.shape[0] // frame
+    ids = bytes(session.emg_sensor_ids)
+    for k in range(n_frames):
+        msg = emg_batch()
+        first = k * frame
+        msg.header.seq = k
+        msg.header.stamp = _stamp(t0 + first / session.emg_rate)
+        msg.header.frame_id = "trigno"
+        msg.rate = session.emg_rate
+        msg.first_sample = first
+        msg.sensor_ids = ids
+        msg.units = "V"
+        msg.samples = frame
+        msg.data = session.emg[first : first + frame].ravel()
+        records.append((t0 + (first + frame) / session.emg_rate, 0, topics["emg"], msg))
+
+    aux_frame = session.aux_frame_samples
+    aux_ids = bytes(session.aux_sensor_ids)
+    units = ["1"] * len(session.aux_channel_names)
+    for k in range(session.aux.shape[0] // aux_frame):
+        msg = aux_batch()
+        first = k * aux_frame
+        msg.header.seq = k
+        msg.header.stamp = _stamp(t0 + first / session.aux_rate)
+        msg.header.frame_id = "trigno"
+        msg.rate = session.aux_rate
+        msg.first_sample = first
+        msg.sensor_ids = aux_ids
+        msg.channel_names = list(session.aux_channel_names)
+        msg.units = units
+        msg.samples = aux_frame
+        msg.data = session.aux[first : first + aux_frame].ravel()
+        records.append((t0 + (first + aux_frame) / session.aux_rate, 1, topics["imu"], msg))
+
+    def joint_states(
+        topic: str,
+        times: np.ndarray,
+        names: Sequence[str],
+        positions: np.ndarray,
+        velocities: np.ndarray | None,
+        order: int,
+    ) -> None:
+        for k in range(times.size):
+            msg = joint_state()
+            msg.header.seq = k
+            msg.header.stamp = _stamp(t0 + float(times[k]))
+            msg.name = list(names)
+            msg.position = positions[k].tolist()
+            msg.velocity = [] if velocities is None else velocities[k].tolist()
+            records.append((t0 + float(times[k]), order, topic, msg))
+
+    joint_states(topics["glove"], session.glove_times, session.glove_names, session.glove, None, 2)
+    joint_states(topics["targets"], session.target_times, session.target_names, session.targets, None, 3)
+    joint_states(
+        topics["joint_states"],
+        session.joint_state_times,
+        session.joint_names,
+        session.joint_positions,
+        session.joint_velocities,
+        4,
+    )
+
+    records.sort(key=lambda r: (r[0], r[1]))
+    counts: dict[str, int] = {}
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    # Written beside the target and renamed, so an interrupted run never leaves a half-written bag.
+    handle, partial = tempfile.mkstemp(suffix=".bag.active", dir=directory)
+    os.close(handle)
+    try:
+        with rosbag.Bag(partial, "w", compression=compression) as bag:
+            for when, _, topic, msg in records:
+                bag.write(topic, msg, _stamp(when))
+                counts[topic] = counts.get(topic, 0) + 1
+        os.replace(partial, path)
+    finally:
+        if os.path.exists(partial):
+            os.remove(partial)
+    return counts
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Reading
+
+
+class _OpenBag:
+    """A rosbag.Bag for reading, reindexing a temporary copy if the recording was cut off."""
+
+    def __init__(self, path: str, report: BagReport) -> None:
+        self.path = path
+        self.report = report
+        self.bag = None
+        self._tmpdir: str | None = None
+
+    def __enter__(self) -> Any:
+        import rosbag
+
+        if not os.path.isfile(self.path):
+            raise BagError(f"bag {self.path} does not exist")
+        try:
+            self.bag = rosbag.Bag(self.path, "r")
+            return self.bag
+        except rosbag.ROSBagUnindexedException:
+            pass
+        except (rosbag.ROSBagException, OSError, ValueError) as error:
+            raise BagError(f"bag {self.path} cannot be read: {error}") from error
+        # No index: the recording stopped before rosbag could write it. Reindex a copy.
+        self._tmpdir = tempfile.mkdtemp(prefix="acrl_lfd_reindex_")
+        copy = os.path.join(self._tmpdir, os.path.basename(self.path))
+        shutil.copyfile(self.path, copy)
+        problem = None
+        try:
+            with rosbag.Bag(copy, "a", allow_unindexed=True) as bag:
+                for _ in bag.reindex():
+                    pass
+        except Exception as error:  # a damaged last chunk stops the reindex; what came before is kept
+            problem = error
+        try:
+            self.bag = rosbag.Bag(copy, "r")
+        except Exception as error:
+            self._cleanup()
+            raise BagError(
+                f"bag {self.path} is unindexed (cut-off recording?) and could not be recovered: "
+                f"{problem or error}"
+            ) from error
+        self.report.reindexed = True
+        self.report.notes.append(
+            "the bag is unindexed (the recording was cut off); a temporary copy was reindexed and "
+            f"{self.bag.get_message_count()} readable messages are used"
+            + ("" if problem is None else f" (reindex stopped: {problem})")
+        )
+        return self.bag
+
+    def _cleanup(self) -> None:
+        if self._tmpdir is not None:
+            shutil.rmtree(self._tmpdir, ignore_errors=True)
+            self._tmpdir = None
+
+    def __exit__(self, *exc: Any) -> None:
+        if self.bag is not None:
+            self.bag.close()
+        self._cleanup()
+
+
+@dataclass
+class Streams:
+    """The record phase's streams from one bag, as arrays on the bag's own clock [s]."""
+
+    emg_time: np.ndarray  # (samples,) time of each EMG sample
+    emg: np.ndarray  # (samples, sensors) for ``emg_sensors``, [V]
+    emg_sensors: list[int]
+    joint_time: np.ndarray
+    joint_names: list[str]
+    joint_position: np.ndarray  # (n, joints) NaN where a message lacked the joint
+    joint_velocity: np.ndarray  # (n, joints) NaN where a message carried no velocity
+    target_time: np.ndarray
+    target_names: list[str]
+    target: np.ndarray
+    glove_time: np.ndarray
+    glove_names: list[str]
+    glove: np.ndarray
+    imu_time: np.ndarray
+    imu_quaternion: np.ndarray  # (n, 4) w, x, y, z of ``imu_sensor``
+    report: BagReport
+
+
+def _header_time(msg: Any, receive: Any) -> float:
+    stamp = msg.header.stamp
+    return stamp.to_sec() if (stamp.secs or stamp.nsecs) else receive.to_sec()
+
+
+def _sensor_ids(value: Any) -> list[int]:
+    """A uint8[] field as ints (genpy gives bytes on Python 3, str on Python 2 era bags)."""
+    if isinstance(value, str):
+        return [ord(c) for c in value]
+    return (
+        [int(v) for v in bytearray(value)]
+        if isinstance(value, (bytes, bytearray))
+        else [int(v) for v in value]
+    )
+
+
+def _joint_table(messages: list[Any], names: Sequence[str], attribute: str) -> tuple:
+    """(n, names) values of a JointState field by joint name, and a mask of which were present."""
+    table = np.full((len(messages), len(names)), np.nan)
+    present = np.zeros(table.shape, dtype=bool)
+    for k, msg in enumerate(messages):
+        values = getattr(msg, attribute)
+        if len(values) != len(msg.name):
+            continue
+        where = {n: i for i, n in enumerate(msg.name)}
+        for j, name in enumerate(names):
+            i = where.get(name)
+            if i is not None:
+                table[k, j] = values[i]
+                present[k, j] = True
+    return table, present
+
+
+def read_streams(
+    path: str,
+    topics: Mapping[str, str],
+    emg_sensors: Sequence[int],
+    imu_sensor: int,
+    joint_names: Sequence[str],
+    target_names: Sequence[str],
+    glove_names: Sequence[str],
+) -> Streams:
+    """Read the streams the learning pipeline uses from one bag; bad samples are skipped and reported."""
+    report = BagReport(path=path)
+    wanted = {topics[k]: k for k in ("emg", "imu", "glove", "joint_states", "targets")}
+    emg_times, emg_rows = [], []
+    imu_times, imu_rows = [], []
+    joint_msgs, joint_t, target_msgs, target_t, glove_msgs, glove_t = [], [], [], [], [], []
+    emg_sensors = [int(s) for s in emg_sensors]
+    with _OpenBag(path, report) as bag:
+        try:
+            iterator = bag.read_messages(topics=list(wanted))
+            for topic, msg, when in iterator:
+                kind = wanted[topic]
+                report.counts[topic] = report.counts.get(topic, 0) + 1
+                if kind == "emg":
+                    ids = _sensor_ids(msg.sensor_ids)
+                    n = int(msg.samples)
+                    data = np.asarray(msg.data, dtype=np.float64)
+                    if n <= 0 or len(ids) == 0 or data.size != n * len(ids) or not msg.rate > 0:
+                        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
+                        continue
+                    missing = [s for s in emg_sensors if s not in ids]
+                    if missing:
+                        raise BagError(f"{path}: {topic} carries no EMG sensors {missing} (it has {ids})")
+                    block = data.reshape(n, len(ids))[:, [ids.index(s) for s in emg_sensors]]
+                    emg_times.append(_header_time(msg, when) + np.arange(n) / float(msg.rate))
+                    emg_rows.append(block)
+                elif kind == "imu":
+                    ids = _sensor_ids(msg.sensor_ids)
+                    names = list(msg.channel_names)
+                    n = int(msg.samples)
+                    data = np.asarray(msg.data, dtype=np.float64)
+                    if n <= 0 or data.size != n * len(ids) or len(names) != len(ids):
+                        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
+                        continue
+                    cols = []
+                    for channel in ("quat_w", "quat_x", "quat_y", "quat_z"):
+                        match = [
+                            i for i, (s, c) in enumerate(zip(ids, names)) if s == imu_sensor and c == channel
+                        ]
+                        cols.append(match[0] if match else None)
+                    if None in cols:
+                        continue  # not an orientation batch of the training-wrist sensor
+                    imu_times.append(_header_time(msg, when) + np.arange(n) / float(msg.rate))
+                    imu_rows.append(data.reshape(n, len(ids))[:, cols])
+                elif kind == "joint_states":
+                    joint_msgs.append(msg)
+                    joint_t.append(_header_time(msg, when))
+                elif kind == "targets":
+                    target_msgs.append(msg)
+                    target_t.append(_header_time(msg, when))
+                else:
+                    glove_msgs.append(msg)
+                    glove_t.append(_header_time(msg, when))
+        except BagError:
+            raise
+        except Exception as error:  # a damaged chunk ends the readable part; what came before is kept
+            report.notes.append(f"reading stopped early at a damaged record: {error}")
+
+    def stack(times: list[np.ndarray], rows: list[np.ndarray], width: int, topic: str, what: str) -> tuple:
+        if not times:
+            return np.zeros(0), np.zeros((0, width))
+        t = np.concatenate(times)
+        x = np.concatenate(rows, axis=0)
+        good = np.isfinite(x).all(axis=1) & np.isfinite(t)
+        report.skip(topic, int((~good).sum()), what)
+        t, x = t[good], x[good]
+        order = np.argsort(t, kind="stable")
+        return t[order], x[order]
+
+    emg_time, emg = stack(emg_times, emg_rows, len(emg_sensors), topics["emg"], "EMG samples")
+    imu_time, imu = stack(imu_times, imu_rows, 4, topics["imu"], "orientation samples")
+
+    def table(msgs: list[Any], times: list[float], names: Sequence[str], topic: str, velocity: bool = False):
+        t = np.asarray(times, dtype=np.float64)
+        pos, present = _joint_table(msgs, names, "position")
+        vel = _joint_table(msgs, names, "velocity")[0] if velocity else None
+        lacking = ~present.all(axis=1)
+        if msgs and lacking.any():
+            report.notes.append(
+                f"{topic}: skipped {int(lacking.sum())} messages without all of {list(names)}"
+            )
+        bad = ~lacking & (~np.isfinite(pos).all(axis=1) | ~np.isfinite(t))
+        report.skip(topic, int(bad.sum()), "messages")
+        keep = ~lacking & ~bad
+        order = np.argsort(t[keep], kind="stable")
+        out = [t[keep][order], pos[keep][order]]
+        if velocity:
+            out.append(vel[keep][order])
+        return out
+
+    joint_time, joint_position, joint_velocity = table(
+        joint_msgs, joint_t, joint_names, topics["joint_states"], velocity=True
+    )
+    target_time, target = table(target_msgs, target_t, target_names, topics["targets"])
+    glove_time, glove = table(glove_msgs, glove_t, glove_names, topics["glove"])
+    return Streams(
+        emg_time=emg_time,
+        emg=emg,
+        emg_sensors=emg_sensors,
+        joint_time=joint_time,
+        joint_names=list(joint_names),
+        joint_position=joint_position,
+        joint_velocity=joint_velocity,
+        target_time=target_time,
+        target_names=list(target_names),
+        target=target,
+        glove_time=glove_time,
+        glove_names=list(glove_names),
+        glove=glove,
+        imu_time=imu_time,
+        imu_quaternion=imu,
+        report=report,
+    )

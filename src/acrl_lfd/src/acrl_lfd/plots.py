@@ -1,0 +1,162 @@
+"""PNG figures in the style of the thesis's Figs. 3.6-3.8 (matplotlib, Agg backend: no display needed)."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def learning_curves(summary: Mapping[str, Any], path: str, title: str = "") -> str:
+    """Fig. 3.6: training error per window (median and quartiles over runs), held-out test error at
+    checkpoints, and reactive control on both, one panel per joint."""
+    plt = _pyplot()
+    joints = summary["joints"]
+    fig, axes = plt.subplots(
+        len(joints), 1, figsize=(7.5, 2.4 * len(joints) + 0.6), sharex=True, squeeze=False
+    )
+    minutes = np.asarray(summary["window_end_minutes"])
+    for ax, joint in zip(axes[:, 0], joints):
+        train = summary["train"][joint]
+        ax.fill_between(minutes, train["q25"], train["q75"], color="tab:blue", alpha=0.25, linewidth=0)
+        ax.plot(minutes, train["median"], color="tab:blue", marker="o", markersize=3, label="ACRL, training")
+        ax.plot(minutes, train["reactive"], color="tab:gray", linestyle="--", label="reactive, training")
+        test = summary.get("test", {}).get(joint)
+        if test is not None:
+            at = np.asarray(summary["test_checkpoint_minutes"])
+            med = np.asarray(test["median"])
+            err = np.vstack([med - np.asarray(test["q25"]), np.asarray(test["q75"]) - med])
+            ax.errorbar(
+                at,
+                med,
+                yerr=err,
+                color="tab:red",
+                marker="s",
+                markersize=4,
+                capsize=3,
+                linestyle=":",
+                label="ACRL, held-out test",
+            )
+            ax.axhline(test["reactive"], color="tab:red", linestyle="--", alpha=0.6, label="reactive, test")
+        ax.set_ylabel(f"{joint}\n|error| [rad]")
+        ax.set_ylim(bottom=0.0)
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(loc="upper right", fontsize=8, ncol=2)
+    axes[-1, 0].set_xlabel("simulated learning time [min]")
+    fig.suptitle(title or f"Mean absolute angular error (median and quartiles over {summary['runs']} runs)")
+    fig.tight_layout()
+    return _save(fig, plt, path)
+
+
+def trajectories(
+    joints: Sequence[str],
+    period: float,
+    panels: Sequence[Mapping[str, Any]],
+    path: str,
+    title: str = "",
+) -> str:
+    """Fig. 3.7: target, ACRL-achieved and reactive trajectories, one column per excerpt (e.g. early and
+    late in training, and held-out test), one row per joint.
+
+    Each panel is ``{"title", "target" (n, J), "achieved" (n, J), "reactive" (n, J)}``.
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(
+        len(joints),
+        len(panels),
+        figsize=(4.0 * len(panels), 2.2 * len(joints) + 0.6),
+        sharey="row",
+        squeeze=False,
+    )
+    for c, panel in enumerate(panels):
+        n = np.asarray(panel["target"]).shape[0]
+        t = np.arange(n) * period
+        for r, _joint in enumerate(joints):
+            ax = axes[r, c]
+            ax.plot(t, np.asarray(panel["target"])[:, r], color="black", linewidth=1.2, label="target")
+            ax.plot(t, np.asarray(panel["achieved"])[:, r], color="tab:blue", linewidth=1.0, label="ACRL")
+            ax.plot(
+                t,
+                np.asarray(panel["reactive"])[:, r],
+                color="tab:gray",
+                linestyle="--",
+                linewidth=0.9,
+                label="reactive",
+            )
+            ax.grid(True, alpha=0.3)
+            if r == 0:
+                ax.set_title(panel["title"], fontsize=10)
+            if c == 0:
+                ax.set_ylabel(f"{joints[r]} [rad]")
+            if r == len(joints) - 1:
+                ax.set_xlabel("time [s]")
+    axes[0, 0].legend(loc="best", fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return _save(fig, plt, path)
+
+
+def transfer(
+    joints: Sequence[str],
+    acrl: np.ndarray,
+    reactive: np.ndarray,
+    path: str,
+    reference: np.ndarray | None = None,
+    title: str = "",
+) -> str:
+    """Fig. 3.8: error of stored policies on another session's data (quartiles over policies), beside
+    reactive control and, if given, the error on the original test data."""
+    plt = _pyplot()
+    acrl = np.atleast_2d(np.asarray(acrl))
+    x = np.arange(len(joints))
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    width = 0.27
+    q = np.percentile(acrl, [25, 50, 75], axis=0)
+    ax.bar(
+        x - width,
+        q[1],
+        width,
+        yerr=[q[1] - q[0], q[2] - q[1]],
+        capsize=3,
+        color="tab:blue",
+        label="ACRL, new session",
+    )
+    if reference is not None:
+        ref = np.atleast_2d(np.asarray(reference))
+        r = np.percentile(ref, [25, 50, 75], axis=0)
+        ax.bar(
+            x,
+            r[1],
+            width,
+            yerr=[r[1] - r[0], r[2] - r[1]],
+            capsize=3,
+            color="tab:cyan",
+            label="ACRL, training-day test",
+        )
+    ax.bar(x + width, reactive, width, color="tab:gray", label="reactive, new session")
+    ax.set_xticks(x)
+    ax.set_xticklabels(joints)
+    ax.set_ylabel("mean |error| [rad]")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title or "Transfer of learned policies to another session")
+    fig.tight_layout()
+    return _save(fig, plt, path)
+
+
+def _save(fig: Any, plt: Any, path: str) -> str:
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

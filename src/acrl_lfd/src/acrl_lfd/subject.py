@@ -1,0 +1,435 @@
+"""A virtual subject performing the thesis's bicep-curl demonstration, as the record phase sees it.
+
+The subject curls the training arm: during elbow flexion the wrist supinates, the hand closes and the
+wrist flexes; during extension the wrist pronates, the hand opens and the wrist extends. Each curl varies
+in tempo, amplitude and posture. The subject drives the Bento's elbow with biceps/triceps EMG through the
+same proportional mapping the arm uses (``bento_controller.emg_mapping``): it knows roughly what effort
+gives what speed (feedforward) and corrects what it sees (feedback on the elbow angle). The Bento's wrist
+and hand mirror the training arm by position control, as in the record phase.
+
+Everything is computed as numpy arrays (:class:`Session`); writing them as a bag is :mod:`acrl_lfd.bags`'s
+job. The output depends only on the configuration and the seed.
+
+The sensor gain models another day: electrodes placed a little differently pick up ``gain`` times the
+EMG. With ``retune_control`` the experimenter re-tunes the mapping's gains by ``1 / gain`` so that control
+feels the same, and only the EMG the learner sees differs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from acrl_lfd.config import ConfigError, number, package_config_path
+from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll, roll_quaternion
+from acrl_lfd.features import arm_joint_limits
+from acrl_lfd.servo import JointServo
+from bento_controller.config import load_arm_config
+from bento_controller.emg_config import load_mapping
+from bento_controller.units import ticks_to_rad
+from cyberglove.joints import GLOVE_18_JOINT_NAMES
+
+LEARNED_JOINTS = DemonstrationMapping.JOINTS
+ARM_JOINTS = ("shoulder_rotation", "elbow_flexion", "wrist_rotation", "wrist_flexion", "hand")
+QUAT_CHANNELS = ("quat_w", "quat_x", "quat_y", "quat_z")
+_MEAN_ABS_OF_GAUSSIAN = math.sqrt(2.0 / math.pi)
+#: One servo encoder tick [rad]: /bento/joint_states positions are whole ticks.
+RAD_PER_TICK = float(ticks_to_rad(1) - ticks_to_rad(0))
+
+
+@dataclass
+class Session:
+    """One synthesized demonstration: every stream of the record phase as arrays (times in s from 0)."""
+
+    start_time: float
+    duration: float
+    emg_rate: float
+    emg_frame_samples: int
+    emg_sensor_ids: list[int]
+    emg: np.ndarray  # (samples, sensors) float32 [V]
+    aux_rate: float
+    aux_frame_samples: int
+    aux_sensor_ids: list[int]  # per column
+    aux_channel_names: list[str]
+    aux: np.ndarray  # (samples, columns) float32 quaternions
+    glove_times: np.ndarray
+    glove: np.ndarray  # (n, 18) [rad], GLOVE_18_JOINT_NAMES
+    target_times: np.ndarray
+    targets: np.ndarray  # (n, 3) [rad], LEARNED_JOINTS
+    joint_state_times: np.ndarray
+    joint_positions: np.ndarray  # (n, 5) [rad], ARM_JOINTS
+    joint_velocities: np.ndarray  # (n, 5) [rad/s]
+    truth: dict[str, np.ndarray] = field(default_factory=dict)  # noise-free task signals, for tests
+
+    glove_names = GLOVE_18_JOINT_NAMES
+    target_names = LEARNED_JOINTS
+    joint_names = ARM_JOINTS
+
+
+def _raised_cosine(u: np.ndarray) -> np.ndarray:
+    """0 -> 1 smoothly over u in [0, 1] (clamped)."""
+    u = np.clip(u, 0.0, 1.0)
+    return 0.5 - 0.5 * np.cos(np.pi * u)
+
+
+class Schedule:
+    """The curls: per trial its start, duration, elbow amplitude and posture values, drawn once."""
+
+    def __init__(
+        self, task: Mapping[str, Any], duration: float, lead_in: float, rng: np.random.Generator
+    ) -> None:
+        tempo = number(task["tempo"], "task.tempo", positive=True)
+        var = number(task["variability"], "task.variability", nonnegative=True)
+        fractions = [
+            number(task[k], "task." + k, positive=True)
+            for k in ("flexion", "top_hold", "extension", "bottom_hold")
+        ]
+        total = sum(fractions)
+        self.fractions = [f / total for f in fractions]
+        self.extended = number(task["elbow_extended"], "task.elbow_extended")
+        amplitude = number(task["amplitude"], "task.amplitude", positive=True)
+        starts, periods = [], []
+        t = float(lead_in)
+        while t < duration:
+            period = tempo * float(np.clip(1.0 + var * rng.standard_normal(), 0.5, 1.5))
+            starts.append(t)
+            periods.append(period)
+            t += period
+        n = len(starts)
+        self.starts = np.array(starts)
+        self.periods = np.array(periods)
+        self.amplitudes = amplitude * np.clip(1.0 + var * rng.standard_normal(n), 0.3, 1.7)
+        self.postures: dict[str, dict[str, np.ndarray]] = {}
+        for joint in LEARNED_JOINTS:
+            spec = task["postures"][joint]
+            ext, flex = number(spec["extended"], "postures.ext"), number(spec["flexed"], "postures.flexed")
+            span = abs(flex - ext)
+            jitter = 0.5 * var * span
+            self.postures[joint] = {
+                # extended value before trial i (index i) and after the last (index n)
+                "extended": ext + jitter * rng.standard_normal(n + 1),
+                "flexed": flex + jitter * rng.standard_normal(n),
+                "delay": np.clip(
+                    number(spec["delay"], "postures.delay", nonnegative=True)
+                    + 0.5 * var * rng.standard_normal(n),
+                    0.0,
+                    None,
+                ),
+                "duration": number(spec["duration"], "postures.duration", positive=True)
+                * np.clip(1.0 + var * rng.standard_normal(n), 0.5, 1.5),
+            }
+
+    def _trial(self, t: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(self.starts, t, side="right") - 1, 0, len(self.starts) - 1)
+
+    def elbow(self, t: np.ndarray) -> tuple:
+        """Intended elbow angle and velocity at times ``t``."""
+        t = np.asarray(t, dtype=np.float64)
+        i = self._trial(t)
+        local = t - self.starts[i]
+        period = self.periods[i]
+        f_flex, f_top, f_ext, _ = self.fractions
+        m_flex, m_ext = f_flex * period, f_ext * period
+        ext_start = (f_flex + f_top) * period
+        amp = self.amplitudes[i]
+        u_flex = local / m_flex
+        u_ext = (local - ext_start) / m_ext
+        rise = _raised_cosine(u_flex)
+        fall = _raised_cosine(u_ext)
+        angle = self.extended + amp * (rise - fall)
+        moving_flex = (u_flex > 0) & (u_flex < 1)
+        moving_ext = (u_ext > 0) & (u_ext < 1)
+        velocity = np.where(
+            moving_flex, amp * 0.5 * np.pi / m_flex * np.sin(np.pi * np.clip(u_flex, 0, 1)), 0.0
+        )
+        velocity -= np.where(
+            moving_ext, amp * 0.5 * np.pi / m_ext * np.sin(np.pi * np.clip(u_ext, 0, 1)), 0.0
+        )
+        before = t < self.starts[0]
+        angle = np.where(before, self.extended, angle)
+        velocity = np.where(before, 0.0, velocity)
+        return angle, velocity
+
+    def posture(self, joint: str, t: np.ndarray) -> np.ndarray:
+        """Noise-free target angle of a learned joint at times ``t``."""
+        t = np.asarray(t, dtype=np.float64)
+        i = self._trial(t)
+        p = self.postures[joint]
+        local = t - self.starts[i]
+        period = self.periods[i]
+        f_flex, f_top, f_ext, _ = self.fractions
+        m_flex, m_ext = f_flex * period, f_ext * period
+        ext_start = (f_flex + f_top) * period
+        delay, length = p["delay"][i], p["duration"][i]
+        to_flexed = _raised_cosine((local - delay * m_flex) / (length * m_flex))
+        to_extended = _raised_cosine((local - ext_start - delay * m_ext) / (length * m_ext))
+        before, flexed, after = p["extended"][i], p["flexed"][i], p["extended"][i + 1]
+        value = before + (flexed - before) * to_flexed
+        value = value + (after - flexed) * to_extended
+        return np.where(t < self.starts[0], p["extended"][0], value)
+
+
+def _glove_from_posture(
+    mapping: DemonstrationMapping, pitch: np.ndarray, hand: np.ndarray, noise: float, rng: np.random.Generator
+) -> np.ndarray:
+    """The 18 glove angles of a hand whose fingers give ``hand`` and whose wrist pitches by ``pitch``."""
+    names = list(GLOVE_18_JOINT_NAMES)
+    n = pitch.shape[0]
+    span = mapping.hand_closed - mapping.hand_open
+    closure = np.clip((hand - mapping.hand_open) / span, 0.0, 1.0)
+    flexion = mapping.flexion_open + (mapping.flexion_closed - mapping.flexion_open) * closure
+    glove = np.zeros((n, len(names)))
+    # Finger joints: MPJ a little less, PIJ a little more than the mean; their mean is ``flexion``.
+    fingers = mapping.finger_joints
+    shares = np.array([0.9 if name.endswith("MPJ") else 1.1 for name in fingers])
+    shares = shares / shares.mean()
+    for name, share in zip(fingers, shares):
+        glove[:, names.index(name)] = share * flexion
+    # Thumb, abductions and palm follow the grasp loosely; the wrist's yaw stays near zero.
+    for name, rest, closed in (
+        ("G_ThumbRotate", 0.3, 0.8),
+        ("G_ThumbMPJ", 0.1, 0.6),
+        ("G_ThumbIJ", 0.1, 0.7),
+        ("G_ThumbAb", 0.4, 0.2),
+        ("G_MiddleIndexAb", 0.15, 0.0),
+        ("G_RingMiddleAb", 0.12, 0.0),
+        ("G_PinkieRingAb", 0.15, 0.02),
+        ("G_PalmArch", 0.05, 0.3),
+    ):
+        glove[:, names.index(name)] = rest + (closed - rest) * closure
+    glove[:, names.index(mapping.pitch_joint)] = pitch / mapping.pitch_sign
+    glove += noise * rng.standard_normal(glove.shape)
+    return glove
+
+
+def _quantize(values: np.ndarray, resolution: float) -> np.ndarray:
+    """``values`` rounded to a sensor's resolution (encoder ticks, glove sensor counts)."""
+    return np.round(values / resolution) * resolution
+
+
+def _sample_times(rate: float, duration: float) -> np.ndarray:
+    return np.arange(math.floor(duration * rate)) / rate
+
+
+class VirtualSubject:
+    """Synthesizes :class:`Session` s from a subject configuration (config/subject.yaml)."""
+
+    def __init__(self, config: Mapping[str, Any], lfd_config: Mapping[str, Any]) -> None:
+        self.config = config
+        self.lfd = lfd_config
+        self.mapping = DemonstrationMapping(lfd_config["demonstration"])
+        arm = config["arm"]
+        self.limits = arm_joint_limits(arm["config"], ARM_JOINTS)
+        arm_config = load_arm_config(package_config_path("bento_controller", arm["config"]))
+        self.arm = {j.name: j for j in arm_config.joints}
+        self.control_path = package_config_path("bento_controller", arm["proportional_control"])
+
+    def synthesize(self, seed: int | None = None) -> Session:
+        cfg = self.config
+        session = cfg["session"]
+        duration = number(session["duration"], "session.duration", positive=True)
+        seed = int(session["seed"] if seed is None else seed)
+        rng = np.random.default_rng(seed)
+        schedule = Schedule(
+            cfg["task"], duration, number(session["lead_in"], "session.lead_in", nonnegative=True), rng
+        )
+        sensors, noise = cfg["sensors"], cfg["noise"]
+
+        # Training-wrist orientation (Trigno AUX, orientation mode) and the glove.
+        aux_rate = number(sensors["aux_rate"], "sensors.aux_rate", positive=True)
+        aux_frame = int(sensors["aux_frame_samples"])
+        emg_rate = number(sensors["emg_rate"], "sensors.emg_rate", positive=True)
+        frame = int(sensors["emg_frame_samples"])
+        n_frames = math.floor(duration * emg_rate / frame)
+        frame_dt = frame / emg_rate
+        n_aux = n_frames * aux_frame
+        aux_t = np.arange(n_aux) / aux_rate
+        rot_true = schedule.posture("wrist_rotation", aux_t)
+        roll = self.mapping.roll_for(rot_true) + number(noise["roll"], "noise.roll") * rng.standard_normal(
+            n_aux
+        )
+        wobble = number(noise["pitch_yaw"], "noise.pitch_yaw")
+        wrist_quat = roll_quaternion(
+            roll, wobble * rng.standard_normal(n_aux), wobble * rng.standard_normal(n_aux)
+        )
+        electrodes = [int(s) for s in sensors["electrodes"]]
+        imu_sensor = self.mapping.imu_sensor
+        if imu_sensor not in electrodes:
+            raise ConfigError(f"sensors.electrodes must include the training-wrist IMU sensor {imu_sensor}")
+        aux_columns, aux_ids, aux_names = [], [], []
+        for sensor in electrodes:
+            if sensor == imu_sensor:
+                quat = wrist_quat
+            else:  # the upper-arm sensors hold still
+                quat = roll_quaternion(np.full(n_aux, 0.1 * sensor), np.zeros(n_aux), np.zeros(n_aux))
+            aux_columns.append(quat)
+            aux_ids.extend([sensor] * 4)
+            aux_names.extend(QUAT_CHANNELS)
+        aux = np.concatenate(aux_columns, axis=1).astype(np.float32)
+
+        glove_rate = number(sensors["glove_rate"], "sensors.glove_rate", positive=True)
+        glove_t = _sample_times(glove_rate, n_frames * frame_dt)
+        pitch_true = schedule.posture("wrist_flexion", glove_t)
+        hand_true = schedule.posture("hand", glove_t)
+        glove = _glove_from_posture(
+            self.mapping, pitch_true, hand_true, number(noise["glove"], "noise.glove"), rng
+        )
+        glove = _quantize(
+            glove, number(sensors["glove_resolution"], "sensors.glove_resolution", positive=True)
+        )
+        # /lfd/targets: the demonstration mapping of each glove sample and the latest wrist roll.
+        latest_aux = np.clip(np.searchsorted(aux_t, glove_t, side="right") - 1, 0, n_aux - 1)
+        targets = self.mapping.targets(
+            glove, quaternion_roll(wrist_quat[latest_aux].astype(np.float32)), GLOVE_18_JOINT_NAMES
+        )
+
+        emg, elbow, elbow_vel, distal, distal_vel = self._control_loop(
+            schedule, targets, glove_t, n_frames, frame, emg_rate, rng
+        )
+        js_rate = number(sensors["joint_state_rate"], "sensors.joint_state_rate", positive=True)
+        js_t = _sample_times(js_rate, n_frames * frame_dt)
+        frame_end = (np.arange(n_frames) + 1) * frame_dt
+        idx = np.clip(np.searchsorted(frame_end, js_t, side="right") - 1, 0, n_frames - 1)
+        positions = np.zeros((js_t.size, len(ARM_JOINTS)))
+        velocities = np.zeros_like(positions)
+        positions[:, 0] = float(np.clip(0.0, *self.limits["shoulder_rotation"]))
+        positions[:, 1], velocities[:, 1] = elbow[idx], elbow_vel[idx]
+        positions[:, 2:], velocities[:, 2:] = distal[idx], distal_vel[idx]
+        positions = _quantize(positions, RAD_PER_TICK)
+        velocities = _quantize(
+            velocities,
+            number(sensors["joint_velocity_resolution"], "sensors.joint_velocity_resolution", positive=True),
+        )
+
+        intended, intended_vel = schedule.elbow(glove_t)
+        truth = {
+            "time": glove_t,
+            "intended_elbow": intended,
+            "intended_elbow_velocity": intended_vel,
+            "elbow": np.interp(glove_t, frame_end, elbow),
+        }
+        for joint in LEARNED_JOINTS:
+            truth[joint] = schedule.posture(joint, glove_t)
+        return Session(
+            start_time=float(session["start_time"]),
+            duration=n_frames * frame_dt,
+            emg_rate=emg_rate,
+            emg_frame_samples=frame,
+            emg_sensor_ids=list(range(1, int(sensors["emg_sensors"]) + 1)),
+            emg=emg,
+            aux_rate=aux_rate,
+            aux_frame_samples=aux_frame,
+            aux_sensor_ids=aux_ids,
+            aux_channel_names=aux_names,
+            aux=aux,
+            glove_times=glove_t,
+            glove=glove,
+            target_times=glove_t.copy(),
+            targets=targets,
+            joint_state_times=js_t,
+            joint_positions=positions,
+            joint_velocities=velocities,
+            truth=truth,
+        )
+
+    def _control_loop(
+        self,
+        schedule: Schedule,
+        targets: np.ndarray,
+        target_t: np.ndarray,
+        n_frames: int,
+        frame: int,
+        emg_rate: float,
+        rng: np.random.Generator,
+    ) -> tuple:
+        """Frame by frame: the subject's EMG, the proportional mapping, the elbow and mirroring servos."""
+        cfg, sensors = self.config, self.config["sensors"]
+        control = cfg["subject_control"]
+        kp = number(control["feedback_gain"], "subject_control.feedback_gain", nonnegative=True)
+        tone = number(control["rest_tone"], "subject_control.rest_tone", nonnegative=True)
+        deadband = number(control["deadband"], "subject_control.deadband", nonnegative=True)
+        gain = number(sensors["gain"], "sensors.gain", positive=True)
+        lsb = number(sensors["emg_lsb"], "sensors.emg_lsb", positive=True)
+        baseline = number(cfg["noise"]["emg_baseline"], "noise.emg_baseline", nonnegative=True)
+
+        nominal = load_mapping(self.control_path)
+        arm_mapping = load_mapping(self.control_path)
+        if sensors["retune_control"]:
+            for k, channel in enumerate(arm_mapping.channels):
+                arm_mapping.set_channel(k, gain=channel.gain / gain)
+        groups = [g for g in nominal.groups if any(j.name == "elbow_flexion" for j in g.joints)]
+        if len(groups) != 1:
+            raise ConfigError("the proportional-control mapping must drive elbow_flexion from one group")
+        group = groups[0]
+        scale = next(j.scale for j in group.joints if j.name == "elbow_flexion")
+        channels = nominal.channels
+        gains = np.array([c.gain for c in channels])
+        thresholds = np.array([c.threshold for c in channels])
+        maxima = np.array([c.maximum for c in channels])
+        positive = np.zeros(len(channels), dtype=bool)
+        positive[group.positive] = True
+        negative = np.zeros(len(channels), dtype=bool)
+        negative[group.negative] = True
+        # The muscle std that gives a smoothed |EMG| at rest and at each activation level.
+        rest_std = tone * thresholds / gains / _MEAN_ABS_OF_GAUSSIAN
+        sensor_ids = list(range(1, int(sensors["emg_sensors"]) + 1))
+        columns = [sensor_ids.index(c.sensor) for c in channels]
+        electrodes = [sensor_ids.index(int(s)) for s in sensors["electrodes"]]
+
+        start_angle = float(schedule.elbow(np.zeros(1))[0][0])
+        elbow = JointServo(self.arm["elbow_flexion"], start_angle)
+        distal_servos = [
+            JointServo(self.arm[name], float(targets[0, k])) for k, name in enumerate(LEARNED_JOINTS)
+        ]
+        distal_speed = [self.arm[name].default_speed for name in LEARNED_JOINTS]
+
+        dt = frame / emg_rate
+        n_sensors = len(sensor_ids)
+        emg = np.zeros((n_frames * frame, n_sensors), dtype=np.float32)
+        muscle_noise = rng.standard_normal((n_frames * frame, len(channels)))
+        electrode_noise = baseline * rng.standard_normal((n_frames * frame, len(electrodes)))
+        elbow_out = np.empty(n_frames)
+        elbow_vel = np.empty(n_frames)
+        distal_out = np.empty((n_frames, len(LEARNED_JOINTS)))
+        distal_vel = np.empty_like(distal_out)
+        command_period = 1.0 / arm_mapping.rate
+        next_command = 0.0
+        command = 0.0
+        mid = (np.arange(n_frames) + 0.5) * dt
+        intent, intent_vel = schedule.elbow(mid)
+        target_index = np.clip(np.searchsorted(target_t, mid, side="right") - 1, 0, len(target_t) - 1)
+        row = np.zeros((frame, n_sensors))
+        for k in range(n_frames):
+            drive = (intent_vel[k] + kp * (intent[k] - elbow.position)) / scale
+            drive = min(max(drive, -1.0), 1.0)
+            std = rest_std.copy()
+            if drive > deadband:
+                std[positive] = (thresholds + drive * (maxima - thresholds))[positive] / gains[positive]
+                std[positive] /= _MEAN_ABS_OF_GAUSSIAN
+            elif drive < -deadband:
+                std[negative] = (thresholds - drive * (maxima - thresholds))[negative] / gains[negative]
+                std[negative] /= _MEAN_ABS_OF_GAUSSIAN
+            rows = slice(k * frame, (k + 1) * frame)
+            row[:] = 0.0
+            row[:, columns] = gain * std * muscle_noise[rows]
+            row[:, electrodes] += electrode_noise[rows]
+            quantized = np.round(row / lsb) * lsb
+            emg[rows] = quantized
+            arm_mapping.update(quantized[:, columns])
+            t_end = (k + 1) * dt
+            if t_end >= next_command:
+                command = float(
+                    arm_mapping.joint_velocities()[1][arm_mapping.joint_names.index("elbow_flexion")]
+                )
+                next_command += command_period
+            elbow.command_velocity(command)
+            elbow_out[k] = elbow.advance(dt)
+            elbow_vel[k] = elbow.velocity
+            for j, servo in enumerate(distal_servos):
+                servo.command_position(targets[target_index[k], j], distal_speed[j])
+                distal_out[k, j] = servo.advance(dt)
+                distal_vel[k, j] = servo.velocity
+        return emg, elbow_out, elbow_vel, distal_out, distal_vel

@@ -1,0 +1,444 @@
+"""Offline learning from demonstrations (the thesis's Phase II): ACRL learners on a simulated arm.
+
+The aligned demonstration is played through :class:`acrl_lfd.plant.JointPlant` over and over for a
+simulated duration. At every update step each learned joint's ACRL learner sees its state
+``<s_1, theta_e, dtheta_e, theta_j>`` and the reward ``-|theta*_j - theta_j|`` of the step that led there,
+learns, and (when its previous action has persisted long enough) samples a new velocity. The elbow is
+the user's, from the bag; only the learned joints move in the plant.
+
+Runs with different seeds are independent and run in parallel processes (spawn-safe: every input is
+plain arrays and dicts). A run returns its error per window, held-out test errors at checkpoints, short
+trajectory excerpts, and writes its policy file.
+
+The loop is written for a low per-step overhead: the demonstration's normalized signals are
+precomputed, the plant works in place on small arrays, and nothing is looked up by name inside it.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from acrl_lfd.config import ConfigError, number
+from acrl_lfd.dataset import Dataset
+from acrl_lfd.features import Normalizer, reactive_trajectory
+from acrl_lfd.learners import ACRL
+from acrl_lfd.plant import JointPlant
+from acrl_lfd.policy import Policy, code_version
+from acrl_lfd.tiles import TileCoder
+
+
+@dataclass
+class Problem:
+    """Everything one run needs, as plain data (it is sent to worker processes)."""
+
+    preset_name: str
+    preset: dict[str, Any]
+    joints: list[str]
+    period: float
+    hold_steps: int
+    bound: float
+    lag: float
+    lower: np.ndarray  # (J,) joint limits [rad]
+    upper: np.ndarray
+    angle_lo: np.ndarray  # (J,) normalization of each joint's own angle
+    angle_span: np.ndarray
+    start: str  # "target" | "center"
+    train_signals: np.ndarray  # (n, 3) normalized s_1, theta_e, dtheta_e
+    train_targets: np.ndarray  # (n, J) [rad]
+    test_signals: np.ndarray | None
+    test_targets: np.ndarray | None
+    total_steps: int
+    window_steps: int
+    checkpoints: list[int]  # training steps after which the test data is scored (0 = untrained)
+    trajectory_steps: int
+    test_action: str
+    metadata: dict[str, Any]
+
+
+def hold_steps(update_period: float, action_period: float) -> int:
+    """Updates an action persists: the fewest whole update periods that last ``action_period``."""
+    return max(1, math.ceil(action_period / update_period - 1e-9))
+
+
+def signals(dataset: Dataset, normalizer: Normalizer) -> np.ndarray:
+    """The demonstration's normalized (s_1, theta_e, dtheta_e) rows, computed once per dataset."""
+    return np.stack(
+        [
+            normalizer("emg_differential", dataset.emg_differential),
+            normalizer("elbow_angle", dataset.elbow_angle),
+            normalizer("elbow_velocity", dataset.elbow_velocity),
+        ],
+        axis=1,
+    )
+
+
+def build_problem(
+    config: Mapping[str, Any],
+    preset_name: str,
+    preset: Mapping[str, Any],
+    train: Dataset,
+    test: Dataset | None,
+    normalizer: Normalizer,
+    limits: Mapping[str, Sequence[float]],
+    metadata: Mapping[str, Any] | None = None,
+) -> Problem:
+    """A training problem from the configuration, the preset and aligned data."""
+    plant, training = config["plant"], config["training"]
+    period = number(plant["update_period"], "plant.update_period", positive=True)
+    if abs(train.period - period) > 1e-12 or (test is not None and abs(test.period - period) > 1e-12):
+        raise ConfigError("datasets were aligned at another update period than plant.update_period")
+    joints = list(config["learned_joints"])
+    total = round(
+        number(training["duration_minutes"], "training.duration_minutes", positive=True) * 60.0 / period
+    )
+    window = max(
+        1, round(number(training["window_minutes"], "training.window_minutes", positive=True) * 60.0 / period)
+    )
+    n_checks = int(training["test_checkpoints"])
+    checkpoints = sorted(
+        {0, total} | {round(total * (c + 1) / (n_checks + 1)) for c in range(max(n_checks, 0))}
+    )
+    if training["test_action"] not in ("mean", "sample"):
+        raise ConfigError(
+            "training.test_action must be mean or sample, got {!r}".format(training["test_action"])
+        )
+    if plant["start"] not in ("target", "center"):
+        raise ConfigError("plant.start must be target or center, got {!r}".format(plant["start"]))
+    ranges = [normalizer.lo_hi(j) for j in joints]
+    return Problem(
+        preset_name=preset_name,
+        preset=dict(preset),
+        joints=joints,
+        period=period,
+        hold_steps=hold_steps(period, number(plant["action_period"], "plant.action_period", positive=True)),
+        bound=number(plant["velocity_bound"], "plant.velocity_bound", positive=True),
+        lag=number(plant["servo_lag"], "plant.servo_lag", nonnegative=True),
+        lower=np.array([limits[j][0] for j in joints], dtype=np.float64),
+        upper=np.array([limits[j][1] for j in joints], dtype=np.float64),
+        angle_lo=np.array([r[0] for r in ranges]),
+        angle_span=np.array([r[1] - r[0] for r in ranges]),
+        start=plant["start"],
+        train_signals=signals(train, normalizer),
+        train_targets=np.asarray(train.targets, dtype=np.float64),
+        test_signals=None if test is None else signals(test, normalizer),
+        test_targets=None if test is None else np.asarray(test.targets, dtype=np.float64),
+        total_steps=total,
+        window_steps=window,
+        checkpoints=checkpoints,
+        trajectory_steps=max(
+            1,
+            round(
+                number(training["trajectory_seconds"], "training.trajectory_seconds", positive=True) / period
+            ),
+        ),
+        test_action=training["test_action"],
+        metadata=dict(metadata or {}),
+    )
+
+
+def make_plant(problem: Problem, targets: np.ndarray) -> JointPlant:
+    plant = JointPlant(problem.lower, problem.upper, problem.period, problem.bound, problem.lag)
+    plant.reset(targets[0] if problem.start == "target" else 0.5 * (problem.lower + problem.upper))
+    return plant
+
+
+class _Observer:
+    """Builds each joint's tile-coder input in place: the shared signals row plus the joint's angle.
+
+    With ``history > 1`` it keeps each joint's window of the latest observations, newest first.
+    """
+
+    def __init__(self, problem: Problem, history: int) -> None:
+        joints = len(problem.joints)
+        self.history = history
+        self.obs = np.empty((joints, 4))
+        self.window = np.empty((joints, history, 4))
+        self.lo = problem.angle_lo.tolist()
+        self.inv_span = (1.0 / problem.angle_span).tolist()
+        self.started = False
+        self.inputs = (
+            [self.obs[j] for j in range(joints)] if history == 1 else [self.window[j] for j in range(joints)]
+        )
+
+    def observe(self, row: np.ndarray, angles: Sequence[float]) -> None:
+        obs = self.obs
+        obs[:, :3] = row
+        for j, theta in enumerate(angles):
+            u = (theta - self.lo[j]) * self.inv_span[j]
+            obs[j, 3] = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        if self.history > 1:
+            if self.started:
+                self.window[:, 1:] = self.window[:, :-1]
+                self.window[:, 0] = obs
+            else:
+                self.window[:] = obs[:, None, :]
+                self.started = True
+
+
+def play_policy(
+    problem: Problem,
+    coder: TileCoder,
+    learners: Sequence[ACRL],
+    signals_: np.ndarray,
+    targets: np.ndarray,
+    action: str = "mean",
+    seed: int = 0,
+) -> np.ndarray:
+    """Angles (n, J) of frozen learners driving the plant through a demonstration (no learning)."""
+    plant = make_plant(problem, targets)
+    n, joints = targets.shape
+    angles = np.empty((n, joints))
+    observer = _Observer(problem, coder.history)
+    actions = [0.0] * joints
+    rng = np.random.default_rng(seed)
+    hold = problem.hold_steps
+    active = coder.active
+    positions = plant.positions
+    for k in range(n):
+        angles[k] = positions
+        observer.observe(signals_[k], positions)
+        if k % hold == 0:
+            for j in range(joints):
+                mu, sigma = learners[j].policy(active(observer.inputs[j]))
+                actions[j] = mu if action == "mean" else mu + sigma * float(rng.standard_normal())
+        plant.advance(actions)
+    return angles
+
+
+def _progress_noop(done: int) -> None:
+    return None
+
+
+def run_training(
+    problem: Problem,
+    run: int,
+    seed: int,
+    policy_path: str | None = None,
+    progress: Callable[[int], None] = _progress_noop,
+    progress_every: int = 1000,
+) -> dict[str, Any]:
+    """One independent learning run; returns its metrics and writes its policy to ``policy_path``."""
+    started = time.perf_counter()
+    preset = problem.preset
+    coder = TileCoder.from_config(preset["tiles"])
+    joints = len(problem.joints)
+    learners = [
+        ACRL.from_config(preset["acrl"], coder.size, coder.num_active, seed=seed * 1000 + j)
+        for j in range(joints)
+    ]
+    data, targets = problem.train_signals, problem.train_targets
+    target_rows = targets.tolist()
+    n = targets.shape[0]
+    plant = make_plant(problem, targets)
+    total, window_steps, hold = problem.total_steps, problem.window_steps, problem.hold_steps
+    n_windows = math.ceil(total / window_steps)
+    window_error = np.zeros((n_windows, joints))
+    traj = min(problem.trajectory_steps, total)
+    early = np.full((traj, joints), np.nan)
+    late = np.full((traj, joints), np.nan)
+    late_start = total - traj
+    checkpoints = list(problem.checkpoints)
+    test_errors: list[np.ndarray] = []
+    test_steps: list[int] = []
+    test_angles: np.ndarray | None = None
+    test_wall = 0.0
+
+    def score_test(step: int) -> None:
+        nonlocal test_angles, test_wall
+        if problem.test_targets is None:
+            return
+        began = time.perf_counter()
+        angles = play_policy(
+            problem,
+            coder,
+            learners,
+            problem.test_signals,
+            problem.test_targets,
+            problem.test_action,
+            seed=seed,
+        )
+        test_errors.append(np.abs(problem.test_targets - angles).mean(axis=0))
+        test_steps.append(step)
+        test_angles = angles
+        test_wall += time.perf_counter() - began
+
+    if checkpoints and checkpoints[0] == 0:
+        score_test(0)
+        checkpoints.pop(0)
+    next_check = checkpoints.pop(0) if checkpoints else -1
+
+    observer = _Observer(problem, coder.history)
+    inputs = observer.inputs
+    observe = observer.observe
+    actions = [0.0] * joints
+    errors = [0.0] * joints
+    err_sum = [0.0] * joints
+    active = coder.active
+    updates = [learner.update for learner in learners]
+    acts = [learner.act for learner in learners]
+    positions = plant.positions
+    advance = plant.advance
+    joint_range = range(joints)
+    i = 0
+    w = 0
+    w_end = window_steps
+    count = 0
+    for k in range(total):
+        target = target_rows[i]
+        for j in joint_range:
+            e = target[j] - positions[j]
+            e = -e if e < 0.0 else e
+            errors[j] = e
+            err_sum[j] += e
+        count += 1
+        observe(data[i], positions)
+        act = k % hold == 0
+        if k == 0:
+            for j in joint_range:
+                learners[j].start(active(inputs[j]))
+        else:
+            for j in joint_range:
+                updates[j](-errors[j], active(inputs[j]))
+        if act:
+            for j in joint_range:
+                actions[j] = acts[j]()
+        if k < traj:
+            early[k] = positions
+        if k >= late_start:
+            late[k - late_start] = positions
+        advance(actions)
+        i += 1
+        if i == n:
+            i = 0
+        if k + 1 == w_end or k + 1 == total:
+            window_error[w] = err_sum
+            window_error[w] /= count
+            err_sum = [0.0] * joints
+            count = 0
+            w += 1
+            w_end += window_steps
+        if k + 1 == next_check:
+            score_test(k + 1)
+            next_check = checkpoints.pop(0) if checkpoints else -1
+        if (k + 1) % progress_every == 0:
+            progress(progress_every)
+    progress(total % progress_every)
+    wall = time.perf_counter() - started
+
+    if policy_path is not None:
+        metadata = dict(
+            problem.metadata,
+            preset=problem.preset_name,
+            run=run,
+            seed=seed,
+            joints=problem.joints,
+            code_version=code_version(),
+            hash_seed=coder.hash_seed,
+            simulated_minutes=total * problem.period / 60.0,
+        )
+        Policy(metadata, coder, dict(zip(problem.joints, learners))).save(policy_path)
+    return {
+        "run": run,
+        "seed": seed,
+        "wall_seconds": wall,
+        "test_wall_seconds": test_wall,
+        "steps": total,
+        "window_error": window_error,
+        "test_error": np.array(test_errors) if test_errors else np.zeros((0, joints)),
+        "test_steps": np.array(test_steps, dtype=np.int64),
+        "test_angles": test_angles,
+        "early_angles": early,
+        "late_angles": late,
+        "late_start": late_start,
+        "final_sigma": np.array([learner.sigma for learner in learners]),
+        "policy_path": policy_path,
+    }
+
+
+def reactive_baseline(problem: Problem) -> dict[str, np.ndarray]:
+    """Reactive control's angles and errors on the training data (one pass) and the test data."""
+    out = {}
+    for name, targets in (("train", problem.train_targets), ("test", problem.test_targets)):
+        if targets is None:
+            continue
+        angles = reactive_trajectory(targets, make_plant(problem, targets))
+        out[name + "_angles"] = angles
+        out[name + "_error"] = np.abs(targets - angles)
+    # Error per training window, over the data steps each window covers when the data is cycled.
+    n = problem.train_targets.shape[0]
+    steps = np.arange(problem.total_steps) % n
+    errors = out["train_error"][steps]
+    n_windows = math.ceil(problem.total_steps / problem.window_steps)
+    out["train_window_error"] = np.array(
+        [
+            errors[w * problem.window_steps : (w + 1) * problem.window_steps].mean(axis=0)
+            for w in range(n_windows)
+        ]
+    )
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Parallel runs
+
+_QUEUE: Any = None
+
+
+def _init_worker(queue: Any) -> None:
+    global _QUEUE
+    _QUEUE = queue
+    # One BLAS thread per worker: the runs are the parallelism.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+def _worker(args: tuple) -> dict[str, Any]:
+    problem, run, seed, policy_path, progress_every = args
+
+    def progress(done: int) -> None:
+        if _QUEUE is not None and done:
+            _QUEUE.put(done)
+
+    return run_training(problem, run, seed, policy_path, progress, progress_every)
+
+
+def run_all(
+    problem: Problem,
+    seeds: Sequence[int],
+    policy_paths: Sequence[str | None],
+    workers: int,
+    progress: Callable[[int], None] = _progress_noop,
+) -> list[dict[str, Any]]:
+    """Every seed's run, in parallel processes when ``workers > 1``; results in seed order."""
+    progress_every = max(1, problem.total_steps // 200)
+    jobs = [
+        (problem, run, seed, path, progress_every)
+        for run, (seed, path) in enumerate(zip(seeds, policy_paths))
+    ]
+    if workers <= 1 or len(jobs) == 1:
+        return [
+            run_training(problem, run, seed, path, progress, progress_every)
+            for problem, run, seed, path, _ in jobs
+        ]
+    context = multiprocessing.get_context("spawn")
+    queue = context.Queue()
+    results: dict[int, dict[str, Any]] = {}
+    with context.Pool(processes=min(workers, len(jobs)), initializer=_init_worker, initargs=(queue,)) as pool:
+        pending = pool.map_async(_worker, jobs, chunksize=1)
+        while True:
+            try:
+                progress(queue.get(timeout=0.2))
+            except Exception:  # queue.Empty: nothing new; check whether the runs are done
+                if pending.ready():
+                    break
+        for result in pending.get():
+            results[result["run"]] = result
+        while not queue.empty():
+            progress(queue.get())
+    return [results[run] for run in sorted(results)]
