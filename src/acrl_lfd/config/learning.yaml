@@ -16,7 +16,8 @@
 #          sigma_min                    floor on sigma (the thesis's 0.01)
 #          sigma_max                    numerical ceiling on sigma (guards exp() against overflow only)
 #          trace_cutoff                 traces below this magnitude are dropped
-# td:      alpha (times m), gamma, lambda, trace_cutoff, true_online
+#          trace_cull_interval          ... every this many updates (they are then smaller still)
+# td:      alpha (times m), gamma, lambda, trace_cutoff, trace_cull_interval, true_online
 
 study1:
   description: "Study 1 (able-bodied): 25 tilings at resolutions 4 and 8 over 4 signals, hashed to 2048 + bias"
@@ -40,6 +41,7 @@ study1:
     sigma_min: 0.01
     sigma_max: 1000.0
     trace_cutoff: 1.0e-6
+    trace_cull_interval: 8
 
 study2:
   description: "Study 2 (amputee): last 5 observations x 64 tilings at 10x4x8x12 + bias, unhashed"
@@ -62,6 +64,7 @@ study2:
     sigma_min: 0.01
     sigma_max: 1000.0
     trace_cutoff: 1.0e-6
+    trace_cull_interval: 8
 
 gvf:
   description: "GVFs: 32 tilings at resolution 10 over 4 signals, hashed to 8192 + bias"
@@ -79,4 +82,5 @@ gvf:
     gamma: 0.99
     lambda: 0.7
     trace_cutoff: 1.0e-6
+    trace_cull_interval: 8
     true_online: false

@@ -2,7 +2,8 @@
 
 A GVF with discount gamma predicts ``P = sum_k gamma^k c_{t+k+1}``; ``P (1 - gamma)`` is back in the
 cumulant's units, a (1 - gamma)-weighted average of its future over about ``1 / (1 - gamma)`` updates. The
-thesis predicts each target joint angle this way. A :class:`Horde` runs several GVFs on one tile coder.
+thesis predicts each target joint angle this way. A :class:`Horde` runs several GVFs on one tile coder, as
+one :class:`~acrl_lfd.learners.TDLambdaGroup`.
 """
 
 from __future__ import annotations
@@ -11,36 +12,34 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.learners import TDLambda
+from acrl_lfd.learners import TDLambdaGroup
 from acrl_lfd.tiles import TileCoder
 
 
 class GVF:
-    """One prediction: a name, what it accumulates, and its TD(lambda) learner."""
+    """One prediction of a :class:`Horde`: its name, what it accumulates, and its read-outs."""
 
-    def __init__(self, name: str, cumulant: str, td: TDLambda) -> None:
-        self.name = name
-        self.cumulant = cumulant
-        self.td = td
+    def __init__(self, horde: Horde, index: int, name: str, cumulant: str) -> None:
+        self._horde, self.index, self.name, self.cumulant = horde, index, name, cumulant
 
     @property
     def gamma(self) -> float:
         """The discount per update."""
-        return self.td.gamma
+        return self._horde.td.gamma
 
     @property
     def prediction(self) -> float:
         """The raw prediction P of the current state [cumulant units x steps]."""
-        return self.td.value
+        return float(self._horde.predictions()[self.index])
 
     @property
     def normalized(self) -> float:
         """P (1 - gamma), in the cumulant's own units."""
-        return self.td.value * (1.0 - self.td.gamma)
+        return float(self._horde.normalized()[self.index])
 
     def timescale(self, period: float) -> float:
         """The expected horizon 1 / (1 - gamma) in seconds, for updates every ``period`` seconds."""
-        return float(period) / (1.0 - self.td.gamma) if self.td.gamma < 1.0 else float("inf")
+        return float(period) / (1.0 - self.gamma) if self.gamma < 1.0 else float("inf")
 
 
 class Horde:
@@ -48,35 +47,41 @@ class Horde:
 
     Args:
         coder: the shared tile coder.
-        gvfs: the predictions (their learners must have ``coder.size`` features).
+        td: their learners, one per GVF (``td.learners`` of them, ``coder.size`` features each).
+        names: the GVFs' names; cumulants: what each accumulates (e.g. ``"wrist_flexion/angle"``).
     """
 
-    def __init__(self, coder: TileCoder, gvfs: Sequence[GVF]) -> None:
-        if not gvfs:
-            raise ValueError("a Horde needs at least one GVF")
-        for g in gvfs:
-            if g.td.num_features != coder.size:
-                raise ValueError(f"GVF {g.name!r} has {g.td.num_features} features, the coder {coder.size}")
-        self.coder = coder
-        self.gvfs = list(gvfs)
+    def __init__(
+        self, coder: TileCoder, td: TDLambdaGroup, names: Sequence[str], cumulants: Sequence[str]
+    ) -> None:
+        if len(names) != td.learners or len(cumulants) != td.learners:
+            raise ValueError(f"need {td.learners} names and cumulants, got {len(names)} and {len(cumulants)}")
+        if td.num_features != coder.size:
+            raise ValueError(f"the learners have {td.num_features} features, the coder {coder.size}")
+        self.coder, self.td = coder, td
+        self.gvfs = [GVF(self, i, str(n), str(c)) for i, (n, c) in enumerate(zip(names, cumulants))]
         self._started = False
 
     @classmethod
     def from_preset(cls, preset: Mapping[str, Any], names: Sequence[str], cumulants: Sequence[str]) -> Horde:
         """One GVF per name/cumulant pair, all with the preset's ``tiles`` and ``td`` parameters."""
-        if len(names) != len(cumulants):
-            raise ValueError("names and cumulants must have the same length")
+        if not names:
+            raise ValueError("a Horde needs at least one GVF")
         coder = TileCoder.from_config(preset["tiles"])
-        gvfs = [
-            GVF(n, c, TDLambda.from_config(preset["td"], coder.size, coder.num_active))
-            for n, c in zip(names, cumulants)
-        ]
-        return cls(coder, gvfs)
+        td = TDLambdaGroup.from_config(
+            preset["td"], len(names), coder.size, coder.num_active, repeats=coder.memory_size is not None
+        )
+        return cls(coder, td, names, cumulants)
 
     @property
     def names(self) -> list:
         """The GVFs' names, in order."""
         return [g.name for g in self.gvfs]
+
+    @property
+    def cumulants(self) -> list:
+        """What each GVF accumulates, in order."""
+        return [g.cumulant for g in self.gvfs]
 
     def reset(self) -> None:
         """Start a new episode at the next :meth:`update` (traces are cleared)."""
@@ -90,19 +95,22 @@ class Horde:
         """
         if len(cumulants) != len(self.gvfs):
             raise ValueError(f"expected {len(self.gvfs)} cumulants, got {len(cumulants)}")
-        x = self.coder.active(signals)
-        for g, c in zip(self.gvfs, cumulants):
-            if self._started:
-                g.td.update(c, x)
-            else:
-                g.td.start(x)
+        x = np.broadcast_to(self.coder.active(signals), (self.td.learners, self.coder.num_active))
+        if self._started:
+            self.td.update(cumulants, x)
+        else:
+            self.td.start(x)
         self._started = True
         return self.normalized()
 
     def predictions(self) -> np.ndarray:
-        """Raw predictions P, one per GVF."""
-        return np.array([g.prediction for g in self.gvfs])
+        """Raw predictions P of the current state, one per GVF."""
+        return self.td.value
 
     def normalized(self) -> np.ndarray:
         """P (1 - gamma), one per GVF."""
-        return np.array([g.normalized for g in self.gvfs])
+        return self.td.value * (1.0 - self.td.gamma)
+
+    def state_dict(self) -> dict:
+        """Weights ``w`` (GVFs, features) as plain arrays."""
+        return self.td.state_dict()

@@ -162,8 +162,6 @@ class TileCoder:
         self._table = None
         if self.memory_size is not None and self.num_tiles <= _HASH_TABLE_LIMIT:
             self._table = hash_indices(np.arange(self.num_tiles), self.memory_size, self.hash_seed)
-        self._lo = np.zeros(d)
-        self._hi = np.ones(d)
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> TileCoder:
@@ -195,31 +193,54 @@ class TileCoder:
             "bias": self.bias,
         }
 
-    def _window(self, x: Any) -> np.ndarray:
+    def _window(self, x: Any, batch: bool) -> np.ndarray:
         obs = np.asarray(x, dtype=float)
-        if obs.shape == (self.num_signals,) and self.history == 1:
-            obs = obs[None, :]
-        if obs.shape != (self.history, self.num_signals):
-            raise ValueError(
-                f"expected {self.history} observation(s) of {self.num_signals} signals, got shape {obs.shape}"
-            )
+        lead = obs.shape[:1] if batch else ()
+        if self.history == 1 and obs.shape == (*lead, self.num_signals):
+            obs = obs[..., None, :]
+        if obs.ndim != len(lead) + 2 or obs.shape[-2:] != (self.history, self.num_signals):
+            want = f"{self.history} observation(s) of {self.num_signals} signals"
+            raise ValueError(f"expected {'a batch of ' if batch else ''}{want}, got shape {obs.shape}")
         if not np.isfinite(obs).all():
             raise ValueError(f"non-finite input to the tile coder: {obs.tolist()}")
-        return np.clip(obs, self._lo, self._hi)
+        return np.clip(obs, 0.0, 1.0)
+
+    def _coords(self, obs: np.ndarray) -> np.ndarray:
+        q = np.floor(obs[..., None, :] * self._scale)
+        q += self._disp
+        np.floor_divide(q, self._divisor, out=q)
+        return np.minimum(q, self._top, out=q)
 
     def coordinates(self, x: Any) -> np.ndarray:
         """Integer tile coordinates, shape (history, tilings per observation, signals); rows newest first."""
-        obs = self._window(x)
-        q = np.floor(obs[:, None, :] * self._scale)
-        return np.minimum(np.floor_divide(q + self._disp, self._divisor), self._top).astype(np.int64)
+        return self._coords(self._window(x, False)).astype(np.int64)
+
+    def _ids(self, obs: np.ndarray) -> np.ndarray:
+        c = self._coords(obs)
+        c *= self._strides
+        ids = c.sum(axis=-1)
+        ids += self._tiling_base
+        ids += self._lag_base
+        return ids.reshape(*obs.shape[:-2], -1).astype(np.intp)
 
     def tile_ids(self, x: Any) -> np.ndarray:
         """Unhashed ids of the active tiles (no bias), shape (history * tilings per observation,)."""
-        obs = self._window(x)
-        q = np.floor(obs[:, None, :] * self._scale)
-        c = np.minimum(np.floor_divide(q + self._disp, self._divisor), self._top)
-        ids = (c * self._strides).sum(axis=2) + self._tiling_base + self._lag_base
-        return ids.ravel().astype(np.intp)
+        return self._ids(self._window(x, False))
+
+    def _features(self, obs: np.ndarray) -> np.ndarray:
+        ids = self._ids(obs)
+        if self.memory_size is not None:
+            ids = (
+                self._table[ids]
+                if self._table is not None
+                else hash_indices(ids, self.memory_size, self.hash_seed)
+            )
+        if not self.bias:
+            return ids
+        out = np.empty((*ids.shape[:-1], ids.shape[-1] + 1), dtype=np.intp)
+        out[..., :-1] = ids
+        out[..., -1] = self.bias_index
+        return out
 
     def active(self, x: Any) -> np.ndarray:
         """Indices of the active features, shape (num_active,), each in ``[0, size)``.
@@ -228,19 +249,11 @@ class TileCoder:
         array (history, num_signals) of the latest observations, newest first (see :class:`History`).
         Hash collisions can repeat an index; learners then treat that feature as having the value 2.
         """
-        ids = self.tile_ids(x)
-        if self.memory_size is not None:
-            ids = (
-                self._table[ids]
-                if self._table is not None
-                else hash_indices(ids, self.memory_size, self.hash_seed)
-            )
-        if self.bias:
-            out = np.empty(ids.size + 1, dtype=np.intp)
-            out[:-1] = ids
-            out[-1] = self.bias_index
-            return out
-        return ids
+        return self._features(self._window(x, False))
+
+    def active_batch(self, x: Any) -> np.ndarray:
+        """:meth:`active` of several inputs at once (one per learner): (batch, ...) -> (batch, num_active)."""
+        return self._features(self._window(x, True))
 
 
 class History:

@@ -1,158 +1,285 @@
-"""Sparse eligibility traces over an active set of features, with the weights they touch kept compact.
+"""Sparse eligibility traces over an active set of features, for a group of independent linear learners.
 
 With 1.2 million features a dense trace update costs milliseconds, yet only the features seen in the last few
 dozen steps carry a trace that matters: an entry decays by ``gamma * lambda`` every step and is dropped once
 all of its traces are below ``cutoff`` (RLPark's ``clearBelowThreshold``). The result equals dense traces
 except that entries below the cutoff are zero.
 
-The weights of the features in the set are mirrored into compact arrays next to their traces, so the
-per-step work (decay, ``w += alpha delta e``) runs over contiguous memory of the set's size; the full weight
-arrays are only read when a feature enters the set and written when it leaves (or on :meth:`sync`).
-Removal moves entries from the end of the set into the holes, so its cost is that of the entries removed.
+How the work is kept small:
+
+* The weights of the features in the set are mirrored into compact arrays next to their traces, so the
+  per-step ``w += alpha delta e`` runs over contiguous memory of the set's size; the full weight arrays are
+  only read when a feature enters the set and written when it leaves (or on :meth:`sync`).
+* All traces share one scale factor: decaying them is one multiplication of a float, and stored values are
+  brought back to unit scale before the factor underflows.
+* Learners (one per joint, or one per prediction) are stacked, each with its own segment of the compact
+  arrays, so one numpy call serves all of them; the per-step cost barely grows with their number.
+* Entries below the cutoff are removed every ``cull_interval`` steps (they are then a little smaller still).
+
+A repeated index within one feature vector (a hash collision) counts as a feature of value 2: sums over the
+positions count it twice, and trace additions are applied once per occurrence.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+# Stored traces are rescaled to their true values when the shared decay factor falls below this.
+_RESCALE_BELOW = 1e-120
 
-class ActiveSet:
-    """Features with live traces: ids, their traces and a compact copy of their weights.
+
+def repeat_chain(positions: np.ndarray, marks: np.ndarray) -> list:
+    """Element indices of ``positions`` that a fancy ``a[positions] += v`` leaves out, level by level.
+
+    Numpy applies one occurrence per repeated index (the last); the first list entry holds the others, the
+    next the ones that list still repeats, and so on. Empty when no index repeats.
+    """
+    chain = []
+    sel = np.arange(positions.size)
+    while sel.size > 1:
+        p = positions[sel]
+        marks[p] = sel
+        lost = sel[marks[p] != sel]
+        if lost.size == 0:
+            break
+        chain.append(lost)
+        sel = lost
+    return chain
+
+
+class ActiveTraces:
+    """Weights and sparse traces of ``learners`` independent learners over ``num_features`` each.
+
+    Row ``r`` of the weights pairs with row ``r`` of the traces (critic w / e_v, mean u_mu / e_mu, ...).
+    A feature ``i`` of learner ``j`` has the global id ``j * num_features + i``.
 
     Args:
-        weights: full weight arrays, shape (num_weights, num_features); updated in place on eviction/sync.
-        num_traces: number of traces per feature (the critic's, the mean's, the deviation's, ...).
+        rows: weight vectors (and traces) per learner.
+        learners: number of independent learners.
+        num_features: length of each weight vector.
         cutoff: an entry leaves the set when every one of its traces is below this in magnitude.
-        capacity: initial number of entries the compact arrays hold (they grow by doubling).
+        cull_interval: remove such entries every this many steps.
+        repeats: whether a feature vector can repeat an index (hashed tile coders).
+        capacity: initial entries per learner (the compact arrays grow by doubling).
     """
 
-    def __init__(self, weights: np.ndarray, num_traces: int, cutoff: float, capacity: int = 4096) -> None:
-        if weights.ndim != 2:
-            raise ValueError("weights must be a 2-D array (num_weights, num_features)")
+    def __init__(
+        self,
+        rows: int,
+        learners: int,
+        num_features: int,
+        cutoff: float,
+        cull_interval: int = 8,
+        repeats: bool = True,
+        capacity: int = 512,
+    ) -> None:
         if not cutoff > 0.0:
             raise ValueError("the trace cutoff must be > 0")
-        self.full = weights
-        self.num_features = int(weights.shape[1])
+        if int(cull_interval) < 1:
+            raise ValueError("cull_interval must be >= 1")
+        self.rows, self.learners, self.num_features = int(rows), int(learners), int(num_features)
         self.cutoff = float(cutoff)
-        self.num_traces = int(num_traces)
-        self.size = 0
-        self.pos = np.full(self.num_features, -1, dtype=np.intp)
+        self.cull_interval = int(cull_interval)
+        self.repeats = bool(repeats)
+        self.full = np.zeros((self.rows, self.learners * self.num_features))
+        self.pos = np.full(self.learners * self.num_features, -1, dtype=np.intp)
+        self.count = np.zeros(self.learners, dtype=np.intp)
+        self.width = 0
+        self.scale = 1.0
+        self.steps = 0
+        self.layout = 0  # changes whenever entries move: positions handed out before are then stale
+        self.offsets = (np.arange(self.learners) * self.num_features).astype(np.intp)
         self._allocate(max(int(capacity), 16))
 
     def _allocate(self, capacity: int) -> None:
+        r, j = self.rows, self.learners
         self.capacity = capacity
-        self.ids = np.zeros(capacity, dtype=np.intp)
-        self.w = np.zeros((self.full.shape[0], capacity))
-        self.e = np.zeros((self.num_traces, capacity))
-        self._mag = np.empty((self.num_traces, capacity))
-        self._keep = np.empty(capacity, dtype=bool)
-        self._mark = np.zeros(capacity, dtype=np.intp)
+        self.ids = np.zeros((j, capacity), dtype=np.intp)
+        # weights (rows 0..r-1) and traces (rows r..2r-1) side by side, so one gather reads both
+        self.both = np.zeros((2 * r, j, capacity))
+        self.w = self.both[:r]
+        self.e = self.both[r:]
+        self._tmp = np.empty((r, j, capacity))
+        self.ids_flat = self.ids.reshape(-1)
+        self.both_flat = self.both.reshape(2 * r, -1)
+        self.w_flat = self.both_flat[:r]
+        self.e_flat = self.both_flat[r:]
+        self._marks = np.zeros(j * capacity, dtype=np.intp)
+        self._base = (np.arange(j) * capacity).astype(np.intp)
+        self._slots = np.arange(capacity)
 
     def _grow(self, needed: int) -> None:
         capacity = self.capacity
         while capacity < needed:
             capacity *= 2
-        k = self.size
-        ids, w, e = self.ids[:k].copy(), self.w[:, :k].copy(), self.e[:, :k].copy()
+        width = self.width
+        ids, both = self.ids[:, :width].copy(), self.both[:, :, :width].copy()
         self._allocate(capacity)
-        self.ids[:k], self.w[:, :k], self.e[:, :k] = ids, w, e
+        self.layout += 1
+        self.ids[:, :width], self.both[:, :, :width] = ids, both
+        valid = self._valid_flat()
+        self.pos[self.ids_flat[valid]] = valid
 
-    def insert(self, features: np.ndarray) -> np.ndarray:
-        """Make sure ``features`` are in the set (new ones with zero traces); return their positions."""
-        p = self.pos[features]
+    def _valid_flat(self) -> np.ndarray:
+        mask = self._slots[None, : self.width] < self.count[:, None]
+        j, k = np.nonzero(mask)
+        return self._base[j] + k
+
+    # -- membership ---------------------------------------------------------------------------------------
+
+    def insert(self, ids: np.ndarray) -> np.ndarray:
+        """Make sure the global ``ids`` (grouped by learner) are in the set; return their flat positions.
+
+        New entries get zero traces and their weights from the full arrays.
+        """
+        p = self.pos[ids]
         missing = p < 0
-        if missing.any():
-            new = np.unique(features[missing])
-            k, n = self.size, new.size
-            if k + n > self.capacity:
-                self._grow(k + n)
-            self.ids[k : k + n] = new
-            self.w[:, k : k + n] = self.full[:, new]
-            self.e[:, k : k + n] = 0.0
-            self.pos[new] = np.arange(k, k + n)
-            self.size = k + n
-            p = self.pos[features]
-        return p
+        if not missing.any():
+            return p
+        new = np.unique(ids[missing]) if self.repeats else ids[missing]
+        learner = new // self.num_features
+        added = np.bincount(learner, minlength=self.learners)
+        total = self.count + added
+        top = int(total.max())
+        if top > self.capacity:
+            self._grow(top)
+        # learner j's new entries go to its slots count_j, count_j + 1, ...
+        shift = self._base + total - np.cumsum(added)
+        flat = shift[learner] + np.arange(new.size)
+        self.ids_flat[flat] = new
+        self.w_flat[:, flat] = self.full[:, new]
+        self.pos[new] = flat
+        self.count = total
+        self.width = top if top > self.width else self.width
+        return self.pos[ids]
 
-    def has_duplicates(self, positions: np.ndarray) -> bool:
-        """True when some position repeats (a hash collision inside one feature vector)."""
-        m = positions.size
-        order = np.arange(m)
-        self._mark[positions] = order
-        return not np.array_equal(self._mark[positions], order)
+    def chain(self, positions: np.ndarray) -> list:
+        """The :func:`repeat_chain` of flat positions (empty unless an index repeats)."""
+        return repeat_chain(positions, self._marks) if self.repeats else []
 
-    def read(self, features: np.ndarray) -> np.ndarray:
-        """Current weights (num_weights, len(features)) of any features, in the set or not."""
-        values = self.full[:, features]
-        p = self.pos[features]
+    def read(self, ids: np.ndarray) -> np.ndarray:
+        """Current weights (rows, len(ids)) of any global ids, in the set or not (no learning)."""
+        values = self.full[:, ids]
+        p = self.pos[ids]
         inside = p >= 0
         if inside.any():
-            values[:, inside] = self.w[:, p[inside]]
+            values[:, inside] = self.w_flat[:, p[inside]]
         return values
 
-    def add(self, positions: np.ndarray, amounts: np.ndarray, duplicates: bool) -> None:
-        """Add ``amounts`` (one per trace) to the traces at ``positions``, each repeat counting once more."""
-        if duplicates:
-            unique, counts = np.unique(positions, return_counts=True)
-            self.e[:, unique] += amounts[:, None] * counts
-        else:
-            self.e[:, positions] += amounts[:, None]
+    # -- per-step operations ------------------------------------------------------------------------------
 
-    def step_weights(self, coefficients: np.ndarray) -> None:
-        """``w_i += coefficients_i * e_i`` over the set (weight vector i paired with trace i)."""
-        k = self.size
-        tmp = self._mag[:, :k]
-        np.multiply(self.e[:, :k], coefficients[:, None], out=tmp)
-        self.w[:, :k] += tmp
+    def sums(self, positions: np.ndarray, m: int, row: int | None = None) -> np.ndarray:
+        """Per-learner weight sums at ``positions`` (``m`` per learner): (rows, learners), or one row."""
+        if row is None:
+            return self.w_flat[:, positions].reshape(self.rows, self.learners, m).sum(axis=2)
+        return self.w_flat[row, positions].reshape(self.learners, m).sum(axis=1)
+
+    def both_sums(self, positions: np.ndarray, m: int) -> np.ndarray:
+        """Per-learner sums at ``positions`` of the weights and the stored traces: (2 rows, learners).
+
+        Rows ``rows..2 rows-1`` are in stored units: multiply by :attr:`scale` for the true traces.
+        """
+        return self.both_flat[:, positions].reshape(2 * self.rows, self.learners, m).sum(axis=2)
+
+    def trace_sums(self, positions: np.ndarray, m: int, row: int = 0) -> np.ndarray:
+        """Per-learner sums of the (true) traces of one row at ``positions``."""
+        return self.e_flat[row, positions].reshape(self.learners, m).sum(axis=1) * self.scale
 
     def decay(self, factor: float) -> None:
-        """Multiply every trace by ``factor``."""
-        self.e[:, : self.size] *= factor
+        """Multiply every trace by ``factor`` (a change of the shared scale)."""
+        self.scale *= factor
+        self.steps += 1
+        if self.scale < _RESCALE_BELOW:
+            self.e[:, :, : self.width] *= self.scale
+            self.scale = 1.0
+
+    def add_traces(self, positions: np.ndarray, amounts: np.ndarray, m: int, chain: list) -> None:
+        """Add ``amounts`` (rows, learners) to the traces at ``positions`` (``m`` per learner).
+
+        Every occurrence of a repeated position counts.
+        """
+        stored = np.repeat(amounts * (1.0 / self.scale), m, axis=1)
+        self.e_flat[:, positions] += stored
+        for lost in chain:
+            self.e_flat[:, positions[lost]] += stored[:, lost]
+
+    def add_weights(self, row: int, positions: np.ndarray, amounts: np.ndarray, chain: list) -> None:
+        """Add ``amounts`` (len(positions),) to one weight row at ``positions``, every occurrence counted."""
+        self.w_flat[row, positions] += amounts
+        for lost in chain:
+            self.w_flat[row, positions[lost]] += amounts[lost]
+
+    def step_weights(self, coefficients: np.ndarray) -> None:
+        """``w[r, j] += coefficients[r, j] * e[r, j]`` over the set, for every row and learner."""
+        width = self.width
+        tmp = self._tmp[:, :, :width]
+        np.multiply(self.e[:, :, :width], (coefficients * self.scale)[:, :, None], out=tmp)
+        self.w[:, :, :width] += tmp
+
+    def due(self) -> bool:
+        """True on the steps when entries below the cutoff are to be removed."""
+        return self.steps % self.cull_interval == 0
 
     def cull(self) -> int:
-        """Drop the entries whose traces are all below the cutoff; return how many were dropped."""
-        k = self.size
-        if k == 0:
+        """Remove the entries whose traces are all below the cutoff; return how many were removed."""
+        width = self.width
+        if width == 0:
             return 0
-        mag = self._mag[:, :k]
-        np.abs(self.e[:, :k], out=mag)
-        keep = self._keep[:k]
-        if self.num_traces == 1:
-            np.greater_equal(mag[0], self.cutoff, out=keep)
-        else:
-            np.greater_equal(mag.max(axis=0), self.cutoff, out=keep)
-        gone = np.flatnonzero(~keep)
-        r = gone.size
-        if r == 0:
+        tmp = self._tmp[:, :, :width]
+        np.abs(self.e[:, :, :width], out=tmp)
+        keep = (tmp >= self.cutoff / self.scale).any(axis=0)
+        valid = self._slots[None, :width] < self.count[:, None]
+        gone_j, gone_k = np.nonzero(valid & ~keep)
+        if gone_j.size == 0:
             return 0
-        gone_ids = self.ids[gone]
-        self.full[:, gone_ids] = self.w[:, gone]
+        gone = self._base[gone_j] + gone_k
+        gone_ids = self.ids_flat[gone]
+        self.full[:, gone_ids] = self.w_flat[:, gone]
         self.pos[gone_ids] = -1
-        kept = k - r
-        holes = gone[gone < kept]
-        if holes.size:
-            movers = np.flatnonzero(keep[kept:]) + kept
-            self.ids[holes] = self.ids[movers]
-            self.w[:, holes] = self.w[:, movers]
-            self.e[:, holes] = self.e[:, movers]
-            self.pos[self.ids[holes]] = holes
-        self.size = kept
-        return r
+        self.e_flat[:, gone] = 0.0
+        new_slot = np.cumsum(keep, axis=1) - 1
+        kj, kk = np.nonzero(keep)
+        moved = new_slot[kj, kk] != kk
+        if moved.any():
+            self.layout += 1
+            src = self._base[kj[moved]] + kk[moved]
+            dst = self._base[kj[moved]] + new_slot[kj[moved], kk[moved]]
+            self.ids_flat[dst] = self.ids_flat[src]
+            both = self.both_flat[:, src]
+            self.e_flat[:, src] = 0.0
+            self.both_flat[:, dst] = both
+            self.pos[self.ids_flat[dst]] = dst
+        self.count = keep.sum(axis=1).astype(np.intp)
+        self.width = int(self.count.max())
+        return int(gone.size)
+
+    # -- whole-set operations -----------------------------------------------------------------------------
 
     def sync(self) -> None:
         """Write the compact weights back into the full arrays (the set is kept)."""
-        k = self.size
-        self.full[:, self.ids[:k]] = self.w[:, :k]
+        valid = self._valid_flat()
+        self.full[:, self.ids_flat[valid]] = self.w_flat[:, valid]
 
     def clear(self) -> None:
-        """Write the weights back and drop every entry (traces reset to zero)."""
-        self.sync()
-        self.pos[self.ids[: self.size]] = -1
-        self.size = 0
+        """Write the weights back and drop every entry (all traces become zero)."""
+        valid = self._valid_flat()
+        ids = self.ids_flat[valid]
+        self.full[:, ids] = self.w_flat[:, valid]
+        self.pos[ids] = -1
+        self.e[:, :, : self.width] = 0.0
+        self.count[:] = 0
+        self.width = 0
+        self.scale = 1.0
 
-    def dense_traces(self) -> np.ndarray:
-        """The traces as dense arrays (num_traces, num_features), for tests and inspection."""
-        out = np.zeros((self.num_traces, self.num_features))
-        k = self.size
-        out[:, self.ids[:k]] = self.e[:, :k]
+    @property
+    def size(self) -> int:
+        """Entries in the set, over all learners."""
+        return int(self.count.sum())
+
+    def dense_traces(self, learner: int = 0) -> np.ndarray:
+        """One learner's true traces as dense arrays (rows, num_features), for tests and inspection."""
+        out = np.zeros((self.rows, self.num_features))
+        k = int(self.count[learner])
+        ids = self.ids[learner, :k] - self.offsets[learner]
+        out[:, ids] = self.e[:, learner, :k] * self.scale
         return out

@@ -41,14 +41,16 @@ def test_load_preset_from_a_user_file(tmp_path):
 
 
 def test_gvf_normalized_prediction_returns_to_signal_units():
-    horde = Horde.from_preset(load_preset("gvf"), ["wrist_flexion"], ["wrist_flexion/angle"])
+    horde = Horde.from_preset(
+        load_preset("gvf"), ["wrist_flexion", "hand"], ["wrist_flexion/angle", "hand/angle"]
+    )
     assert horde.coder.num_active == 33
     rng = np.random.default_rng(0)
     for _ in range(3000):
-        horde.update(rng.random(4) * 0.05 + 0.5, [0.7])
+        horde.update(rng.random(4) * 0.05 + 0.5, [0.7, -0.2])
     g = horde.gvfs[0]
     assert g.prediction == pytest.approx(0.7 / (1 - 0.99), rel=0.05)
-    assert horde.normalized()[0] == pytest.approx(0.7, rel=0.05)
+    np.testing.assert_allclose(horde.normalized(), [0.7, -0.2], rtol=0.05)
     assert g.timescale(0.04) == pytest.approx(4.0)
 
 

@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from acrl_lfd.learners import ACRL, TDLambda
+from acrl_lfd.learners import ACRL, ACRLGroup, TDLambda, TDLambdaGroup
 from acrl_lfd.presets import load_preset
 from acrl_lfd.tiles import TileCoder
+from acrl_lfd.traces import ActiveTraces
 
 
 class DenseACRL:
@@ -109,7 +110,7 @@ def test_sparse_traces_match_dense(cutoff, tol):
     assert sparse.mu == pytest.approx(mu, abs=tol)
     assert sparse.sigma == pytest.approx(sigma, abs=tol)
     if cutoff > 1e-10:
-        traced = sparse._set.dense_traces()
+        traced = sparse.group._traces.dense_traces()
         for mine, theirs in zip(traced, (dense.e_v, dense.e_mu, dense.e_sigma)):
             assert np.abs(mine - theirs).max() < 10 * cutoff
         assert sparse.num_traced < coder.size
@@ -297,3 +298,58 @@ def test_bad_input_gives_clear_errors():
         ACRL.from_arrays(learner.config(), {"w": np.zeros(3), "u_mu": np.zeros(10), "u_sigma": np.zeros(10)})
     with pytest.raises(ValueError, match="gamma"):
         TDLambda(10, 0.1, 1.5, 0.7)
+
+
+@pytest.mark.parametrize("cull_interval", [1, 5])
+def test_group_equals_independent_learners(cull_interval):
+    """Three learners updated together give what three separate learners give for the same actions."""
+    coder = TileCoder(3, [(8, 6), (4, 3)], memory_size=5003, hash_seed=2)
+    params = dict(_params(), lambda_=0.95)
+    kwargs = dict(sigma_c=0.5, trace_cutoff=1e-5, cull_interval=cull_interval, **params)
+    group = ACRLGroup(3, coder.size, seed=0, **kwargs)
+    # start the compact arrays small, so that growing them is exercised too
+    group._traces = ActiveTraces(3, 3, coder.size, 1e-5, cull_interval, repeats=True, capacity=16)
+    singles = [ACRL(coder.size, seed=j, **kwargs) for j in range(3)]
+    streams = [list(_stream(coder, 700, 10 + j)) for j in range(3)]
+    x = np.stack([coder.active(streams[j][0]) for j in range(3)])
+    group.start(x)
+    for j, learner in enumerate(singles):
+        learner.start(x[j])
+    rng = np.random.default_rng(1)
+    for t in range(1, 700):
+        if t % 3 == 1:
+            actions = rng.normal(0.0, 0.7, 3)
+            group.hold(actions)
+            for j, learner in enumerate(singles):
+                learner.hold(actions[j])
+        x = np.stack([coder.active(streams[j][t]) for j in range(3)])
+        rewards = -np.abs(x[:, 0] % 7 - 3.0) / 3.0
+        deltas = group.update(rewards, x)
+        for j, learner in enumerate(singles):
+            assert learner.update(rewards[j], x[j]) == pytest.approx(deltas[j], abs=1e-12)
+    np.testing.assert_allclose(group.mu, [s.mu for s in singles], atol=1e-12)
+    np.testing.assert_allclose(group.sigma, [s.sigma for s in singles], atol=1e-12)
+    state = group.state_dict()
+    for j, learner in enumerate(singles):
+        for key, value in learner.state_dict().items():
+            np.testing.assert_allclose(state[key][j], value, atol=1e-12)
+    assert group._traces.capacity > 16
+    assert group._traces.layout > 0
+
+
+def test_td_group_matches_singles_true_online():
+    coder = TileCoder(3, [(6, 4)], memory_size=None)
+    group = TDLambdaGroup(
+        2, coder.size, 0.2 / 7, 0.9, 0.9, trace_cutoff=1e-9, true_online=True, repeats=False
+    )
+    singles = [TDLambda(coder.size, 0.2 / 7, 0.9, 0.9, trace_cutoff=1e-9, true_online=True) for _ in range(2)]
+    states = list(_stream(coder, 500, 3))
+    x = coder.active(states[0])
+    group.start(np.stack([x, x]))
+    for s in singles:
+        s.start(x)
+    for st in states[1:]:
+        x = coder.active(st)
+        d = group.update([st[0], st[1]], np.stack([x, x]))
+        assert singles[0].update(st[0], x) == pytest.approx(d[0], abs=1e-12)
+        assert singles[1].update(st[1], x) == pytest.approx(d[1], abs=1e-12)
