@@ -18,7 +18,7 @@ bus:
   torque_on_speed: 0.06         # safe torque-on speed, 5 Moving Speed units [rad/s]
   temperature_warn: 65
   temperature_error: 80
-  comm_timeout: null            # SDK default reply timeout
+  # comm_timeout: 0.01          # reply timeout [s]; leave out for the SDK's own (about 34 ms)
   reconnect_backoff: [0.1, 2.0]
 joints:
   - {name: shoulder_rotation, id: 1, model: MX-64, min: 1028, max: 3073, direction: 1, offset: 0.0,

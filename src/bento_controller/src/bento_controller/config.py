@@ -13,14 +13,15 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
       loop_rate: 200              # bus cycles per second (one state read + one sync write each) [Hz]
       publish_rate: 50            # joint_states / motor_states rate [Hz], <= loop_rate
       diagnostics_rate: 1.0       # * /diagnostics rate [Hz]
-      return_delay_us: null       # * write Return Delay Time [us, 0-508, even] at start-up; null = leave
+      return_delay_us: 0          # * write Return Delay Time [us, 0-508, even] at start-up; leave out
+                                  #   (or null in a file) to keep the servos' own
       shutdown: hold              # what the arm does when the driver stops: hold | torque_off
       watchdog_timeout: 0.25      # a VELOCITY command older than this is replaced by a hold [s]
       torque_on_start: true       # * do a safe torque-on at start-up and after a reconnect
       torque_on_speed: 0.06       # * speed of the goal = present position step of a safe torque-on [rad/s]
       temperature_warn: 65        # * diagnostics WARN at or above [degC]
       temperature_error: 80       # * diagnostics ERROR at or above [degC]
-      comm_timeout: null          # * status reply timeout [s]; null = the SDK's own (about 34 ms)
+      comm_timeout: 0.01          # * status reply timeout [s]; leave out for the SDK's own (about 34 ms)
       reconnect_backoff: [0.1, 2.0]  # * first and longest wait between reconnect attempts [s]
     joints:                       # one entry per servo, in bus order
       - name: shoulder_rotation   # joint name used on every topic
@@ -35,6 +36,7 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
         default_speed: 0.80       # speed of POSITION commands [rad/s], <= max_velocity
         tolerance: 0.02           # |position - goal| that counts as reached [rad]
 
+The parameter server cannot hold null, so optional keys are left out there rather than set to null.
 Every problem found is reported at once, each naming the joint (or ``bus``) and what is wrong, so a
 bad file is fixed in one pass rather than one error per start-up.
 """

@@ -1,0 +1,25 @@
+<launch>
+  <!-- The Bento Arm driver. With sim:=true the servo-bus emulator stands in for the arm:
+         roslaunch bento_controller bento_arm.launch sim:=true
+       On the arm (U2D2 named /dev/bento_arm by config/udev/99-bento-arm.rules):
+         roslaunch bento_controller bento_arm.launch
+         roslaunch bento_controller bento_arm.launch port:=/dev/ttyUSB0 config:=$(rospack find bento_controller)/config/wrist_hand_3dof.yaml -->
+  <arg name="config" default="$(find bento_controller)/config/bento_arm.yaml" doc="arm configuration: bus settings and joints"/>
+  <arg name="port" default="" doc="serial device; empty: bus.port of the configuration"/>
+  <arg name="sim" default="false" doc="run against the emulated servo bus instead of the arm"/>
+  <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="path the emulator links its pseudo-terminal to (sim:=true)"/>
+  <arg name="connect_timeout" default="10.0" doc="how long the driver waits for the port to appear [s]"/>
+  <arg name="output" default="screen"/>
+
+  <node if="$(arg sim)" pkg="bento_controller" type="dynamixel_sim" name="dynamixel_sim" output="$(arg output)">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="link" value="$(arg sim_link)"/>
+  </node>
+
+  <node pkg="bento_controller" type="bento_controller" name="bento_controller" output="$(arg output)" required="true">
+    <rosparam command="load" file="$(arg config)"/>
+    <param if="$(arg sim)" name="port" value="$(arg sim_link)"/>
+    <param unless="$(arg sim)" name="port" value="$(arg port)"/>
+    <param name="connect_timeout" value="$(arg connect_timeout)"/>
+  </node>
+</launch>
