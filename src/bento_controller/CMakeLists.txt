@@ -6,6 +6,7 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs dynamic_reconfigure mess
 catkin_python_setup()
 
 add_message_files(FILES EmgProcessed.msg JointCommand.msg MotorState.msg MotorStateArray.msg)
+add_service_files(FILES InjectFault.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 # bento_trigno's online tuning (rqt_reconfigure); must come before catkin_package().
@@ -13,7 +14,7 @@ generate_dynamic_reconfigure_options(cfg/BentoTrigno.cfg)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs dynamic_reconfigure message_runtime sensor_msgs std_msgs std_srvs)
 
-catkin_install_python(PROGRAMS nodes/bento_trigno
+catkin_install_python(PROGRAMS nodes/bento_trigno nodes/dynamixel_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
