@@ -23,4 +23,5 @@ install(DIRECTORY config launch
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/bento_trigno.test)
+  add_rostest(test/dynamixel_sim.test)
 endif()
