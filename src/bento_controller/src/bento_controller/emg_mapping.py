@@ -30,6 +30,10 @@ from scipy.signal import lfilter
 #: The thesis's exponential-average weight per EMG sample (2 kHz): a time constant of ~27 samples.
 DEFAULT_TAU = 0.037
 
+#: Command rate [Hz] and EMG watchdog [s] when a configuration leaves them out (as in the shipped preset).
+DEFAULT_RATE = 50.0
+DEFAULT_WATCHDOG_TIMEOUT = 0.1
+
 FILTER_TYPES = ("exponential", "window")
 COMBINE_MODES = ("mean", "max")
 
@@ -97,6 +101,7 @@ class ExponentialMav:
         return smoothed
 
     def spec(self) -> dict[str, Any]:
+        """The ``filter`` configuration section that rebuilds this filter."""
         return {"type": "exponential", "tau": self.tau}
 
 
@@ -144,10 +149,11 @@ class WindowedMav:
         return smoothed
 
     def spec(self) -> dict[str, Any]:
+        """The ``filter`` configuration section that rebuilds this filter."""
         return {"type": "window", "window": self.window}
 
 
-def make_filter(spec: Mapping[str, Any], n_channels: int):
+def make_filter(spec: Mapping[str, Any], n_channels: int) -> ExponentialMav | WindowedMav:
     """Build the smoothing filter a configuration's ``filter`` section describes.
 
     ``{"type": "exponential", "tau": 0.037}`` (the thesis's default) or ``{"type": "window", "window": N}``
@@ -177,6 +183,8 @@ def scale_to_unit(x: np.ndarray, threshold: np.ndarray, maximum: np.ndarray) -> 
     x = np.asarray(x, dtype=np.float64)
     threshold = np.asarray(threshold, dtype=np.float64)
     maximum = np.asarray(maximum, dtype=np.float64)
+    if np.any(maximum <= threshold):
+        raise ValueError("scale_to_unit needs maximum > threshold")
     return np.clip((x - threshold) / (maximum - threshold), 0.0, 1.0)
 
 
@@ -336,8 +344,8 @@ class EmgMapping:
         channels: Sequence[ChannelSettings],
         groups: Sequence[ProportionalGroup],
         filter_spec: Mapping[str, Any] | None = None,
-        rate: float = 50.0,
-        watchdog_timeout: float = 0.1,
+        rate: float = DEFAULT_RATE,
+        watchdog_timeout: float = DEFAULT_WATCHDOG_TIMEOUT,
     ) -> None:
         _check_channels(channels)
         joint_names = [j.name for g in groups for j in g.joints]
@@ -433,8 +441,10 @@ class EmgMapping:
             channels,
             groups,
             filter_spec=config.get("filter", {"type": "exponential", "tau": DEFAULT_TAU}),
-            rate=_number(config.get("rate", 50.0), "rate"),
-            watchdog_timeout=_number(config.get("watchdog_timeout", 0.1), "watchdog_timeout"),
+            rate=_number(config.get("rate", DEFAULT_RATE), "rate"),
+            watchdog_timeout=_number(
+                config.get("watchdog_timeout", DEFAULT_WATCHDOG_TIMEOUT), "watchdog_timeout"
+            ),
         )
 
     def to_config(self) -> dict[str, Any]:

@@ -127,6 +127,11 @@ def test_scale_threshold_gives_zero_max_gives_one_and_caps():
     )
 
 
+def test_scale_refuses_an_empty_range():
+    with pytest.raises(ValueError, match="maximum > threshold"):
+        scale_to_unit(np.array([1.0]), 0.5, 0.5)
+
+
 def test_scale_broadcasts_per_channel():
     out = scale_to_unit(np.array([[1.0, 1.0], [3.0, 3.0]]), np.array([0.0, 1.0]), np.array([2.0, 5.0]))
     np.testing.assert_allclose(out, [[0.5, 0.0], [1.0, 0.5]])
