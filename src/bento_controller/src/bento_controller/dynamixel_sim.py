@@ -73,6 +73,8 @@ class DynamixelSim:
         self.slave_path: str | None = None
         self.vanished = False
         self.stats = {"packets": 0, "replies": 0, "bytes_in": 0, "bytes_out": 0, "resyncs": 0, "reopens": 0}
+        # How late replies left against their modelled wire time (scheduling, load) [s].
+        self.lateness = {"count": 0, "total_s": 0.0, "max_s": 0.0}
         self._master: int | None = None
         self._slave: int | None = None
         self._wake_r, self._wake_w = os.pipe()
@@ -323,6 +325,16 @@ class DynamixelSim:
             if master is not None and master in readable:
                 self._receive(master)
 
+    def timing_report(self) -> str:
+        """Packets served and how late replies left against their wire time."""
+        with self.lock:
+            n = self.lateness["count"]
+            mean = self.lateness["total_s"] / n if n else 0.0
+            return (
+                f"{self.stats['packets']} packets, {self.stats['replies']} replies; reply lateness "
+                f"mean {mean * 1e6:.0f} us, max {self.lateness['max_s'] * 1e6:.0f} us over {n} bursts"
+            )
+
     def _next_timeout(self, now: float) -> float:
         timeout = ADVANCE_PERIOD_S
         if self._outbox:
@@ -342,8 +354,12 @@ class DynamixelSim:
 
     def _flush_due(self, now: float) -> None:
         while self._outbox and self._outbox[0][0] <= now:
-            _, data = self._outbox.popleft()
+            due, data = self._outbox.popleft()
             self._write(data)
+            late = time.monotonic() - due
+            self.lateness["count"] += 1
+            self.lateness["total_s"] += late
+            self.lateness["max_s"] = max(self.lateness["max_s"], late)
 
     def _write(self, data: bytes) -> None:
         if self._master is None:
@@ -524,6 +540,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             pass
     finally:
         sim.stop()
+        print(f"dynamixel_sim: {sim.timing_report()}", flush=True)
     return 0
 
 
