@@ -14,7 +14,7 @@ generate_dynamic_reconfigure_options(cfg/BentoTrigno.cfg)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs dynamic_reconfigure message_runtime sensor_msgs std_msgs std_srvs)
 
-catkin_install_python(PROGRAMS nodes/bento_controller nodes/bento_trigno nodes/dynamixel_sim
+catkin_install_python(PROGRAMS nodes/${PROJECT_NAME} nodes/bento_trigno nodes/dynamixel_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
@@ -23,7 +23,7 @@ install(DIRECTORY config launch
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/bento_arm_sim.test)
-  add_rostest(test/bento_controller.test)
+  add_rostest(test/${PROJECT_NAME}.test)
   add_rostest(test/bento_trigno.test)
   add_rostest(test/dynamixel_sim.test)
 endif()
