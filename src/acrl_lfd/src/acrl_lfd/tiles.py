@@ -142,7 +142,8 @@ class TileCoder:
             start += n * per_tiling
         self._scale = np.vstack(scale).astype(float)
         self._disp = np.vstack(disp).astype(float)
-        self._divisor = np.vstack(divisor).astype(float)
+        self._disp_half = self._disp + 0.5
+        self._inverse = 1.0 / np.vstack(divisor).astype(float)
         self._top = np.vstack(top).astype(float)
         self._strides = np.vstack(strides).astype(float)
         self._tiling_base = np.concatenate(base).astype(float)
@@ -201,27 +202,51 @@ class TileCoder:
         if obs.ndim != len(lead) + 2 or obs.shape[-2:] != (self.history, self.num_signals):
             want = f"{self.history} observation(s) of {self.num_signals} signals"
             raise ValueError(f"expected {'a batch of ' if batch else ''}{want}, got shape {obs.shape}")
+        return self._clamp(obs)
+
+    @staticmethod
+    def _clamp(obs: np.ndarray) -> np.ndarray:
         if not np.isfinite(obs).all():
             raise ValueError(f"non-finite input to the tile coder: {obs.tolist()}")
-        return np.clip(obs, 0.0, 1.0)
+        clamped = np.maximum(obs, 0.0)
+        return np.minimum(clamped, 1.0, out=clamped)
 
     def _coords(self, obs: np.ndarray) -> np.ndarray:
-        q = np.floor(obs[..., None, :] * self._scale)
-        q += self._disp
-        np.floor_divide(q, self._divisor, out=q)
+        # floor((q + d) / n) for integers q + d, as floor((q + d + 1/2) * (1/n)): the half keeps the product
+        # clear of rounding at exact multiples of n, and multiplying is much cheaper than floor_divide
+        q = obs[..., None, :] * self._scale
+        np.floor(q, out=q)
+        q += self._disp_half
+        q *= self._inverse
+        np.floor(q, out=q)
         return np.minimum(q, self._top, out=q)
 
     def coordinates(self, x: Any) -> np.ndarray:
         """Integer tile coordinates, shape (history, tilings per observation, signals); rows newest first."""
         return self._coords(self._window(x, False)).astype(np.int64)
 
-    def _ids(self, obs: np.ndarray) -> np.ndarray:
+    def _ids(self, obs: np.ndarray, lags: bool = True) -> np.ndarray:
         c = self._coords(obs)
         c *= self._strides
         ids = c.sum(axis=-1)
         ids += self._tiling_base
-        ids += self._lag_base
+        if lags:
+            ids += self._lag_base
         return ids.reshape(*obs.shape[:-2], -1).astype(np.intp)
+
+    def _finish(self, ids: np.ndarray) -> np.ndarray:
+        if self.memory_size is not None:
+            ids = (
+                self._table[ids]
+                if self._table is not None
+                else hash_indices(ids, self.memory_size, self.hash_seed)
+            )
+        if not self.bias:
+            return ids
+        out = np.empty((*ids.shape[:-1], ids.shape[-1] + 1), dtype=np.intp)
+        out[..., :-1] = ids
+        out[..., -1] = self.bias_index
+        return out
 
     def tile_ids(self, x: Any) -> np.ndarray:
         """Unhashed ids of the active tiles (no bias), shape (history * tilings per observation,)."""
@@ -292,3 +317,46 @@ class History:
     def window(self) -> np.ndarray:
         """The current (k, d) window, newest first."""
         return self._window
+
+
+class HistoryCoder:
+    """Feeds a coder with ``history = k`` one observation at a time, coding each observation only once.
+
+    The tiles of the older lags are kept from when their observation was new, so a step costs one
+    observation's coding whatever ``k`` is. ``push`` returns exactly ``coder.active`` of the window that
+    :class:`History` would hold (the first observation fills every lag).
+
+    Args:
+        coder: the tile coder.
+        batch: code this many independent streams at once (one per learner), or None for one stream.
+    """
+
+    def __init__(self, coder: TileCoder, batch: int | None = None) -> None:
+        self.coder = coder
+        self.batch = None if batch is None else int(batch)
+        lead = () if self.batch is None else (self.batch,)
+        self._lead = lead
+        self._ring = np.zeros((*lead, coder.history, coder.tilings_per_observation), dtype=np.intp)
+        self._lag_base = (np.arange(coder.history) * coder.tiles_per_observation).astype(np.intp)[:, None]
+        self._count = 0
+
+    def reset(self) -> None:
+        """Forget all observations (start of a new session)."""
+        self._count = 0
+
+    def push(self, obs: Any) -> np.ndarray:
+        """Add the newest observation(s), (num_signals,) or (batch, num_signals); return the features."""
+        c = self.coder
+        o = np.asarray(obs, dtype=float)
+        if o.shape != (*self._lead, c.num_signals):
+            raise ValueError(f"expected observations of shape {(*self._lead, c.num_signals)}, got {o.shape}")
+        newest = c._ids(c._clamp(o)[..., None, :], lags=False)
+        ring = self._ring
+        if self._count == 0:
+            ring[...] = newest[..., None, :]
+        else:
+            ring[..., 1:, :] = ring[..., :-1, :]
+            ring[..., 0, :] = newest
+        self._count += 1
+        ids = ring + self._lag_base
+        return c._finish(ids.reshape(*self._lead, -1))

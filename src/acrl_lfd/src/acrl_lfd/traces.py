@@ -8,13 +8,15 @@ except that entries below the cutoff are zero.
 How the work is kept small:
 
 * The weights of the features in the set are mirrored into compact arrays next to their traces, so the
-  per-step ``w += alpha delta e`` runs over contiguous memory of the set's size; the full weight arrays are
-  only read when a feature enters the set and written when it leaves (or on :meth:`sync`).
+  per-step ``w += alpha delta e`` runs over contiguous memory of the set's size (one BLAS axpy per weight
+  vector); the full weight arrays are only read when a feature enters the set and written when it leaves
+  (or on :meth:`sync`).
 * All traces share one scale factor: decaying them is one multiplication of a float, and stored values are
   brought back to unit scale before the factor underflows.
 * Learners (one per joint, or one per prediction) are stacked, each with its own segment of the compact
-  arrays, so one numpy call serves all of them; the per-step cost barely grows with their number.
+  arrays, so one numpy call serves all of them.
 * Entries below the cutoff are removed every ``cull_interval`` steps (they are then a little smaller still).
+* Fancy indexing is done on flat 1-D views (several times faster than on 2-D arrays in numpy 1.x).
 
 A repeated index within one feature vector (a hash collision) counts as a feature of value 2: sums over the
 positions count it twice, and trace additions are applied once per occurrence.
@@ -23,9 +25,12 @@ positions count it twice, and trace additions are applied once per occurrence.
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import blas
 
 # Stored traces are rescaled to their true values when the shared decay factor falls below this.
 _RESCALE_BELOW = 1e-120
+
+_axpy = blas.daxpy
 
 
 def repeat_chain(positions: np.ndarray, marks: np.ndarray) -> list:
@@ -51,7 +56,8 @@ class ActiveTraces:
     """Weights and sparse traces of ``learners`` independent learners over ``num_features`` each.
 
     Row ``r`` of the weights pairs with row ``r`` of the traces (critic w / e_v, mean u_mu / e_mu, ...).
-    A feature ``i`` of learner ``j`` has the global id ``j * num_features + i``.
+    A feature ``i`` of learner ``j`` has the global id ``j * num_features + i``; its entry in the set has a
+    flat position ``j * capacity + slot``.
 
     Args:
         rows: weight vectors (and traces) per learner.
@@ -81,8 +87,11 @@ class ActiveTraces:
         self.cutoff = float(cutoff)
         self.cull_interval = int(cull_interval)
         self.repeats = bool(repeats)
-        self.full = np.zeros((self.rows, self.learners * self.num_features))
-        self.pos = np.full(self.learners * self.num_features, -1, dtype=np.intp)
+        total = self.learners * self.num_features
+        self.full = np.zeros((self.rows, total))
+        self._full_flat = self.full.reshape(-1)
+        self._full_rows = (np.arange(self.rows) * total).astype(np.intp)[:, None]
+        self.pos = np.full(total, -1, dtype=np.intp)
         self.count = np.zeros(self.learners, dtype=np.intp)
         self.width = 0
         self.scale = 1.0
@@ -95,18 +104,24 @@ class ActiveTraces:
         r, j = self.rows, self.learners
         self.capacity = capacity
         self.ids = np.zeros((j, capacity), dtype=np.intp)
+        self.ids_flat = self.ids.reshape(-1)
         # weights (rows 0..r-1) and traces (rows r..2r-1) side by side, so one gather reads both
         self.both = np.zeros((2 * r, j, capacity))
         self.w = self.both[:r]
         self.e = self.both[r:]
-        self._tmp = np.empty((r, j, capacity))
-        self.ids_flat = self.ids.reshape(-1)
         self.both_flat = self.both.reshape(2 * r, -1)
         self.w_flat = self.both_flat[:r]
         self.e_flat = self.both_flat[r:]
+        self._all = self.both.reshape(-1)
+        stride = j * capacity
+        self._w_rows = (np.arange(r) * stride).astype(np.intp)[:, None]
+        self._e_rows = self._w_rows + r * stride
+        self._both_rows = (np.arange(2 * r) * stride).astype(np.intp)[:, None]
+        self._tmp = np.empty((r, j, capacity))
         self._marks = np.zeros(j * capacity, dtype=np.intp)
         self._base = (np.arange(j) * capacity).astype(np.intp)
         self._slots = np.arange(capacity)
+        self._pairs = [(self.w[a, b], self.e[a, b]) for a in range(r) for b in range(j)]
 
     def _grow(self, needed: int) -> None:
         capacity = self.capacity
@@ -125,6 +140,12 @@ class ActiveTraces:
         j, k = np.nonzero(mask)
         return self._base[j] + k
 
+    def _read_full(self, ids: np.ndarray) -> np.ndarray:
+        return self._full_flat[ids + self._full_rows]
+
+    def _write_full(self, ids: np.ndarray, values: np.ndarray) -> None:
+        self._full_flat[ids + self._full_rows] = values
+
     # -- membership ---------------------------------------------------------------------------------------
 
     def insert(self, ids: np.ndarray) -> np.ndarray:
@@ -136,7 +157,11 @@ class ActiveTraces:
         missing = p < 0
         if not missing.any():
             return p
-        new = np.unique(ids[missing]) if self.repeats else ids[missing]
+        new = ids[missing]
+        if self.repeats:  # keep one of each repeated id, in order (pos is overwritten below anyway)
+            order = np.arange(new.size)
+            self.pos[new] = order
+            new = new[self.pos[new] == order]
         learner = new // self.num_features
         added = np.bincount(learner, minlength=self.learners)
         total = self.count + added
@@ -147,10 +172,10 @@ class ActiveTraces:
         shift = self._base + total - np.cumsum(added)
         flat = shift[learner] + np.arange(new.size)
         self.ids_flat[flat] = new
-        self.w_flat[:, flat] = self.full[:, new]
+        self._all[flat + self._w_rows] = self._read_full(new)
         self.pos[new] = flat
         self.count = total
-        self.width = top if top > self.width else self.width
+        self.width = max(top, self.width)
         return self.pos[ids]
 
     def chain(self, positions: np.ndarray) -> list:
@@ -159,11 +184,11 @@ class ActiveTraces:
 
     def read(self, ids: np.ndarray) -> np.ndarray:
         """Current weights (rows, len(ids)) of any global ids, in the set or not (no learning)."""
-        values = self.full[:, ids]
+        values = self._read_full(ids)
         p = self.pos[ids]
         inside = p >= 0
         if inside.any():
-            values[:, inside] = self.w_flat[:, p[inside]]
+            values[:, inside] = self.w_flat.take(p[inside], axis=1)
         return values
 
     # -- per-step operations ------------------------------------------------------------------------------
@@ -171,19 +196,19 @@ class ActiveTraces:
     def sums(self, positions: np.ndarray, m: int, row: int | None = None) -> np.ndarray:
         """Per-learner weight sums at ``positions`` (``m`` per learner): (rows, learners), or one row."""
         if row is None:
-            return self.w_flat[:, positions].reshape(self.rows, self.learners, m).sum(axis=2)
-        return self.w_flat[row, positions].reshape(self.learners, m).sum(axis=1)
+            return self.w_flat.take(positions, axis=1).reshape(self.rows, self.learners, m).sum(axis=2)
+        return self.w_flat[row].take(positions).reshape(self.learners, m).sum(axis=1)
 
     def both_sums(self, positions: np.ndarray, m: int) -> np.ndarray:
         """Per-learner sums at ``positions`` of the weights and the stored traces: (2 rows, learners).
 
         Rows ``rows..2 rows-1`` are in stored units: multiply by :attr:`scale` for the true traces.
         """
-        return self.both_flat[:, positions].reshape(2 * self.rows, self.learners, m).sum(axis=2)
+        return self.both_flat.take(positions, axis=1).reshape(2 * self.rows, self.learners, m).sum(axis=2)
 
     def trace_sums(self, positions: np.ndarray, m: int, row: int = 0) -> np.ndarray:
         """Per-learner sums of the (true) traces of one row at ``positions``."""
-        return self.e_flat[row, positions].reshape(self.learners, m).sum(axis=1) * self.scale
+        return self.e_flat[row].take(positions).reshape(self.learners, m).sum(axis=1) * self.scale
 
     def decay(self, factor: float) -> None:
         """Multiply every trace by ``factor`` (a change of the shared scale)."""
@@ -199,22 +224,25 @@ class ActiveTraces:
         Every occurrence of a repeated position counts.
         """
         stored = np.repeat(amounts * (1.0 / self.scale), m, axis=1)
-        self.e_flat[:, positions] += stored
+        where = positions + self._e_rows
+        self._all[where] += stored
         for lost in chain:
-            self.e_flat[:, positions[lost]] += stored[:, lost]
+            self._all[where[:, lost]] += stored[:, lost]
 
     def add_weights(self, row: int, positions: np.ndarray, amounts: np.ndarray, chain: list) -> None:
         """Add ``amounts`` (len(positions),) to one weight row at ``positions``, every occurrence counted."""
-        self.w_flat[row, positions] += amounts
+        w = self.w_flat[row]
+        w[positions] += amounts
         for lost in chain:
-            self.w_flat[row, positions[lost]] += amounts[lost]
+            w[positions[lost]] += amounts[lost]
 
     def step_weights(self, coefficients: np.ndarray) -> None:
         """``w[r, j] += coefficients[r, j] * e[r, j]`` over the set, for every row and learner."""
-        width = self.width
-        tmp = self._tmp[:, :, :width]
-        np.multiply(self.e[:, :, :width], (coefficients * self.scale)[:, :, None], out=tmp)
-        self.w[:, :, :width] += tmp
+        counts = self.count.tolist() * self.rows
+        scaled = (coefficients * self.scale).ravel().tolist()
+        for (w, e), k, a in zip(self._pairs, counts, scaled):
+            if k:
+                _axpy(e[:k], w[:k], a=a)
 
     def due(self) -> bool:
         """True on the steps when entries below the cutoff are to be removed."""
@@ -234,9 +262,9 @@ class ActiveTraces:
             return 0
         gone = self._base[gone_j] + gone_k
         gone_ids = self.ids_flat[gone]
-        self.full[:, gone_ids] = self.w_flat[:, gone]
+        self._write_full(gone_ids, self._all[gone + self._w_rows])
         self.pos[gone_ids] = -1
-        self.e_flat[:, gone] = 0.0
+        self._all[gone + self._e_rows] = 0.0
         new_slot = np.cumsum(keep, axis=1) - 1
         kj, kk = np.nonzero(keep)
         moved = new_slot[kj, kk] != kk
@@ -245,9 +273,9 @@ class ActiveTraces:
             src = self._base[kj[moved]] + kk[moved]
             dst = self._base[kj[moved]] + new_slot[kj[moved], kk[moved]]
             self.ids_flat[dst] = self.ids_flat[src]
-            both = self.both_flat[:, src]
-            self.e_flat[:, src] = 0.0
-            self.both_flat[:, dst] = both
+            values = self._all[src + self._both_rows]
+            self._all[src + self._e_rows] = 0.0
+            self._all[dst + self._both_rows] = values
             self.pos[self.ids_flat[dst]] = dst
         self.count = keep.sum(axis=1).astype(np.intp)
         self.width = int(self.count.max())
@@ -258,13 +286,13 @@ class ActiveTraces:
     def sync(self) -> None:
         """Write the compact weights back into the full arrays (the set is kept)."""
         valid = self._valid_flat()
-        self.full[:, self.ids_flat[valid]] = self.w_flat[:, valid]
+        self._write_full(self.ids_flat[valid], self._all[valid + self._w_rows])
 
     def clear(self) -> None:
         """Write the weights back and drop every entry (all traces become zero)."""
         valid = self._valid_flat()
         ids = self.ids_flat[valid]
-        self.full[:, ids] = self.w_flat[:, valid]
+        self._write_full(ids, self._all[valid + self._w_rows])
         self.pos[ids] = -1
         self.e[:, :, : self.width] = 0.0
         self.count[:] = 0

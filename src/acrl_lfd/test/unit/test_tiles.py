@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import History, TileCoder, hash_indices, tiles3_coordinates
+from acrl_lfd.tiles import History, HistoryCoder, TileCoder, hash_indices, tiles3_coordinates
 
 
 def _coder(name: str) -> TileCoder:
@@ -198,3 +198,29 @@ def test_indices_independent_of_visit_order():
 def test_hash_values_are_fixed():
     """Stored policies rely on these exact indices: changing the hash is a format change."""
     assert hash_indices(np.array([0, 1, 2, 3, 108799]), 2048, 1).tolist() == [1524, 1127, 1602, 393, 532]
+
+
+@pytest.mark.parametrize("batch", [None, 3])
+def test_history_coder_equals_coding_the_window(batch):
+    c = _coder("study2")
+    stream = HistoryCoder(c, batch)
+    windows = [History(c.history, c.num_signals) for _ in range(batch or 1)]
+    rng = np.random.default_rng(9)
+    for step in range(12):
+        if step == 7:
+            stream.reset()
+            for h in windows:
+                h.reset()
+        obs = rng.uniform(-0.2, 1.2, size=(batch or 1, c.num_signals))
+        got = stream.push(obs if batch else obs[0])
+        want = np.stack([c.active(h.push(o)) for h, o in zip(windows, obs)])
+        np.testing.assert_array_equal(got, want if batch else want[0])
+    np.testing.assert_array_equal(c.active_batch(np.stack([h.window for h in windows])), np.atleast_2d(got))
+    with pytest.raises(ValueError, match="shape"):
+        stream.push(np.zeros(7))
+
+
+def test_batch_coding_equals_one_at_a_time():
+    c = _coder("study1")
+    x = np.random.default_rng(2).random((3, 4))
+    np.testing.assert_array_equal(c.active_batch(x), np.stack([c.active(r) for r in x]))
