@@ -1,0 +1,42 @@
+"""bento_trigno.launch and emg_control.launch resolve, with each argument combination, to the right nodes."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+roslaunch = pytest.importorskip("roslaunch.config")
+xmlloader = pytest.importorskip("roslaunch.xmlloader")
+rospkg = pytest.importorskip("rospkg")
+
+LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
+
+
+def load(name: str, *args: str):
+    try:
+        rospkg.RosPack().get_path("delsys_trigno")
+    except rospkg.ResourceNotFound:
+        pytest.skip("the workspace environment is not sourced (run under tools/env.sh)")
+    config = roslaunch.ROSLaunchConfig()
+    xmlloader.XmlLoader().load(os.path.join(LAUNCH, name), config, argv=["roslaunch", *args], verbose=False)
+    return sorted(n.name for n in config.nodes), {k: p.value for k, p in config.params.items()}
+
+
+def test_bento_trigno_alone_and_with_the_emulated_base_station():
+    nodes, params = load("bento_trigno.launch")
+    assert nodes == ["bento_trigno"]
+    assert params["/bento_trigno/config_file"].endswith("config/bento_trigno.yaml")
+    assert params["/bento_trigno/save_file"] == ""
+    nodes, params = load("bento_trigno.launch", "sim:=true", "config:=tuned.yaml", "save_file:=out.yaml")
+    assert nodes == ["bento_trigno", "trigno", "trigno_sim"]
+    assert params["/bento_trigno/config_file"] == "tuned.yaml"
+    assert params["/bento_trigno/save_file"] == "out.yaml"
+
+
+def test_emg_control_brings_up_the_chain():
+    nodes, _ = load("emg_control.launch", "sim:=true")
+    assert nodes == ["bento_controller", "bento_trigno", "dynamixel_sim", "trigno", "trigno_sim"]
+    nodes, params = load("emg_control.launch", "arm:=false", "host:=192.168.1.20")
+    assert nodes == ["bento_trigno", "trigno"]
+    assert params["/trigno/host"] == "192.168.1.20"
