@@ -1,0 +1,36 @@
+# trigno node: the Trigno Control Utility's SDK server and what to publish from it.
+host: 127.0.0.1              # the TCU laptop
+command_port: 50040
+emg_port: 50041              # legacy / backwards-compatible EMG, 16 floats per sample
+acc_port: 50042              # legacy ACC, 48 floats per sample
+im_emg_port: 50043           # IM / Avanti EMG
+im_aux_port: 50044           # IM / Avanti AUX, 144 floats per sample
+sensors: []                  # sensors to publish (1-16); empty = every paired sensor
+emg_stream: emg              # emg (port 50041) or im_emg (port 50043)
+acc: true                    # publish /trigno/acc from port 50042
+imu: auto                    # /trigno/imu from port 50044: auto (when a sensor is in IMU/orientation mode), on, off
+backwards_compatibility: true  # BACKWARDS COMPATIBILITY ON|OFF at connect; null leaves the TCU setting
+upsample: true               # UPSAMPLE ON|OFF at connect; with either on, EMG is 27 samples per frame (2000 Hz)
+little_endian: true          # ENDIAN LITTLE|BIG at connect
+emg_batch_size: 27           # EMG samples per /trigno/emg message (27 = one 13.5 ms frame)
+aux_batch_size: 2            # AUX samples per /trigno/acc and /trigno/imu message (2 = one frame)
+frame_id: trigno
+# connection handling [s]
+connect_timeout: 3.0
+command_timeout: 3.0
+start_timeout: 10.0          # START can take seconds on a real TCU
+stop_timeout: 1.0
+stall_timeout: 0.5           # no data this long: diagnostics WARN "stalled"
+reconnect_after_stall: 3.0   # no data this long: drop the session and reconnect
+backoff_initial: 0.5         # reconnect delays double from this ...
+backoff_max: 5.0             # ... up to this
+# sample accounting and time stamps
+gap_threshold: 0.25          # newest sample later than predicted by this much [s] = frames were lost
+clock_window: 2.0            # window of the arrival-time minimum filter [s]
+max_slew: 0.002              # how fast the time anchor may move [s per s]
+latency: 0.0                 # known fixed transport latency subtracted from arrival times [s]
+emg_limit: 0.1               # |EMG| above this [V] cannot be real: the stream is misaligned
+aux_limit: 10000.0           # same for AUX values (g, deg/s, uT)
+realign_after: 2             # consecutive implausible reads before the session is restarted
+resume_after_stopped: true   # restart streaming when the TCU reports STOPPED
+diagnostics_period: 1.0      # [s]

@@ -1,0 +1,236 @@
+"""Data-port decoding and sample accounting.
+
+The data ports carry no headers, counters or checksums: alignment is kept only by splitting the byte
+stream on whole samples, and loss can only be seen against time. So every sample is counted, each
+stream keeps a global sample index across reconnections, and time comes from that index anchored
+to arrival times rather than from the arrival times themselves.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+
+import numpy as np
+
+from delsys_trigno.protocol import BYTES_PER_VALUE
+
+# Smallest non-zero magnitude a real sample can have; float32 read at the wrong byte offset gives
+# values spread over the whole exponent range, mostly far below this or far above the range.
+TINY_MAGNITUDE = 1e-30
+
+
+class SampleFramer:
+    """Turns arbitrary byte chunks into whole samples (rows of `channels` float32) and keeps the rest."""
+
+    def __init__(self, channels: int, byteorder: str = "<") -> None:
+        if channels <= 0:
+            raise ValueError("channels must be positive")
+        self.channels = channels
+        self.sample_bytes = channels * BYTES_PER_VALUE
+        self._dtype = np.dtype(byteorder + "f4")
+        self._buffer = bytearray()
+        self.samples = 0
+        self.bytes_received = 0
+
+    @property
+    def partial_bytes(self) -> int:
+        return len(self._buffer)
+
+    def feed(self, data: bytes) -> np.ndarray:
+        """Add bytes; return the complete samples, shape (n, channels), float32 in native order."""
+        self.bytes_received += len(data)
+        self._buffer.extend(data)
+        n = len(self._buffer) // self.sample_bytes
+        if n == 0:
+            return np.empty((0, self.channels), dtype=np.float32)
+        used = n * self.sample_bytes
+        rows = np.frombuffer(bytes(self._buffer[:used]), dtype=self._dtype).reshape(n, self.channels)
+        del self._buffer[:used]
+        self.samples += n
+        return rows.astype(np.float32)
+
+    def reset(self) -> int:
+        """Forget a partial sample (the connection ended inside it); return how many bytes were dropped."""
+        dropped = len(self._buffer)
+        self._buffer.clear()
+        return dropped
+
+
+def count_implausible(rows: np.ndarray, limit: float) -> int:
+    """Rows holding a value no sensor produces: non-finite, beyond `limit`, or absurdly tiny."""
+    if rows.size == 0:
+        return 0
+    magnitude = np.abs(rows)
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(rows) | (magnitude > limit) | ((magnitude < TINY_MAGNITUDE) & (magnitude > 0))
+    return int(np.count_nonzero(bad.any(axis=1)))
+
+
+class SampleClock:
+    """Time of sample k = t0 + k / rate, with t0 following the lower envelope of arrival times.
+
+    Each arrival of samples up to index n-1 gives an anchor estimate a = arrival - (n-1)/rate - latency;
+    network and scheduling delays only ever make a later, so the minimum over a sliding window is the
+    best estimate. t0 moves toward that minimum by at most `max_slew` seconds per second, so jitter
+    never makes stamps jump and a drifting base-station crystal is followed.
+    """
+
+    def __init__(
+        self, rate: float, window: float = 2.0, max_slew: float = 0.002, latency: float = 0.0
+    ) -> None:
+        if rate <= 0:
+            raise ValueError("rate must be positive")
+        self.rate = rate
+        self.window = window
+        self.max_slew = max_slew
+        self.latency = latency
+        self.t0: float | None = None
+        self._minima: collections.deque[tuple[float, float]] = collections.deque()
+        self._last_arrival: float | None = None
+        self.last_residual = 0.0
+
+    def reset(self) -> None:
+        self.t0 = None
+        self._minima.clear()
+        self._last_arrival = None
+
+    def time_of(self, index: int) -> float:
+        if self.t0 is None:
+            raise RuntimeError("the sample clock has no anchor yet")
+        return self.t0 + index / self.rate
+
+    def residual(self, end_index: int, arrival: float) -> float:
+        """How much later than predicted the sample `end_index - 1` arrived (positive = late)."""
+        return arrival - self.latency - self.time_of(end_index - 1)
+
+    def update(self, end_index: int, arrival: float) -> None:
+        """Samples up to `end_index - 1` have been received at `arrival`."""
+        anchor = arrival - self.latency - (end_index - 1) / self.rate
+        if self.t0 is None:
+            self.t0 = anchor
+            self._last_arrival = arrival
+        self.last_residual = anchor - self.t0
+        minima = self._minima
+        while minima and minima[-1][1] >= anchor:
+            minima.pop()
+        minima.append((arrival, anchor))
+        while minima and minima[0][0] < arrival - self.window:
+            minima.popleft()
+        assert self._last_arrival is not None
+        dt = max(0.0, arrival - self._last_arrival)
+        self._last_arrival = arrival
+        step = self.max_slew * dt
+        error = minima[0][1] - self.t0
+        self.t0 += min(step, max(-step, error))
+
+
+class StreamTracker:
+    """Global sample index, loss accounting and stamps for one data stream across reconnections.
+
+    A gap is declared when, after everything available was read, the newest sample is later than
+    predicted by more than `gap_threshold`: a backlog delivered after a network stall arrives in one
+    burst and is not a gap, while frames the server never sent leave the stream late for good.
+    Missing samples are counted in whole frames, which is how the server produces them.
+    """
+
+    def __init__(
+        self,
+        rate: float,
+        samples_per_frame: int,
+        gap_threshold: float = 0.25,
+        clock_window: float = 2.0,
+        max_slew: float = 0.002,
+        latency: float = 0.0,
+    ) -> None:
+        self.samples_per_frame = samples_per_frame
+        self.gap_threshold = gap_threshold
+        self.clock = SampleClock(rate, clock_window, max_slew, latency)
+        self.next_index = 0
+        self.received = 0
+        self.dropped = 0
+        self.gaps = 0
+        self._new_session = True
+
+    @property
+    def rate(self) -> float:
+        return self.clock.rate
+
+    def set_rate(self, rate: float, samples_per_frame: int) -> None:
+        """A new session may run at a different rate: keep the time line, restart the anchor."""
+        if rate != self.clock.rate:
+            self.clock = SampleClock(rate, self.clock.window, self.clock.max_slew, self.clock.latency)
+        self.samples_per_frame = samples_per_frame
+
+    def new_session(self) -> None:
+        """Streaming (re)started: the server's own count starts again at zero."""
+        self._new_session = True
+
+    def on_samples(self, count: int, arrival: float) -> tuple[int, int]:
+        """Account for `count` samples read at `arrival`; return (global first index, samples missed)."""
+        if count <= 0:
+            return self.next_index, 0
+        clock = self.clock
+        missed = 0
+        if clock.t0 is None:
+            first = self.next_index
+        elif self._new_session:
+            predicted_last = (arrival - clock.latency - clock.t0) * clock.rate
+            first = max(self.next_index, math.ceil(predicted_last - count + 1))
+            missed = first - self.next_index
+        else:
+            late = clock.residual(self.next_index + count, arrival)
+            if late > self.gap_threshold:
+                frames = round(late * clock.rate / self.samples_per_frame)
+                missed = frames * self.samples_per_frame
+            first = self.next_index + missed
+        self._new_session = False
+        if missed:
+            self.dropped += missed
+            self.gaps += 1
+        self.next_index = first + count
+        self.received += count
+        clock.update(self.next_index, arrival)
+        return first, missed
+
+    def stamp(self, index: int) -> float:
+        return self.clock.time_of(index)
+
+
+class Batcher:
+    """Cuts a sample stream into fixed-size batches of consecutive samples.
+
+    A gap in the index ends the current batch early, so a batch never spans missing samples.
+    """
+
+    def __init__(self, batch_size: int) -> None:
+        if batch_size <= 0:
+            raise ValueError("batch_size must be positive")
+        self.batch_size = batch_size
+        self._rows: list[np.ndarray] = []
+        self._count = 0
+        self._first = 0
+
+    def add(self, first_index: int, rows: np.ndarray) -> list[tuple[int, np.ndarray]]:
+        out: list[tuple[int, np.ndarray]] = []
+        if self._count and first_index != self._first + self._count:
+            out.append(self._take(self._count))
+        if not self._count:
+            self._first = first_index
+        self._rows.append(rows)
+        self._count += len(rows)
+        while self._count >= self.batch_size:
+            out.append(self._take(self.batch_size))
+        return out
+
+    def flush(self) -> list[tuple[int, np.ndarray]]:
+        return [self._take(self._count)] if self._count else []
+
+    def _take(self, n: int) -> tuple[int, np.ndarray]:
+        rows = np.concatenate(self._rows) if len(self._rows) > 1 else self._rows[0]
+        batch = (self._first, rows[:n])
+        rest = rows[n:]
+        self._first += n
+        self._count -= n
+        self._rows = [rest] if len(rest) else []
+        return batch

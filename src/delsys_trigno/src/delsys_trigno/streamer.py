@@ -1,0 +1,396 @@
+"""A streaming session with the TCU that survives drops: connect, configure, START, read, recover.
+
+The streamer runs in its own thread and hands whole, counted, time-stamped samples to callbacks. It
+never publishes misaligned data: a read holding values no sensor can produce is counted, withheld,
+and if it persists the session is restarted, which realigns the stream.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import select
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from delsys_trigno.client import DataConnection, DataPortClosedError, TrignoClient
+from delsys_trigno.command import (
+    REPLY_CANNOT_COMPLETE,
+    REPLY_INVALID,
+    TrignoCommandError,
+    TrignoError,
+    TrignoTimeoutError,
+)
+from delsys_trigno.protocol import (
+    ASYNC_STOPPED,
+    AUX_SAMPLES_PER_FRAME,
+    COMMAND_PORT,
+    EMG_SAMPLES_PER_FRAME,
+    FRAME_INTERVAL,
+    IMU_MODES,
+    ORIENTATION_MODES,
+    SENSOR_COUNT,
+    STREAMS,
+)
+from delsys_trigno.stream import StreamTracker, count_implausible
+
+STATE_CONNECTING = "connecting"
+STATE_STREAMING = "streaming"
+STATE_STALLED = "stalled"
+STATE_DISCONNECTED = "disconnected"
+STATE_STOPPED_BY_BASE = "stopped by base station"
+STATE_STOPPED = "stopped"
+
+
+@dataclass
+class StreamerConfig:
+    host: str = "127.0.0.1"
+    command_port: int = COMMAND_PORT
+    ports: dict[str, int] = field(default_factory=lambda: {k: s.default_port for k, s in STREAMS.items()})
+    emg_stream: str = "emg"  # "emg" (50041), "im_emg" (50043) or "" for none
+    acc: bool = True  # the legacy ACC port (50042)
+    imu: str = "auto"  # IM AUX port (50044): "auto" (when a sensor's mode gives IMU/orientation), "on", "off"
+    sensors: list[int] = field(default_factory=lambda: list(range(1, SENSOR_COUNT + 1)))
+    backwards_compatibility: bool | None = True
+    upsample: bool | None = True
+    little_endian: bool = True
+    connect_timeout: float = 3.0
+    command_timeout: float = 3.0
+    start_timeout: float = 10.0
+    stop_timeout: float = 1.0
+    stall_timeout: float = 0.5
+    reconnect_after_stall: float = 3.0
+    backoff_initial: float = 0.5
+    backoff_max: float = 5.0
+    gap_threshold: float = 0.25
+    clock_window: float = 2.0
+    max_slew: float = 0.002
+    latency: float = 0.0
+    emg_rate: float = EMG_SAMPLES_PER_FRAME / FRAME_INTERVAL
+    aux_rate: float = AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL
+    emg_limit: float = 0.1
+    aux_limit: float = 1.0e4
+    realign_after: int = 2
+    resume_after_stopped: bool = True
+
+
+@dataclass
+class SensorInfo:
+    number: int
+    paired: bool
+    type: str = ""
+    mode: int | None = None
+
+
+@dataclass
+class SessionInfo:
+    banner: str
+    frame_interval: float
+    streams: dict[str, tuple[float, int]]  # name -> (rate, samples per frame)
+    sensors: dict[int, SensorInfo]
+
+
+@dataclass
+class StreamStats:
+    received: int = 0
+    dropped: int = 0
+    gaps: int = 0
+    misaligned: int = 0
+    partial_bytes: int = 0
+    rate: float = 0.0
+
+
+SamplesCallback = Callable[[str, int, np.ndarray, float, int], None]
+
+
+class TrignoStreamer:
+    """Owns the command client, the data connections and one `StreamTracker` per stream."""
+
+    def __init__(
+        self,
+        config: StreamerConfig,
+        on_samples: SamplesCallback,
+        on_state: Callable[[str, str], None] | None = None,
+        on_session: Callable[[SessionInfo], None] | None = None,
+    ) -> None:
+        self.config = config
+        self.on_samples = on_samples
+        self.on_state = on_state
+        self.on_session = on_session
+        self.client = TrignoClient(config.host, config.command_port, config.command_timeout)
+        self.state = STATE_STOPPED
+        self.state_detail = ""
+        self.session: SessionInfo | None = None
+        self.sessions = 0
+        self.errors = 0
+        self.last_error = ""
+        self.trackers: dict[str, StreamTracker] = {}
+        self.stats: dict[str, StreamStats] = {}
+        self._connections: list[DataConnection] = []
+        self._bad_reads: dict[str, int] = {}
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    # -- lifecycle -----------------------------------------------------------------------------
+    def start(self) -> None:
+        self._stop.clear()
+        self._thread = threading.Thread(target=self.run, name="trigno-streamer", daemon=True)
+        self._thread.start()
+
+    def stop(self, timeout: float = 5.0) -> None:
+        """Leave the loop, send STOP and close every socket."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout)
+            self._thread = None
+
+    def run(self) -> None:
+        backoff = self.config.backoff_initial
+        while not self._stop.is_set():
+            try:
+                self._set_state(STATE_CONNECTING, f"{self.config.host}:{self.config.command_port}")
+                self._open_session()
+                backoff = self.config.backoff_initial
+                self._stream()
+            except TrignoError as exc:
+                self.errors += 1
+                self.last_error = str(exc)
+                self._set_state(STATE_DISCONNECTED, f"{exc}; retrying in {backoff:.1f} s")
+            finally:
+                self._close_session(send_stop=self._stop.is_set())
+            if self._stop.wait(backoff):
+                break
+            backoff = min(2.0 * backoff, self.config.backoff_max)
+        self._set_state(STATE_STOPPED, "")
+
+    def query(self, command: str, timeout: float | None = None) -> tuple[bool, str]:
+        """Pass one SDK command through; (False, reason) when refused or not connected."""
+        if not self.client.connected:
+            return False, "not connected to the base station (%s)" % (self.state_detail or self.state)
+        try:
+            reply = self.client.exchange(command, timeout)
+        except (TrignoError, ValueError) as exc:
+            return False, str(exc)
+        return reply not in (REPLY_INVALID, REPLY_CANNOT_COMPLETE), reply
+
+    # -- one session ---------------------------------------------------------------------------
+    def _set_state(self, state: str, detail: str) -> None:
+        changed = state != self.state or detail != self.state_detail
+        self.state, self.state_detail = state, detail
+        if changed and self.on_state is not None:
+            self.on_state(state, detail)
+
+    def _open_session(self) -> None:
+        cfg = self.config
+        client = self.client
+        banner = client.connect()
+        self._try(client.stop)  # a previous client may have left it streaming
+        if cfg.backwards_compatibility is not None:
+            client.set_backwards_compatibility(cfg.backwards_compatibility)
+        if cfg.upsample is not None:
+            client.set_upsample(cfg.upsample)
+        self._try(lambda: client.set_endianness(cfg.little_endian))
+        interval = self._try(client.frame_interval) or FRAME_INTERVAL
+        emg_spf = self._try(lambda: client.max_samples("EMG")) or round(cfg.emg_rate * interval)
+        aux_spf = self._try(lambda: client.max_samples("AUX")) or round(cfg.aux_rate * interval)
+        sensors: dict[int, SensorInfo] = {}
+        for n in cfg.sensors:
+            paired = bool(self._try(lambda n=n: client.sensor_paired(n)))
+            info = SensorInfo(n, paired)
+            if paired:
+                info.type = self._try(lambda n=n: client.sensor_type(n)) or ""
+                info.mode = self._try(lambda n=n: client.sensor_mode(n))
+            sensors[n] = info
+        names: list[str] = []
+        if cfg.emg_stream:
+            names.append(cfg.emg_stream)
+        if cfg.acc:
+            names.append("acc")
+        aux_modes = IMU_MODES | ORIENTATION_MODES
+        if cfg.imu == "on" or (cfg.imu == "auto" and any(s.mode in aux_modes for s in sensors.values())):
+            names.append("im_aux")
+        streams: dict[str, tuple[float, int]] = {}
+        byteorder = "<" if cfg.little_endian else ">"
+        for name in names:
+            spec = STREAMS[name]
+            spf = emg_spf if spec.kind == "emg" else aux_spf
+            rate = spf / interval
+            streams[name] = (rate, spf)
+            conn = DataConnection(spec, cfg.host, cfg.ports[name], byteorder)
+            conn.connect(cfg.connect_timeout)
+            self._connections.append(conn)
+            tracker = self.trackers.get(name)
+            if tracker is None:
+                tracker = StreamTracker(
+                    rate, spf, cfg.gap_threshold, cfg.clock_window, cfg.max_slew, cfg.latency
+                )
+                self.trackers[name] = tracker
+                self.stats[name] = StreamStats()
+            tracker.set_rate(rate, spf)
+            tracker.new_session()
+            self._bad_reads[name] = 0
+        client.start(cfg.start_timeout)
+        self.sessions += 1
+        self.session = SessionInfo(banner, interval, streams, sensors)
+        if self.on_session is not None:
+            self.on_session(self.session)
+        self._set_state(STATE_STREAMING, f"session {self.sessions}: {', '.join(names)}")
+
+    def _try(self, call):
+        """Optional settings and queries: a refusal leaves the default, a dead link still raises."""
+        try:
+            return call()
+        except TrignoCommandError:
+            return None
+
+    def _stream(self) -> None:
+        cfg = self.config
+        client = self.client
+        stopped = False
+        while not self._stop.is_set():
+            readers: list = list(self._connections)
+            if not client.busy and client.connected:
+                readers.append(client)
+            try:
+                ready, _, _ = select.select(readers, [], [], 0.1)
+            except (OSError, ValueError):
+                ready = []
+            arrival = time.time()
+            for item in ready:
+                if isinstance(item, DataConnection):
+                    self._read(item, arrival)
+            if not client.connected:
+                raise TrignoError(f"command port lost: {client.failure or 'closed'}")
+            events = client.poll()
+            if ASYNC_STOPPED in events:
+                if cfg.resume_after_stopped:
+                    raise TrignoError("the base station reported STOPPED; restarting the session")
+                stopped = True
+                self._set_state(STATE_STOPPED_BY_BASE, "the base station reported STOPPED")
+            if stopped:
+                continue
+            idle = (
+                time.monotonic() - max(c.last_data for c in self._connections) if self._connections else 0.0
+            )
+            if idle > cfg.reconnect_after_stall:
+                raise TrignoTimeoutError(f"no data for {idle:.1f} s")
+            if idle > cfg.stall_timeout:
+                self._set_state(STATE_STALLED, f"no data for more than {cfg.stall_timeout:.1f} s")
+            elif self.state == STATE_STALLED:
+                self._set_state(STATE_STREAMING, "data resumed after a stall")
+
+    def _read(self, conn: DataConnection, arrival: float) -> None:
+        name = conn.spec.name
+        try:
+            rows, _ = conn.read_available()
+        except DataPortClosedError as exc:
+            self._deliver(name, exc.rows, arrival)
+            raise
+        self._deliver(name, rows, arrival)
+
+    def _deliver(self, name: str, rows: np.ndarray, arrival: float) -> None:
+        if not len(rows):
+            return
+        tracker = self.trackers[name]
+        stats = self.stats[name]
+        first, missed = tracker.on_samples(len(rows), arrival)
+        stats.received, stats.dropped, stats.gaps = tracker.received, tracker.dropped, tracker.gaps
+        stats.rate = tracker.rate
+        limit = self.config.emg_limit if STREAMS[name].kind == "emg" else self.config.aux_limit
+        bad = count_implausible(rows, limit)
+        if bad:
+            stats.misaligned += bad
+            self._bad_reads[name] += 1
+            if self._bad_reads[name] >= self.config.realign_after:
+                raise TrignoError(
+                    f"{name} stream misaligned ({bad} implausible samples); restarting to realign"
+                )
+            return
+        self._bad_reads[name] = 0
+        self.on_samples(name, first, rows, tracker.stamp(first), missed)
+
+    def _drain(self) -> None:
+        """A session ends: take the whole samples still buffered, and count a partial last one."""
+        arrival = time.time()
+        for conn in self._connections:
+            if not conn.connected:
+                continue
+            try:
+                rows, _ = conn.read_available()
+            except DataPortClosedError as exc:
+                rows = exc.rows
+            except TrignoError:
+                continue
+            with contextlib.suppress(TrignoError):
+                self._deliver(conn.spec.name, rows, arrival)
+
+    def _close_session(self, send_stop: bool) -> None:
+        if not send_stop:
+            self._drain()
+        if send_stop and self.client.connected:
+            with contextlib.suppress(TrignoError):
+                self.client.stop(self.config.stop_timeout)
+        for conn in self._connections:
+            dropped = conn.close()
+            if dropped:
+                self.stats[conn.spec.name].partial_bytes += dropped
+        self._connections = []
+        self.client.close()
+
+
+LEVEL_OK, LEVEL_WARN, LEVEL_ERROR = 0, 1, 2  # as diagnostic_msgs/DiagnosticStatus
+
+
+class StatusReport:
+    """Diagnostics of a streamer: a level, a summary and key/value pairs, with measured sample rates."""
+
+    def __init__(self, streamer: TrignoStreamer) -> None:
+        self.streamer = streamer
+        self._last: dict[str, tuple[float, int]] = {}
+        self._measured: dict[str, float] = {}
+        self.min_interval = 0.5  # s over which a sample rate is measured
+
+    def __call__(self, now: float) -> tuple[int, str, list[tuple[str, str]]]:
+        s = self.streamer
+        if s.state == STATE_STREAMING:
+            level = LEVEL_OK
+        elif s.state in (STATE_STALLED, STATE_CONNECTING, STATE_STOPPED_BY_BASE):
+            level = LEVEL_WARN
+        else:
+            level = LEVEL_ERROR
+        values = [
+            ("state", s.state),
+            ("detail", s.state_detail),
+            ("host", f"{s.config.host}:{s.config.command_port}"),
+            ("sessions", str(s.sessions)),
+            ("connection errors", str(s.errors)),
+            ("last error", s.last_error),
+            ("unsolicited replies", str(s.client.unsolicited_replies)),
+        ]
+        if s.session is not None:
+            values.append(("banner", s.session.banner))
+        problems = []
+        for name, stats in sorted(s.stats.items()):
+            last_t, last_n = self._last.setdefault(name, (now, stats.received))
+            if now - last_t >= self.min_interval:
+                self._measured[name] = (stats.received - last_n) / (now - last_t)
+                self._last[name] = (now, stats.received)
+            measured = self._measured.get(name, 0.0)
+            values += [
+                (f"{name} rate nominal [Hz]", f"{stats.rate:.3f}"),
+                (f"{name} rate measured [Hz]", f"{measured:.1f}"),
+                (f"{name} samples received", str(stats.received)),
+                (f"{name} samples dropped", str(stats.dropped)),
+                (f"{name} gaps", str(stats.gaps)),
+                (f"{name} samples misaligned", str(stats.misaligned)),
+                (f"{name} partial-sample bytes discarded", str(stats.partial_bytes)),
+            ]
+            if stats.dropped or stats.misaligned or stats.partial_bytes:
+                problems.append(name)
+        summary = s.state if not s.state_detail else f"{s.state}: {s.state_detail}"
+        if problems and level == LEVEL_OK:
+            summary += " (data lost earlier on " + ", ".join(problems) + ")"
+        return level, summary, values

@@ -1,0 +1,155 @@
+"""Sample framing, plausibility, the sample clock, loss accounting and batching."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from delsys_trigno.stream import Batcher, SampleClock, SampleFramer, StreamTracker, count_implausible
+
+RATE = 2000.0
+FRAME = 27
+
+
+def emg_rows(n: int, seed: int = 0) -> np.ndarray:
+    return np.random.default_rng(seed).uniform(-0.011, 0.011, (n, 16)).astype("<f4")
+
+
+def test_every_single_and_double_cut_gives_the_same_samples() -> None:
+    rows = emg_rows(4)
+    data = rows.tobytes()
+    assert len(data) == 4 * 64
+    singles = ((c,) for c in range(len(data) + 1))
+    for cuts in itertools.chain(singles, itertools.combinations(range(0, 257, 3), 2)):
+        framer = SampleFramer(16)
+        bounds = [0, *cuts, len(data)]
+        out = [framer.feed(data[a:b]) for a, b in zip(bounds, bounds[1:])]
+        got = np.concatenate(out)
+        np.testing.assert_array_equal(got, rows)
+        assert framer.samples == 4
+        assert framer.partial_bytes == 0
+
+
+def test_byte_by_byte_only_yields_whole_samples() -> None:
+    rows = emg_rows(3)
+    framer = SampleFramer(16)
+    sizes = [len(framer.feed(bytes([b]))) for b in rows.tobytes()]
+    assert sum(sizes) == 3
+    assert [i for i, s in enumerate(sizes) if s] == [63, 127, 191]
+
+
+def test_a_partial_last_sample_is_reported_not_shifted() -> None:
+    rows = emg_rows(2)
+    framer = SampleFramer(16)
+    got = framer.feed(rows.tobytes() + b"\x01\x02\x03")
+    assert len(got) == 2
+    assert framer.partial_bytes == 3
+    assert framer.reset() == 3
+    # After the reset, the next connection's samples start cleanly.
+    np.testing.assert_array_equal(framer.feed(rows.tobytes()), rows)
+
+
+def test_aux_and_big_endian_layouts() -> None:
+    acc = np.random.default_rng(1).normal(0, 1, (2, 48))
+    framer = SampleFramer(48, byteorder=">")
+    np.testing.assert_allclose(framer.feed(acc.astype(">f4").tobytes()), acc, rtol=1e-6)
+
+
+def test_misaligned_emg_is_implausible_and_aligned_emg_is_not() -> None:
+    rows = emg_rows(200, seed=3)
+    assert count_implausible(rows, 0.1) == 0
+    data = rows.tobytes()
+    for shift in (1, 2, 3):
+        shifted = SampleFramer(16).feed(data[shift:])
+        assert count_implausible(shifted, 0.1) > 0.9 * len(shifted), shift
+    assert count_implausible(np.array([[np.nan] * 16], dtype=np.float32), 0.1) == 1
+    assert count_implausible(np.zeros((5, 16), dtype=np.float32), 0.1) == 0
+
+
+def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
+    rng = np.random.default_rng(5)
+    clock = SampleClock(RATE, window=2.0, max_slew=0.002)
+    true_t0 = 1000.0
+    errors = []
+    stamps = []
+    for k in range(3000):  # 40 s of frames
+        end = (k + 1) * FRAME
+        acquired = true_t0 + (end - 1) / RATE
+        arrival = acquired + 0.0002 + rng.exponential(0.003)  # a small floor, then jitter
+        clock.update(end, arrival)
+        stamps.append(clock.time_of(k * FRAME))
+        if k > 500:
+            errors.append(clock.time_of(k * FRAME) - (true_t0 + k * FRAME / RATE))
+    assert np.all(np.diff(stamps) > 0)
+    assert np.max(np.abs(errors)) < 0.001
+    np.testing.assert_allclose(np.diff(stamps)[600:], FRAME / RATE, atol=FRAME / RATE * 0.003)
+
+
+def test_clock_follows_a_drifting_base_station_crystal() -> None:
+    clock = SampleClock(RATE, window=2.0, max_slew=0.002)
+    drift = 100e-6  # the base station's clock is 100 ppm slow
+    for k in range(20000):
+        end = (k + 1) * FRAME
+        clock.update(end, 50.0 + (end - 1) / RATE * (1 + drift) + 0.0005)
+    truth = 50.0 + (20000 * FRAME - 1) / RATE * (1 + drift)
+    assert abs(clock.time_of(20000 * FRAME - 1) - truth) < 0.002
+
+
+def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
+    clock = SampleClock(RATE, window=1.0, max_slew=0.002)
+    clock.update(FRAME, (FRAME - 1) / RATE + 0.050)  # the first frame arrives 50 ms late
+    first = clock.t0
+    previous = clock.time_of(0)
+    for k in range(1, 5000):
+        end = (k + 1) * FRAME
+        clock.update(end, (end - 1) / RATE)
+        stamp = clock.time_of(k * FRAME)
+        assert stamp > previous
+        previous = stamp
+    assert first == pytest.approx(0.050)
+    assert abs(clock.t0) < 1e-6
+
+
+def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
+    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25)
+    t = 10.0
+    frame = FRAME / RATE
+    for k in range(100):
+        first, missed = tracker.on_samples(FRAME, t + (k + 1) * frame)
+        assert (first, missed) == (k * FRAME, 0)
+    # A 1 s network stall whose backlog arrives in one read: nothing lost.
+    first, missed = tracker.on_samples(FRAME * 75, t + 175 * frame + 0.001)
+    assert (first, missed) == (100 * FRAME, 0)
+    # 40 frames never sent: counted as such, and the index skips them.
+    first, missed = tracker.on_samples(FRAME, t + 216 * frame)
+    assert missed == 40 * FRAME
+    assert first == 215 * FRAME
+    assert tracker.dropped == 40 * FRAME and tracker.gaps == 1
+    assert tracker.stamp(first) == pytest.approx(t + 215 * frame, abs=1e-3)
+
+
+def test_tracker_places_a_new_session_on_the_same_time_line() -> None:
+    tracker = StreamTracker(RATE, FRAME)
+    frame = FRAME / RATE
+    for k in range(10):
+        tracker.on_samples(FRAME, (k + 1) * frame)
+    tracker.new_session()
+    first, missed = tracker.on_samples(FRAME, 2.0 + 10 * frame)
+    assert first == pytest.approx(2.0 * RATE + 9 * FRAME, abs=2)
+    assert missed == first - 10 * FRAME
+    assert tracker.stamp(first) == pytest.approx(2.0 + 9 * frame, abs=1e-3)
+
+
+def test_batcher_cuts_fixed_batches_and_never_spans_a_gap() -> None:
+    batcher = Batcher(27)
+    rows = np.arange(100 * 2, dtype=np.float32).reshape(100, 2)
+    out = batcher.add(0, rows[:40]) + batcher.add(40, rows[40:60])
+    assert [(f, len(b)) for f, b in out] == [(0, 27), (27, 27)]
+    np.testing.assert_array_equal(out[1][1], rows[27:54])
+    out = batcher.add(100, rows[60:90])
+    assert [(f, len(b)) for f, b in out] == [(54, 6), (100, 27)]
+    assert [(f, len(b)) for f, b in batcher.flush()] == [(127, 3)]
+    with pytest.raises(ValueError):
+        Batcher(0)
