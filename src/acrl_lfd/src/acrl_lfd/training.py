@@ -342,6 +342,7 @@ def run_training(
             code_version=code_version(),
             hash_seed=coder.hash_seed,
             simulated_minutes=total * problem.period / 60.0,
+            final_test_error=test_errors[-1].tolist() if test_errors else None,
         )
         Policy(metadata, coder, dict(zip(problem.joints, learners))).save(policy_path)
     return {

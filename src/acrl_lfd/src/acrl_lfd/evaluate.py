@@ -1,0 +1,173 @@
+"""evaluate: score stored policies on another demonstration session (the thesis's Fig. 3.8 transfer).
+
+    evaluate POLICY.npz [POLICY.npz ...] --bag LATER.bag [--bag ...] [--out DIR] [--action mean|sample]
+
+The bag is read and normalized exactly as in training (the configuration stored in the policy), the
+frozen policies drive the simulated joints through it, and their error is compared with reactive control
+on the same data. Writes ``evaluation.json``, ``evaluation.csv``, ``transfer.png`` and
+``transfer_trajectories.png`` to DIR.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import sys
+from typing import Any
+
+import numpy as np
+
+from acrl_lfd import plots
+from acrl_lfd.bags import BagError
+from acrl_lfd.config import ConfigError, merge
+from acrl_lfd.dataset import load_dataset
+from acrl_lfd.features import Normalizer
+from acrl_lfd.policy import Policy, PolicyError
+from acrl_lfd.training import build_problem, play_policy, reactive_baseline
+
+
+def evaluate(
+    policy_paths: list[str], bags: list[str], out_dir: str, action: str = "mean", quiet: bool = False
+) -> dict[str, Any]:
+    """Error of each policy on ``bags`` beside reactive control; writes the files, returns the summary."""
+    policies = [Policy.load(path, seed=k) for k, path in enumerate(policy_paths)]
+    first = policies[0].metadata
+    for path, policy in zip(policy_paths, policies):
+        if policy.joints != policies[0].joints or policy.metadata["normalization"] != first["normalization"]:
+            raise PolicyError(
+                f"{path} was trained for other joints or another normalization than {policy_paths[0]}"
+            )
+    config = merge(first["config"], {"training": {"test_action": action}})
+    data = load_dataset(bags, config)
+    if not quiet:
+        for note in data.notes:
+            print("  " + note, file=sys.stderr)
+    joints = policies[0].joints
+    normalizer = Normalizer(first["normalization"])
+    limits = {j: tuple(first["joint_limits"][j]) for j in joints}
+    problem = build_problem(config, first["preset"], {}, data, data, normalizer, limits)
+    errors, angles = [], []
+    for k, policy in enumerate(policies):
+        learners = [policy.learners[j] for j in joints]
+        achieved = play_policy(
+            problem, policy.coder, learners, problem.test_signals, problem.test_targets, action, seed=k
+        )
+        angles.append(achieved)
+        errors.append(np.abs(problem.test_targets - achieved).mean(axis=0))
+    errors_arr = np.array(errors)
+    reactive = reactive_baseline(problem)
+    reactive_error = reactive["test_error"].mean(axis=0)
+    reference = [p.metadata.get("final_test_error") for p in policies]
+    reference_arr = np.array(reference) if all(r is not None for r in reference) else None
+    q = np.percentile(errors_arr, [25, 50, 75], axis=0)
+    summary: dict[str, Any] = {
+        "policies": list(policy_paths),
+        "bags": list(bags),
+        "action": action,
+        "seconds": data.duration,
+        "notes": data.notes,
+        "joints": {},
+    }
+    for j, joint in enumerate(joints):
+        summary["joints"][joint] = {
+            "q25": float(q[0, j]),
+            "median": float(q[1, j]),
+            "q75": float(q[2, j]),
+            "per_policy": errors_arr[:, j].tolist(),
+            "reactive": float(reactive_error[j]),
+            "ratio_to_reactive": float(q[1, j] / reactive_error[j]) if reactive_error[j] > 0 else None,
+            "training_day_test_median": None
+            if reference_arr is None
+            else float(np.median(reference_arr[:, j])),
+        }
+    os.makedirs(out_dir, exist_ok=True)
+    json_path = os.path.join(out_dir, "evaluation.json")
+    csv_path = os.path.join(out_dir, "evaluation.csv")
+    pick = int(np.argsort(errors_arr.mean(axis=1))[len(policies) // 2])
+    steps = min(problem.trajectory_steps, len(data))
+    summary["plots"] = [
+        plots.transfer(
+            joints, errors_arr, reactive_error, os.path.join(out_dir, "transfer.png"), reference=reference_arr
+        ),
+        plots.trajectories(
+            joints,
+            problem.period,
+            [
+                {
+                    "title": "new session: " + ", ".join(os.path.basename(b) for b in bags),
+                    "target": problem.test_targets[:steps],
+                    "achieved": angles[pick][:steps],
+                    "reactive": reactive["test_angles"][:steps],
+                }
+            ],
+            os.path.join(out_dir, "transfer_trajectories.png"),
+            title=f"{os.path.basename(policy_paths[pick])}: target, ACRL and reactive",
+        ),
+    ]
+    summary["files"] = [json_path, csv_path]
+    with open(json_path, "w") as stream:
+        json.dump(summary, stream, indent=2, sort_keys=True)
+        stream.write("\n")
+    with open(csv_path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["joint", "q25", "median", "q75", "reactive", "ratio_to_reactive"])
+        for joint, row in summary["joints"].items():
+            ratio = row["ratio_to_reactive"]
+            writer.writerow(
+                [
+                    joint,
+                    f"{row['q25']:.6f}",
+                    f"{row['median']:.6f}",
+                    f"{row['q75']:.6f}",
+                    f"{row['reactive']:.6f}",
+                    "" if ratio is None else f"{ratio:.4f}",
+                ]
+            )
+    return summary
+
+
+def table(summary: dict[str, Any]) -> str:
+    lines = [f"{'joint':<16} {'ACRL [rad]':>11} {'reactive [rad]':>14} {'ratio':>7} {'training day':>13}"]
+    for joint, row in summary["joints"].items():
+        ratio = row["ratio_to_reactive"]
+        ref = row["training_day_test_median"]
+        lines.append(
+            f"{joint:<16} {row['median']:11.4f} {row['reactive']:14.4f} "
+            f"{'-' if ratio is None else format(ratio, '.2f'):>7} "
+            f"{'-' if ref is None else format(ref, '.4f'):>13}"
+        )
+    return "\n".join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="evaluate", description=__doc__.split("\n\n")[0])
+    parser.add_argument("policies", nargs="+", help="policy files written by train")
+    parser.add_argument("--bag", action="append", required=True, help="demonstration bag to score on")
+    parser.add_argument("--out", default=os.path.join("out", "evaluate"), help="output directory")
+    parser.add_argument(
+        "--action",
+        choices=("mean", "sample"),
+        default="mean",
+        help="the frozen policy's action: its mean, or a sample",
+    )
+    parser.add_argument("--quiet", action="store_true")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        summary = evaluate(args.policies, args.bag, args.out, args.action, args.quiet)
+    except (BagError, ConfigError, PolicyError, ValueError, OSError, KeyError) as error:
+        print(f"evaluate: {error}", file=sys.stderr)
+        return 2
+    print(table(summary))
+    for path in summary["files"] + summary["plots"]:
+        print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,105 @@
+"""EMG features, normalization, reward, the reactive baseline and the simulated joint plant."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from acrl_lfd.config import ConfigError, load_config
+from acrl_lfd.features import (
+    EmgFeatures,
+    Normalizer,
+    arm_joint_limits,
+    reactive_command,
+    reactive_trajectory,
+    reward,
+)
+from acrl_lfd.plant import JointPlant
+from acrl_lfd.training import hold_steps
+
+
+def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():
+    features = EmgFeatures([1, 2], [3, 4], {"type": "exponential", "tau": 0.037})
+    rng = np.random.default_rng(0)
+    raw = rng.standard_normal((500, 4)) * np.array([2e-4, 2e-4, 5e-5, 5e-5])
+    smoothed = features.smooth(raw)
+    expected = np.zeros(4)
+    for row in raw:  # s = (1 - tau) s + tau |x|, sample by sample
+        expected = (1 - 0.037) * expected + 0.037 * np.abs(row)
+    np.testing.assert_allclose(smoothed[-1], expected, rtol=1e-10)
+    diff = features.differential(smoothed)
+    np.testing.assert_allclose(diff, smoothed[:, :2].mean(axis=1) - smoothed[:, 2:].mean(axis=1))
+    assert diff[-1] > 0  # the biceps is the stronger signal here
+    assert list(features.columns([4, 3, 2, 1, 5])) == [3, 2, 1, 0]
+    with pytest.raises(ValueError, match="no column for sensors"):
+        features.columns([1, 2, 3])
+
+
+def test_normalizer_maps_ranges_to_unit_interval_and_clamps():
+    norm = Normalizer({"emg_differential": [-1e-3, 1e-3], "elbow_angle": [-0.4, 0.8]})
+    np.testing.assert_allclose(norm("emg_differential", [-2e-3, 0.0, 5e-4, 1.0]), [0.0, 0.5, 0.75, 1.0])
+    assert norm("elbow_angle", 0.8) == 1.0
+    with pytest.raises(ConfigError, match="hi"):
+        Normalizer({"x": [1.0, 1.0]})
+
+
+def test_normalizer_from_config_takes_unset_ranges_from_the_arm_limits():
+    config = load_config("lfd.yaml")
+    limits = arm_joint_limits(config["arm_config"], ["elbow_flexion", *config["learned_joints"]])
+    lo, hi = limits["elbow_flexion"]
+    assert lo == pytest.approx((1784 - 2048) * 2 * math.pi / 4096) and hi == pytest.approx(
+        (2570 - 2048) * 2 * math.pi / 4096
+    )
+    norm = Normalizer.from_config(config, limits)
+    assert norm.lo_hi("hand") == limits["hand"]
+    assert norm.lo_hi("elbow_angle") == limits["elbow_flexion"]
+
+
+def test_reward_is_minus_absolute_angle_error():
+    np.testing.assert_allclose(reward([0.5, -0.2], [0.1, 0.3]), [-0.4, -0.5])
+
+
+def test_reactive_baseline_moves_at_the_bound_without_overshoot():
+    assert reactive_command(1.0, 0.0, 0.04, 2.0) == 2.0
+    assert reactive_command(0.01, 0.0, 0.04, 2.0) == pytest.approx(0.25)
+    plant = JointPlant([-2.0], [2.0], 0.04, 2.0)
+    plant.reset([0.0])
+    targets = np.full((30, 1), 1.0)
+    angles = reactive_trajectory(targets, plant)
+    np.testing.assert_allclose(angles[:13, 0], np.minimum(0.08 * np.arange(13), 1.0))
+    assert angles[-1, 0] == pytest.approx(1.0)
+    assert np.all(angles <= 1.0 + 1e-12)
+
+
+def test_plant_bounds_velocity_and_stops_at_limits():
+    plant = JointPlant([-1.0, -1.0], [1.0, 1.0], 0.04, 2.0)
+    plant.reset([0.0, 0.95])
+    plant.advance([10.0, 2.0])
+    assert plant.positions[0] == pytest.approx(0.08)
+    assert plant.positions[1] == 1.0 and plant.velocities[1] == 0.0
+    plant.advance([float("nan"), -1.0])  # a non-finite command holds
+    assert plant.positions[0] == pytest.approx(0.08)
+    assert plant.positions[1] == pytest.approx(0.96)
+
+
+def test_plant_lag_matches_fine_integration():
+    tau, period = 0.03, 0.04
+    plant = JointPlant([-5.0], [5.0], period, 2.0, lag=tau)
+    plant.reset([0.0])
+    commands = [1.5, 1.5, -0.5, 2.0, 0.0]
+    theta, v, dt = 0.0, 0.0, 1e-5
+    for c in commands:
+        plant.advance([c])
+        for _ in range(round(period / dt)):
+            v += (c - v) * dt / tau
+            theta += v * dt
+        assert plant.positions[0] == pytest.approx(theta, abs=1e-4)
+        assert plant.velocities[0] == pytest.approx(v, abs=1e-3)
+
+
+def test_actions_persist_for_whole_update_periods():
+    assert hold_steps(0.04, 0.075) == 2
+    assert hold_steps(0.04, 0.04) == 1
+    assert hold_steps(0.04, 0.01) == 1

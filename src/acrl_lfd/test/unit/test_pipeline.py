@@ -1,0 +1,141 @@
+"""Offline learning end to end on the fixture bags: training reduces the error, policies round-trip."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+from acrl_lfd.config import load_config
+from acrl_lfd.dataset import load_dataset
+from acrl_lfd.evaluate import evaluate
+from acrl_lfd.features import Normalizer
+from acrl_lfd.policy import Policy, PolicyError
+from acrl_lfd.presets import load_preset
+from acrl_lfd.train import train_and_report
+from acrl_lfd.training import build_problem, play_policy, run_training
+
+BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
+
+
+def fixture(name):
+    path = os.path.normpath(os.path.join(BAGS, name))
+    assert os.path.isfile(path), f"fixture bag {path} is missing (see tests/bags/README.md)"
+    return path
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    out = str(tmp_path_factory.mktemp("train"))
+    config = load_config(
+        "lfd.yaml",
+        None,
+        {
+            "training": {
+                "duration_minutes": 3.0,
+                "runs": 2,
+                "seed": 11,
+                "test_checkpoints": 1,
+                "window_minutes": 1.0,
+            }
+        },
+    )
+    summary = train_and_report(
+        [fixture("demo_train.bag")], fixture("demo_test.bag"), out, config, workers=2, quiet=True
+    )
+    return out, config, summary
+
+
+def test_training_reduces_the_error_on_training_and_held_out_data(trained):
+    _, _, summary = trained
+    for joint in summary["joints"]:
+        train = summary["train"][joint]["median"]
+        assert train[-1] < 0.6 * train[0]
+        test = summary["test"][joint]
+        assert test["final"]["median"] < 0.6 * test["untrained_median"]
+        assert test["reactive"] > 0 and test["ratio_to_reactive"] > 0
+    assert summary["throughput"]["simulated_minutes_per_wall_second_per_run"] > 0
+
+
+def test_outputs_are_written(trained):
+    out, _, summary = trained
+    for name in (
+        "metrics.json",
+        "metrics.csv",
+        "learning.png",
+        "trajectories.png",
+        "policy_run00.npz",
+        "policy_run01.npz",
+    ):
+        assert os.path.getsize(os.path.join(out, name)) > 0
+    with open(os.path.join(out, "metrics.json")) as stream:
+        stored = json.load(stream)
+    assert stored["test"]["hand"]["final"] == summary["test"]["hand"]["final"]
+    with open(os.path.join(out, "metrics.csv")) as stream:
+        header = stream.readline().strip()
+    assert header == "phase,minutes,joint,q25,median,q75,reactive"
+
+
+def test_policy_round_trips_through_its_file(trained):
+    out, config, _ = trained
+    path = os.path.join(out, "policy_run00.npz")
+    with np.load(path, allow_pickle=False) as data:  # plain arrays only
+        assert "hand/u_mu" in data.files
+    policy = Policy.load(path)
+    meta = policy.metadata
+    assert meta["preset"] == "study1" and meta["hash_seed"] == policy.coder.hash_seed
+    assert meta["code_version"] and meta["normalization"]["emg_differential"]
+    test = load_dataset([fixture("demo_test.bag")], config)
+    normalizer = Normalizer(meta["normalization"])
+    limits = {j: tuple(v) for j, v in meta["joint_limits"].items()}
+    problem = build_problem(config, "study1", {}, test, test, normalizer, limits)
+    angles = play_policy(
+        problem,
+        policy.coder,
+        [policy.learners[j] for j in policy.joints],
+        problem.test_signals,
+        problem.test_targets,
+    )
+    np.testing.assert_allclose(
+        np.abs(problem.test_targets - angles).mean(axis=0), meta["final_test_error"], rtol=1e-12
+    )
+
+
+def test_a_run_in_a_worker_process_equals_the_same_run_in_this_process(trained, tmp_path):
+    out, config, _ = trained
+    worker = Policy.load(os.path.join(out, "policy_run01.npz"))
+    meta = worker.metadata
+    train = load_dataset([fixture("demo_train.bag")], config)
+    normalizer = Normalizer(meta["normalization"])
+    limits = {j: tuple(v) for j, v in meta["joint_limits"].items()}
+    problem = build_problem(config, "study1", load_preset("study1"), train, None, normalizer, limits)
+    here = str(tmp_path / "here.npz")
+    run_training(problem, run=1, seed=meta["seed"], policy_path=here)
+    local = Policy.load(here)
+    for joint in problem.joints:
+        for key, value in worker.learners[joint].state_dict().items():
+            np.testing.assert_array_equal(local.learners[joint].state_dict()[key], value)
+        assert np.abs(worker.learners[joint].state_dict()["u_mu"]).sum() > 0
+
+
+def test_evaluate_scores_stored_policies_on_a_later_day(trained, tmp_path):
+    out, _, _ = trained
+    policies = [os.path.join(out, "policy_run00.npz"), os.path.join(out, "policy_run01.npz")]
+    result = evaluate(policies, [fixture("demo_later_day.bag")], str(tmp_path), quiet=True)
+    for joint, row in result["joints"].items():
+        assert 0 < row["median"] < 1.0, joint
+        assert row["reactive"] > 0 and row["training_day_test_median"] is not None
+    for path in result["files"] + result["plots"]:
+        assert os.path.getsize(path) > 0
+
+
+def test_a_file_that_is_not_a_policy_is_refused(tmp_path):
+    path = tmp_path / "weights.npz"
+    np.savez(str(path), w=np.zeros(3))
+    with pytest.raises(PolicyError, match="no metadata"):
+        Policy.load(str(path))
+    (tmp_path / "junk.npz").write_bytes(b"junk")
+    with pytest.raises(PolicyError, match="not a readable policy"):
+        Policy.load(str(tmp_path / "junk.npz"))
