@@ -66,10 +66,12 @@ def test_gvf_anticipates_a_periodic_cumulant():
     # analytic: sum_k (1 - gamma) gamma^k c(t + 1 + k) for a sine has amplitude 0.4 (1-g)/|1 - g e^{iw}|
     w = 2 * math.pi / period
     gain = (1 - gamma) / abs(1 - gamma * complex(math.cos(w), math.sin(w)))
+    future = (1 - gamma) * gamma ** np.arange(2000)
     preds, truths = [], []
     for t in range(period * 60, period * 62):
         preds.append(horde.update(state(t), [cum(t)])[0])
-        truths.append(sum((1 - gamma) * gamma**k * cum(t + 1 + k) for k in range(2000)))
+        ahead = 0.5 + 0.4 * np.sin(2 * math.pi * (t + 1 + np.arange(2000)) / period)
+        truths.append(float(future @ ahead))
     err = np.abs(np.array(preds) - np.array(truths)).max()
     assert err < 0.1 * 0.4 * gain + 0.02
     assert np.ptp(preds) == pytest.approx(2 * 0.4 * gain, rel=0.2)

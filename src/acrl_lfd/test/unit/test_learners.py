@@ -231,8 +231,12 @@ def test_td_converges_to_the_analytic_value_on_a_chain():
 
 
 def test_td_random_walk_chain():
-    """A 7-state random walk with reflecting ends and a reward for entering the right end."""
-    n, gamma = 7, 0.9
+    """A 7-state random walk with reflecting ends and a reward for entering the right end.
+
+    Eight independent walks, one learner each (a group), averaged: TD with a constant step size hovers
+    around the fixed point, and the average hovers less.
+    """
+    n, gamma, walkers = 7, 0.9, 8
     p = np.zeros((n, n))
     for i in range(n):
         p[i, max(i - 1, 0)] += 0.5
@@ -241,14 +245,13 @@ def test_td_random_walk_chain():
     r_in[-1] = 1.0
     expected = np.linalg.solve(np.eye(n) - gamma * p, p @ r_in)
     rng = np.random.default_rng(0)
-    td = TDLambda(n, 0.01, gamma, 0.5, trace_cutoff=1e-10)
-    s = 3
-    td.start(np.array([s]))
-    for _ in range(60000):
-        s1 = min(max(s + (1 if rng.random() < 0.5 else -1), 0), n - 1)
-        td.update(r_in[s1], np.array([s1]))
-        s = s1
-    got = np.array([td.predict(np.array([i])) for i in range(n)])
+    td = TDLambdaGroup(walkers, n, 0.01, gamma, 0.5, trace_cutoff=1e-10, repeats=False)
+    s = np.full(walkers, 3)
+    td.start(s[:, None])
+    for _ in range(12000):
+        s = np.clip(s + rng.choice([-1, 1], walkers), 0, n - 1)
+        td.update(r_in[s], s[:, None])
+    got = np.mean([td.predict(np.full((walkers, 1), i)) for i in range(n)], axis=1)
     np.testing.assert_allclose(got, expected, atol=0.1 * expected.max())
 
 
