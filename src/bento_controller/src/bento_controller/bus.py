@@ -49,7 +49,9 @@ _STATUS_LAYOUT = {
 _P1_ALARM_BITS = ct.ERROR_INPUT_VOLTAGE | ct.ERROR_ANGLE_LIMIT | ct.ERROR_OVERHEATING | ct.ERROR_OVERLOAD
 # The SDK's own reply timeout: two USB latency periods plus 2 ms, on top of the wire time.
 _SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
-_PING_ATTEMPTS = 3
+# Single-servo transactions (start-up, services) are retried: a late reply to a timed-out attempt is
+# flushed first, so it cannot be taken for the answer to the next one.
+_ATTEMPTS = 3
 _REQUEST_TIMEOUT_S = 5.0
 # What a vanished port raises: pyserial errors, OS errors (EIO) and termios errors from tcflush.
 _PORT_ERRORS = (OSError, SerialException, termios.error)
@@ -432,15 +434,15 @@ class ServoBus:
     def _check_servos(self, strict: bool) -> None:
         problems = []
         for joint, table, servo in zip(self.arm.joints, self.tables, self.servos):
-            model, result, _ = 0, sdk.COMM_RX_TIMEOUT, 0
-            for _ in range(_PING_ATTEMPTS):
-                model, result, _ = self._ph.ping(self._port, joint.id)
-                if result == sdk.COMM_SUCCESS:
-                    break
+            # Reading Model Number is the SDK's ping without its unchecked second reply.
+            reg = table["model_number"]
+            data, result, _ = self._transact(
+                lambda j=joint, r=reg: self._ph.readTxRx(self._port, j.id, r.address, r.size), reg.size)
             if result != sdk.COMM_SUCCESS:
                 problems.append(f"joint '{joint.name}' (id {joint.id}): no reply to ping "
                                 f"({self._ph.getTxRxResult(result)})")
                 continue
+            model = int.from_bytes(bytes(data), "little")
             servo.model_number = model
             if model != table.model_number:
                 try:
@@ -459,16 +461,31 @@ class ServoBus:
     def _read_register(self, index: int, name: str) -> int | None:
         table, joint = self.tables[index], self.arm.joints[index]
         reg = table[name]
-        value, result, _ = self._ph.readTxRx(self._port, joint.id, reg.address, reg.size)
-        if result != sdk.COMM_SUCCESS or len(value) != reg.size:
+        value, result, _ = self._transact(
+            lambda: self._ph.readTxRx(self._port, joint.id, reg.address, reg.size), reg.size)
+        if result != sdk.COMM_SUCCESS:
             return None
         return int.from_bytes(bytes(value), "little")
+
+    def _transact(self, call: Callable[[], tuple], size: int | None = None) -> tuple:
+        """Run a single-servo SDK transaction with retries; ``size`` = expected data length of a read."""
+        outcome: tuple = ([], sdk.COMM_RX_TIMEOUT, 0)
+        for _ in range(_ATTEMPTS):
+            self._port.ser.reset_input_buffer()
+            outcome = call()
+            result = outcome[-2]
+            if result == sdk.COMM_SUCCESS and (size is None or len(outcome[0]) == size):
+                return outcome
+            if result == sdk.COMM_SUCCESS:
+                outcome = (outcome[0], sdk.COMM_RX_CORRUPT, outcome[-1])
+        return outcome
 
     def _write_register(self, index: int, name: str, value: int) -> tuple[bool, str]:
         table, joint = self.tables[index], self.arm.joints[index]
         reg = table[name]
         data = list(int(value).to_bytes(reg.size, "little"))
-        result, error = self._ph.writeTxRx(self._port, joint.id, reg.address, reg.size, data)
+        result, error = self._transact(
+            lambda: self._ph.writeTxRx(self._port, joint.id, reg.address, reg.size, data))
         if result != sdk.COMM_SUCCESS:
             return False, f"joint '{joint.name}': writing {name} failed ({self._ph.getTxRxResult(result)})"
         # Alarm bits ride along on every status packet; only instruction errors mean "refused".
@@ -544,15 +561,15 @@ class ServoBus:
 
     def _reboot_shut_down(self) -> None:
         """Protocol 2.0 keeps an alarm shutdown until REBOOT; a torque-on request is that request."""
-        for servo in self.servos:
+        for index, servo in enumerate(self.servos):
             if not servo.alert:
                 continue
-            result, _ = self._ph.reboot(self._port, servo.id)
+            result, _ = self._transact(lambda s=servo: self._ph.reboot(self._port, s.id))
             LOG.info("joint '%s': reboot after an alarm shutdown (%s)", servo.name,
                      self._ph.getTxRxResult(result))
             deadline = self._clock() + _REBOOT_TIMEOUT_S
             while self._clock() < deadline:
-                if self._ph.ping(self._port, servo.id)[1] == sdk.COMM_SUCCESS:
+                if self._read_register(index, "model_number") is not None:
                     break
 
     def _torque_off(self) -> tuple[bool, str]:

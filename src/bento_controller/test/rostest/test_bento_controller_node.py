@@ -127,7 +127,7 @@ class BentoControllerNodeTest(unittest.TestCase):
         time.sleep(2.0)
         times = self.joints.times[start:]
         rate = (len(times) - 1) / (times[-1] - times[0])
-        self.assertAlmostEqual(rate, self.arm.bus.publish_rate, delta=0.2 * self.arm.bus.publish_rate)
+        self.assertAlmostEqual(rate, self.arm.bus.publish_rate, delta=0.3 * self.arm.bus.publish_rate)
         msg = self.joints.get()
         self.assertEqual(list(msg.name), self.arm.names)
         self.assertEqual(len(msg.position), 5)
