@@ -224,3 +224,20 @@ def test_batch_coding_equals_one_at_a_time():
     c = _coder("study1")
     x = np.random.default_rng(2).random((3, 4))
     np.testing.assert_array_equal(c.active_batch(x), np.stack([c.active(r) for r in x]))
+
+
+@pytest.mark.parametrize("offsets", ["uniform", "asymmetric"])
+def test_coordinates_follow_the_integer_definition(offsets):
+    """c = min((floor(x (R n - n + 1)) + d) // n, R - 1), also at inputs on tile boundaries."""
+    n, res = 25, (4, 8, 3)
+    c = TileCoder(3, [(n, res)], offsets=offsets, bias=False)
+    r = np.array(res)
+    units = r * n - n + 1
+    rng = np.random.default_rng(4)
+    boundaries = rng.integers(0, units + 1, size=(300, 3)) / units  # x (R n - n + 1) integral
+    for x in np.vstack([boundaries, rng.random((300, 3)), [[0, 0, 0], [1, 1, 1]]]):
+        q = np.floor(x * units).astype(np.int64)
+        t = np.arange(n)[:, None]
+        d = t if offsets == "uniform" else (t * (2 * np.arange(3) + 1)) % n
+        want = np.minimum((q[None, :] + d) // n, r - 1)
+        np.testing.assert_array_equal(c.coordinates(x)[0], want)
