@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -28,6 +29,9 @@ import time
 import xmlrpc.client
 
 import numpy as np
+from rospkg import RosPack
+
+from bento_controller.emg_config import load_mapping, save_mapping
 
 FRAME_S = 27 / 2000.0
 BICEPS_AND_TRICEPS = [1, 2, 3, 4]
@@ -46,7 +50,7 @@ LAUNCH = """<launch>
     <param name="ports_param" value="/trigno_sim/bound_ports"/>
   </node>
   <node pkg="bento_controller" type="bento_trigno" name="bento_trigno">
-    <param name="config_file" value="$(find bento_controller)/config/bento_trigno.yaml"/>
+    <param name="config_file" value="{config_file}"/>
   </node>
 </launch>
 """
@@ -80,6 +84,7 @@ def main() -> int:
     parser.add_argument("--duration", type=float, default=30.0, help="steady-state measurement [s]")
     parser.add_argument("--steps", type=int, default=20, help="contraction onsets to time")
     parser.add_argument("--activation", type=float, default=0.2, help="biceps activation while measuring")
+    parser.add_argument("--rate", type=float, default=None, help="command rate [Hz] (default: the preset's)")
     args = parser.parse_args()
 
     port = free_port()
@@ -87,8 +92,15 @@ def main() -> int:
     os.environ.setdefault("ROS_HOSTNAME", "127.0.0.1")
     work = tempfile.mkdtemp(prefix="bench_bento_trigno.")
     launch_file = os.path.join(work, "chain.launch")
+    preset = os.path.join(RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
+    mapping = load_mapping(preset)
+    if args.rate is not None:
+        mapping.rate = args.rate
+    args.rate = mapping.rate
+    config_file = os.path.join(work, "bento_trigno.yaml")
+    save_mapping(config_file, mapping)
     with open(launch_file, "w") as out:
-        out.write(LAUNCH)
+        out.write(LAUNCH.replace("{config_file}", config_file))
     log = open(os.path.join(work, "roslaunch.log"), "w")  # noqa: SIM115 (kept open for the child)
     launch = subprocess.Popen(
         ["roslaunch", "--port", str(port), launch_file],
@@ -96,8 +108,9 @@ def main() -> int:
         stderr=subprocess.STDOUT,
         start_new_session=True,
     )
+    code = 1
     try:
-        return run(args, work)
+        code = run(args, work)
     finally:
         os.killpg(launch.pid, signal.SIGINT)
         try:
@@ -105,14 +118,15 @@ def main() -> int:
         except subprocess.TimeoutExpired:
             os.killpg(launch.pid, signal.SIGKILL)
         log.close()
+        if code == 0:
+            shutil.rmtree(work, ignore_errors=True)  # kept on failure: roslaunch.log says why
+    return code
 
 
 def run(args, work: str) -> int:
     import rosgraph
     import rospy
-    from rospkg import RosPack
 
-    from bento_controller.emg_config import load_mapping
     from bento_controller.msg import JointCommand
     from delsys_trigno.msg import EmgBatch
     from delsys_trigno.srv import SetActivation
@@ -194,9 +208,7 @@ def run(args, work: str) -> int:
         if received is not None:
             onsets.append(received - start)
 
-    rate = load_mapping(
-        os.path.join(RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
-    ).rate
+    rate = args.rate
     print(
         "EMG -> JointCommand latency (trigno_sim -> trigno -> bento_trigno, loopback, shared 2-core machine)"
     )
