@@ -50,7 +50,7 @@ def evaluate(
     problem = build_problem(config, first["preset"], {}, data, data, normalizer, limits)
     errors, angles = [], []
     for k, policy in enumerate(policies):
-        learners = [policy.learners[j] for j in joints]
+        learners = policy.learners
         achieved = play_policy(
             problem, policy.coder, learners, problem.test_signals, problem.test_targets, action, seed=k
         )

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from acrl_lfd.learners import ACRL
+from acrl_lfd.learners import ACRLGroup
 from acrl_lfd.tiles import TileCoder
 
 FORMAT = "acrl_lfd.policy/1"
@@ -49,12 +49,14 @@ def code_version() -> str:
 
 
 class Policy:
-    """One learner per joint plus the tile coder and normalization they were trained with."""
+    """The learners of every learned joint plus the tile coder and normalization they were trained with."""
 
-    def __init__(self, metadata: Mapping[str, Any], coder: TileCoder, learners: Mapping[str, ACRL]) -> None:
+    def __init__(self, metadata: Mapping[str, Any], coder: TileCoder, learners: ACRLGroup) -> None:
         self.metadata = dict(metadata)
         self.coder = coder
-        self.learners = dict(learners)
+        self.learners = learners
+        if learners.learners != len(self.joints):
+            raise PolicyError(f"{learners.learners} learners for {len(self.joints)} joints")
 
     @property
     def joints(self) -> list[str]:
@@ -63,13 +65,12 @@ class Policy:
     def save(self, path: str) -> None:
         """Write the policy (atomically: a crash never leaves a half-written file at ``path``)."""
         arrays: dict[str, np.ndarray] = {}
-        learner_configs = {}
-        for joint in self.joints:
-            learner = self.learners[joint]
-            for key, value in learner.state_dict().items():
-                arrays[f"{joint}/{key}"] = value
-            learner_configs[joint] = learner.config()
-        metadata = dict(self.metadata, format=FORMAT, tiles=self.coder.config(), learners=learner_configs)
+        for key, value in self.learners.state_dict().items():
+            for j, joint in enumerate(self.joints):
+                arrays[f"{joint}/{key}"] = value[j]
+        metadata = dict(
+            self.metadata, format=FORMAT, tiles=self.coder.config(), learners=self.learners.config()
+        )
         arrays["metadata"] = np.array(json.dumps(metadata, sort_keys=True))
         directory = os.path.dirname(os.path.abspath(path))
         os.makedirs(directory, exist_ok=True)
@@ -97,13 +98,16 @@ class Policy:
         except ValueError as error:
             raise PolicyError(f"{path}: metadata is not JSON: {error}") from error
         if metadata.get("format") != FORMAT:
-            raise PolicyError("{}: format {!r}, expected {!r}".format(path, metadata.get("format"), FORMAT))
+            raise PolicyError(f"{path}: format {metadata.get('format')!r}, expected {FORMAT!r}")
         coder = TileCoder.from_config(metadata["tiles"])
-        learners = {}
-        for k, joint in enumerate(metadata["joints"]):
-            missing = [key for key in _WEIGHTS if f"{joint}/{key}" not in arrays]
+        weights = {}
+        for key in _WEIGHTS:
+            missing = [j for j in metadata["joints"] if f"{j}/{key}" not in arrays]
             if missing:
-                raise PolicyError(f"{path}: joint {joint} lacks {missing}")
-            weights = {key: arrays[f"{joint}/{key}"] for key in _WEIGHTS}
-            learners[joint] = ACRL.from_arrays(metadata["learners"][joint], weights, seed=seed * 1000 + k)
+                raise PolicyError(f"{path}: joints {missing} lack {key}")
+            weights[key] = np.stack([arrays[f"{j}/{key}"] for j in metadata["joints"]])
+        try:
+            learners = ACRLGroup.from_arrays(metadata["learners"], weights, seed=seed)
+        except (KeyError, TypeError, ValueError) as error:
+            raise PolicyError(f"{path}: learner settings do not fit the weights: {error}") from error
         return cls(metadata, coder, learners)

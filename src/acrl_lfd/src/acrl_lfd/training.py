@@ -28,10 +28,10 @@ import numpy as np
 from acrl_lfd.config import ConfigError, number
 from acrl_lfd.dataset import Dataset
 from acrl_lfd.features import Normalizer, reactive_trajectory
-from acrl_lfd.learners import ACRL
+from acrl_lfd.learners import ACRLGroup
 from acrl_lfd.plant import JointPlant
 from acrl_lfd.policy import Policy, code_version
-from acrl_lfd.tiles import TileCoder
+from acrl_lfd.tiles import HistoryCoder, TileCoder
 
 
 @dataclass
@@ -150,64 +150,60 @@ def make_plant(problem: Problem, targets: np.ndarray) -> JointPlant:
 
 
 class _Observer:
-    """Builds each joint's tile-coder input in place: the shared signals row plus the joint's angle.
+    """Each joint's tile-coder input, built in place: the shared signals row plus the joint's own angle.
 
-    With ``history > 1`` it keeps each joint's window of the latest observations, newest first.
+    ``features`` codes all joints' inputs at once (one batch through the tile coder); with ``history > 1``
+    a :class:`~acrl_lfd.tiles.HistoryCoder` keeps each joint's older observations' tiles.
     """
 
-    def __init__(self, problem: Problem, history: int) -> None:
+    def __init__(self, problem: Problem, coder: TileCoder) -> None:
         joints = len(problem.joints)
-        self.history = history
         self.obs = np.empty((joints, 4))
-        self.window = np.empty((joints, history, 4))
         self.lo = problem.angle_lo.tolist()
         self.inv_span = (1.0 / problem.angle_span).tolist()
-        self.started = False
-        self.inputs = (
-            [self.obs[j] for j in range(joints)] if history == 1 else [self.window[j] for j in range(joints)]
-        )
+        if coder.history == 1:
+            self._code = coder.active_batch
+        else:
+            self._code = HistoryCoder(coder, batch=joints).push
 
-    def observe(self, row: np.ndarray, angles: Sequence[float]) -> None:
+    def features(self, row: np.ndarray, angles: Sequence[float]) -> np.ndarray:
+        """Active features (joints, m) of the state <s_1, theta_e, dtheta_e, theta_j> of every joint."""
         obs = self.obs
         obs[:, :3] = row
         for j, theta in enumerate(angles):
             u = (theta - self.lo[j]) * self.inv_span[j]
             obs[j, 3] = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
-        if self.history > 1:
-            if self.started:
-                self.window[:, 1:] = self.window[:, :-1]
-                self.window[:, 0] = obs
-            else:
-                self.window[:] = obs[:, None, :]
-                self.started = True
+        return self._code(obs)
 
 
 def play_policy(
     problem: Problem,
     coder: TileCoder,
-    learners: Sequence[ACRL],
+    learners: ACRLGroup,
     signals_: np.ndarray,
     targets: np.ndarray,
     action: str = "mean",
     seed: int = 0,
 ) -> np.ndarray:
-    """Angles (n, J) of frozen learners driving the plant through a demonstration (no learning)."""
+    """Angles (n, J) of frozen learners driving the plant through a demonstration (no learning).
+
+    The action is the policy mean (``"mean"``, the deployed behaviour) or a sample (``"sample"``); like
+    in training it is held for the action period.
+    """
     plant = make_plant(problem, targets)
     n, joints = targets.shape
     angles = np.empty((n, joints))
-    observer = _Observer(problem, coder.history)
-    actions = [0.0] * joints
+    observer = _Observer(problem, coder)
+    actions = np.zeros(joints)
     rng = np.random.default_rng(seed)
     hold = problem.hold_steps
-    active = coder.active
     positions = plant.positions
     for k in range(n):
         angles[k] = positions
-        observer.observe(signals_[k], positions)
+        x = observer.features(signals_[k], positions)
         if k % hold == 0:
-            for j in range(joints):
-                mu, sigma = learners[j].policy(active(observer.inputs[j]))
-                actions[j] = mu if action == "mean" else mu + sigma * float(rng.standard_normal())
+            mu, sigma = learners.policy(x)
+            actions = mu if action == "mean" else mu + sigma * rng.standard_normal(joints)
         plant.advance(actions)
     return angles
 
@@ -229,12 +225,8 @@ def run_training(
     preset = problem.preset
     coder = TileCoder.from_config(preset["tiles"])
     joints = len(problem.joints)
-    learners = [
-        ACRL.from_config(preset["acrl"], coder.size, coder.num_active, seed=seed * 1000 + j)
-        for j in range(joints)
-    ]
+    learners = ACRLGroup.for_coder(preset["acrl"], coder, joints, seed=seed)
     data, targets = problem.train_signals, problem.train_targets
-    target_rows = targets.tolist()
     n = targets.shape[0]
     plant = make_plant(problem, targets)
     total, window_steps, hold = problem.total_steps, problem.window_steps, problem.hold_steps
@@ -274,41 +266,33 @@ def run_training(
         checkpoints.pop(0)
     next_check = checkpoints.pop(0) if checkpoints else -1
 
-    observer = _Observer(problem, coder.history)
-    inputs = observer.inputs
-    observe = observer.observe
-    actions = [0.0] * joints
-    errors = [0.0] * joints
-    err_sum = [0.0] * joints
-    active = coder.active
-    updates = [learner.update for learner in learners]
-    acts = [learner.act for learner in learners]
+    # The loop: per step, the error (= -reward) of the state reached, the learners' update with it, a new
+    # action when the held one has persisted long enough, and the plant's move. Everything it touches is
+    # preallocated; the signals are precomputed rows.
+    observer = _Observer(problem, coder)
+    features = observer.features
+    update, act, advance = learners.update, learners.act, plant.advance
     positions = plant.positions
-    advance = plant.advance
-    joint_range = range(joints)
+    rewards = np.empty(joints)
+    err_sum = np.zeros(joints)
+    actions = np.zeros(joints)
     i = 0
     w = 0
     w_end = window_steps
     count = 0
     for k in range(total):
-        target = target_rows[i]
-        for j in joint_range:
-            e = target[j] - positions[j]
-            e = -e if e < 0.0 else e
-            errors[j] = e
-            err_sum[j] += e
+        np.subtract(positions, targets[i], out=rewards)
+        np.abs(rewards, out=rewards)
+        err_sum += rewards
+        np.negative(rewards, out=rewards)
         count += 1
-        observe(data[i], positions)
-        act = k % hold == 0
-        if k == 0:
-            for j in joint_range:
-                learners[j].start(active(inputs[j]))
+        x = features(data[i], positions)
+        if k:
+            update(rewards, x)
         else:
-            for j in joint_range:
-                updates[j](-errors[j], active(inputs[j]))
-        if act:
-            for j in joint_range:
-                actions[j] = acts[j]()
+            learners.start(x)
+        if k % hold == 0:
+            actions = act()
         if k < traj:
             early[k] = positions
         if k >= late_start:
@@ -318,9 +302,8 @@ def run_training(
         if i == n:
             i = 0
         if k + 1 == w_end or k + 1 == total:
-            window_error[w] = err_sum
-            window_error[w] /= count
-            err_sum = [0.0] * joints
+            np.divide(err_sum, count, out=window_error[w])
+            err_sum[:] = 0.0
             count = 0
             w += 1
             w_end += window_steps
@@ -344,7 +327,7 @@ def run_training(
             simulated_minutes=total * problem.period / 60.0,
             final_test_error=test_errors[-1].tolist() if test_errors else None,
         )
-        Policy(metadata, coder, dict(zip(problem.joints, learners))).save(policy_path)
+        Policy(metadata, coder, learners).save(policy_path)
     return {
         "run": run,
         "seed": seed,
@@ -358,7 +341,7 @@ def run_training(
         "early_angles": early,
         "late_angles": late,
         "late_start": late_start,
-        "final_sigma": np.array([learner.sigma for learner in learners]),
+        "final_sigma": learners.sigma,
         "policy_path": policy_path,
     }
 
