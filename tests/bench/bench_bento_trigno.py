@@ -7,6 +7,8 @@ trigno_sim (emulated base station, loopback TCP) -> trigno -> /trigno/emg -> ben
 * age of each EMG batch's newest sample when the batch reaches a subscriber of /trigno/emg;
 * age of the newest EMG sample behind each JointCommand (its header stamp) when the command is received:
   the EMG-to-command latency, whose goal is one 13.5 ms frame plus the command period;
+* bento_trigno's own hop: from a batch reaching this process to the command computed from it arriving
+  (waiting for the command tick, processing, one more ROS hop);
 * onset latency: from asking the emulator for a biceps contraction to the first non-zero command
   (the emulator applies it from its next frame, so this includes up to one frame of waiting);
 * CPU use of the bento_trigno process.
@@ -142,7 +144,8 @@ def run(args, work: str) -> int:
     set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
 
     lock = threading.Lock()
-    emg_ages, command_ages, command_times = [], [], []
+    emg_ages, command_ages, command_times, hops = [], [], [], []
+    arrivals = {}  # newest-sample time [us] -> when that batch reached this process
     recording = threading.Event()
 
     def on_emg(msg) -> None:
@@ -151,6 +154,7 @@ def run(args, work: str) -> int:
             newest = msg.header.stamp.to_sec() + (msg.samples - 1) / msg.rate
             with lock:
                 emg_ages.append(now - newest)
+                arrivals[round(newest * 1e6)] = now
 
     def on_command(msg) -> None:
         now = time.time()
@@ -161,6 +165,9 @@ def run(args, work: str) -> int:
             command_times.append((now, velocity))
             if recording.is_set() and velocity != 0.0:
                 command_ages.append(now - msg.header.stamp.to_sec())
+                arrived = arrivals.get(round(msg.header.stamp.to_sec() * 1e6))
+                if arrived is not None:
+                    hops.append(now - arrived)
 
     rospy.Subscriber("/trigno/emg", EmgBatch, on_emg, queue_size=100, tcp_nodelay=True)
     rospy.Subscriber("/bento/joint_command", JointCommand, on_command, queue_size=100, tcp_nodelay=True)
@@ -219,6 +226,7 @@ def run(args, work: str) -> int:
     with lock:
         print("  " + summary("EMG newest-sample age at /trigno/emg", emg_ages))
         print("  " + summary("EMG newest-sample age at /bento/joint_command", command_ages))
+        print("  " + summary("bento_trigno hop: EMG batch -> its command", hops))
     print("  " + summary("contraction onset -> first non-zero command", onsets))
     goal = FRAME_S + 1.0 / rate
     with lock:
