@@ -25,7 +25,8 @@ reconnect_after_stall: 3.0   # no data this long: drop the session and reconnect
 backoff_initial: 0.5         # reconnect delays double from this ...
 backoff_max: 5.0             # ... up to this
 # sample accounting and time stamps
-gap_threshold: 0.25          # newest sample later than predicted by this much [s] = frames were lost
+gap_threshold: 0.25          # reads later than predicted by this much [s] are held: a backlog or lost frames
+gap_confirm: 0.05            # still late after this long [s]: those frames were lost (a gap), else a backlog
 clock_window: 2.0            # window of the arrival-time minimum filter [s]
 max_slew: 0.002              # how fast the time anchor may move [s per s]
 latency: 0.0                 # known fixed transport latency subtracted from arrival times [s]

@@ -103,6 +103,7 @@ def _check(config: StreamerConfig, options: PublishOptions) -> None:
         "backoff_initial",
         "backoff_max",
         "gap_threshold",
+        "gap_confirm",
         "clock_window",
         "emg_limit",
         "aux_limit",

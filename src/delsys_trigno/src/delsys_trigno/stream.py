@@ -70,10 +70,11 @@ def count_implausible(rows: np.ndarray, limit: float) -> int:
 class SampleClock:
     """Time of sample k = t0 + k / rate, with t0 following the lower envelope of arrival times.
 
-    Each arrival of samples up to index n-1 gives an anchor estimate a = arrival - (n-1)/rate - latency;
-    network and scheduling delays only ever make a later, so the minimum over a sliding window is the
-    best estimate. t0 moves toward that minimum by at most `max_slew` seconds per second, so jitter
-    never makes stamps jump and a drifting base-station crystal is followed.
+    The base station sends a frame once it is complete, so a read ending with sample n-1 marks the
+    end of that sample's period: each arrival gives an anchor estimate a = arrival - latency - n / rate.
+    Network and scheduling delays only ever make a later, so the minimum over a sliding window is the
+    best estimate. t0 moves toward that minimum by at most `max_slew` seconds per second of samples,
+    so jitter never makes stamps jump and a drifting base-station crystal is followed.
     """
 
     def __init__(
@@ -87,13 +88,13 @@ class SampleClock:
         self.latency = latency
         self.t0: float | None = None
         self._minima: collections.deque[tuple[float, float]] = collections.deque()
-        self._last_arrival: float | None = None
+        self._last_end = 0
         self.last_residual = 0.0
 
     def reset(self) -> None:
         self.t0 = None
         self._minima.clear()
-        self._last_arrival = None
+        self._last_end = 0
 
     def time_of(self, index: int) -> float:
         if self.t0 is None:
@@ -101,15 +102,15 @@ class SampleClock:
         return self.t0 + index / self.rate
 
     def residual(self, end_index: int, arrival: float) -> float:
-        """How much later than predicted the sample `end_index - 1` arrived (positive = late)."""
-        return arrival - self.latency - self.time_of(end_index - 1)
+        """How much later than predicted samples up to `end_index - 1` arrived (positive = late)."""
+        return arrival - self.latency - self.time_of(end_index)
 
     def update(self, end_index: int, arrival: float) -> None:
         """Samples up to `end_index - 1` have been received at `arrival`."""
-        anchor = arrival - self.latency - (end_index - 1) / self.rate
+        anchor = arrival - self.latency - end_index / self.rate
         if self.t0 is None:
             self.t0 = anchor
-            self._last_arrival = arrival
+            self._last_end = end_index
         self.last_residual = anchor - self.t0
         minima = self._minima
         while minima and minima[-1][1] >= anchor:
@@ -117,9 +118,9 @@ class SampleClock:
         minima.append((arrival, anchor))
         while minima and minima[0][0] < arrival - self.window:
             minima.popleft()
-        assert self._last_arrival is not None
-        dt = max(0.0, arrival - self._last_arrival)
-        self._last_arrival = arrival
+        # The anchor may move by max_slew per second of *data*, so a stall cannot save up a jump.
+        dt = max(0, end_index - self._last_end) / self.rate
+        self._last_end = end_index
         step = self.max_slew * dt
         error = minima[0][1] - self.t0
         self.t0 += min(step, max(-step, error))
@@ -128,10 +129,11 @@ class SampleClock:
 class StreamTracker:
     """Global sample index, loss accounting and stamps for one data stream across reconnections.
 
-    A gap is declared when, after everything available was read, the newest sample is later than
-    predicted by more than `gap_threshold`: a backlog delivered after a network stall arrives in one
-    burst and is not a gap, while frames the server never sent leave the stream late for good.
-    Missing samples are counted in whole frames, which is how the server produces them.
+    Reads that arrive later than predicted by more than `gap_threshold` are held back. If the stream
+    catches up within `gap_confirm` seconds, the late reads were a backlog (a network stall delivered
+    in bursts) and are released without a gap; if it stays late, the server never sent those frames,
+    and the held reads are released after a gap of that many whole frames (how the server loses data).
+    Holding first means no sample is ever published with an index it has to give up later.
     """
 
     def __init__(
@@ -142,19 +144,27 @@ class StreamTracker:
         clock_window: float = 2.0,
         max_slew: float = 0.002,
         latency: float = 0.0,
+        gap_confirm: float = 0.05,
     ) -> None:
         self.samples_per_frame = samples_per_frame
         self.gap_threshold = gap_threshold
+        self.gap_confirm = gap_confirm
         self.clock = SampleClock(rate, clock_window, max_slew, latency)
         self.next_index = 0
         self.received = 0
         self.dropped = 0
         self.gaps = 0
         self._new_session = True
+        self._held: list[tuple[int, float]] = []
+        self._late = 0.0
 
     @property
     def rate(self) -> float:
         return self.clock.rate
+
+    @property
+    def held(self) -> int:
+        return sum(n for n, _ in self._held)
 
     def set_rate(self, rate: float, samples_per_frame: int) -> None:
         """A new session may run at a different rate: keep the time line, restart the anchor."""
@@ -166,32 +176,67 @@ class StreamTracker:
         """Streaming (re)started: the server's own count starts again at zero."""
         self._new_session = True
 
-    def on_samples(self, count: int, arrival: float) -> tuple[int, int]:
-        """Account for `count` samples read at `arrival`; return (global first index, samples missed)."""
+    def push(self, count: int, arrival: float) -> list[tuple[int, int]]:
+        """Account for a read of `count` samples at `arrival`.
+
+        Returns (global first index, samples missed just before) for each read released now, oldest
+        first; a read may be held and released by a later call (or by `flush`).
+        """
         if count <= 0:
-            return self.next_index, 0
+            return []
         clock = self.clock
-        missed = 0
+        if clock.t0 is None or self._new_session:
+            return [self._release_session_start(count, arrival)]
+        self._held.append((count, arrival))
+        late = clock.residual(self.next_index + self.held, arrival)
+        self._late = late
+        if late <= self.gap_threshold:
+            return self._release(0)
+        if arrival - self._held[0][1] < self.gap_confirm:
+            return []
+        return self._release(self._missing(late))
+
+    def flush(self) -> list[tuple[int, int]]:
+        """Release held reads (the session ends): still late means frames were lost."""
+        if not self._held:
+            return []
+        return self._release(self._missing(self._late) if self._late > self.gap_threshold else 0)
+
+    def _missing(self, late: float) -> int:
+        return round(late * self.clock.rate / self.samples_per_frame) * self.samples_per_frame
+
+    def _release_session_start(self, count: int, arrival: float) -> tuple[int, int]:
+        clock = self.clock
         if clock.t0 is None:
             first = self.next_index
-        elif self._new_session:
-            predicted_last = (arrival - clock.latency - clock.t0) * clock.rate
-            first = max(self.next_index, math.ceil(predicted_last - count + 1))
-            missed = first - self.next_index
         else:
-            late = clock.residual(self.next_index + count, arrival)
-            if late > self.gap_threshold:
-                frames = round(late * clock.rate / self.samples_per_frame)
-                missed = frames * self.samples_per_frame
-            first = self.next_index + missed
+            predicted_end = (arrival - clock.latency - clock.t0) * clock.rate
+            first = max(self.next_index, math.ceil(predicted_end - count))
         self._new_session = False
-        if missed:
-            self.dropped += missed
-            self.gaps += 1
+        missed = first - self.next_index
+        self._count_gap(missed)
         self.next_index = first + count
         self.received += count
         clock.update(self.next_index, arrival)
         return first, missed
+
+    def _release(self, missed: int) -> list[tuple[int, int]]:
+        out = []
+        self._count_gap(missed)
+        for count, arrival in self._held:
+            first = self.next_index + missed
+            out.append((first, missed))
+            missed = 0
+            self.next_index = first + count
+            self.received += count
+            self.clock.update(self.next_index, arrival)
+        self._held = []
+        return out
+
+    def _count_gap(self, missed: int) -> None:
+        if missed:
+            self.dropped += missed
+            self.gaps += 1
 
     def stamp(self, index: int) -> float:
         return self.clock.time_of(index)

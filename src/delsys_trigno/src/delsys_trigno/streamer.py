@@ -66,6 +66,7 @@ class StreamerConfig:
     backoff_initial: float = 0.5
     backoff_max: float = 5.0
     gap_threshold: float = 0.25
+    gap_confirm: float = 0.05
     clock_window: float = 2.0
     max_slew: float = 0.002
     latency: float = 0.0
@@ -131,6 +132,7 @@ class TrignoStreamer:
         self.stats: dict[str, StreamStats] = {}
         self._connections: list[DataConnection] = []
         self._bad_reads: dict[str, int] = {}
+        self._held: dict[str, list[np.ndarray]] = {}
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
 
@@ -291,26 +293,33 @@ class TrignoStreamer:
             raise
         self._deliver(name, rows, arrival)
 
-    def _deliver(self, name: str, rows: np.ndarray, arrival: float) -> None:
-        if not len(rows):
-            return
+    def _deliver(self, name: str, rows: np.ndarray, arrival: float, final: bool = False) -> None:
         tracker = self.trackers[name]
+        held = self._held.setdefault(name, [])
+        releases = []
+        if len(rows):
+            held.append(rows)
+            releases = tracker.push(len(rows), arrival)
+        if final:
+            releases += tracker.flush()
         stats = self.stats[name]
-        first, missed = tracker.on_samples(len(rows), arrival)
         stats.received, stats.dropped, stats.gaps = tracker.received, tracker.dropped, tracker.gaps
         stats.rate = tracker.rate
         limit = self.config.emg_limit if STREAMS[name].kind == "emg" else self.config.aux_limit
-        bad = count_implausible(rows, limit)
-        if bad:
-            stats.misaligned += bad
-            self._bad_reads[name] += 1
-            if self._bad_reads[name] >= self.config.realign_after:
-                raise TrignoError(
-                    f"{name} stream misaligned ({bad} implausible samples); restarting to realign"
-                )
-            return
-        self._bad_reads[name] = 0
-        self.on_samples(name, first, rows, tracker.stamp(first), missed)
+        for first, missed in releases:
+            chunk = held.pop(0)
+            bad = count_implausible(chunk, limit)
+            if bad:
+                stats.misaligned += bad
+                self._bad_reads[name] += 1
+                if self._bad_reads[name] >= self.config.realign_after:
+                    held.clear()
+                    raise TrignoError(
+                        f"{name} stream misaligned ({bad} implausible samples); restarting to realign"
+                    )
+                continue
+            self._bad_reads[name] = 0
+            self.on_samples(name, first, chunk, tracker.stamp(first), missed)
 
     def _drain(self) -> None:
         """A session ends: take the whole samples still buffered, and count a partial last one."""
@@ -326,6 +335,9 @@ class TrignoStreamer:
                 continue
             with contextlib.suppress(TrignoError):
                 self._deliver(conn.spec.name, rows, arrival)
+        for name in list(self._held):
+            with contextlib.suppress(TrignoError):
+                self._deliver(name, np.empty((0, 0), dtype=np.float32), arrival, final=True)
 
     def _close_session(self, send_stop: bool) -> None:
         if not send_stop:

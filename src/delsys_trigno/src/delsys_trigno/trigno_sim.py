@@ -19,7 +19,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -134,7 +134,9 @@ class TrignoSim:
         self.session_start = 0.0  # time.time() of sample 0 of the current streaming session
         self.sessions = 0
         self.frames = 0
+        self.frames_sent: dict[str, int] = {name: 0 for name in STREAMS}  # written to clients, per stream
         self.commands: list[str] = []
+        self.on_start: Callable[[float], None] | None = None  # called with session_start at each START
         self._lock = threading.RLock()
         self._wake = threading.Condition(self._lock)
         self._listeners: dict[str, socket.socket] = {}
@@ -380,6 +382,8 @@ class TrignoSim:
         self.session_start = time.time() + self.start_delay
         self._backlog = {}
         self._wake.notify_all()
+        if self.on_start is not None:
+            self.on_start(self.session_start)
 
     def _pace(self) -> None:
         frame = 0
@@ -446,6 +450,7 @@ class TrignoSim:
                     self._backlog.setdefault(stream, []).append(data)
                 continue
             backlog = self._backlog.pop(stream, [])
+            self.frames_sent[stream] += 1 + len(backlog)
             if backlog:
                 data = b"".join(backlog) + data
             drop = self._corrupt.pop(stream, 0)

@@ -76,7 +76,7 @@ def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
     stamps = []
     for k in range(3000):  # 40 s of frames
         end = (k + 1) * FRAME
-        acquired = true_t0 + (end - 1) / RATE
+        acquired = true_t0 + end / RATE
         arrival = acquired + 0.0002 + rng.exponential(0.003)  # a small floor, then jitter
         clock.update(end, arrival)
         stamps.append(clock.time_of(k * FRAME))
@@ -92,19 +92,19 @@ def test_clock_follows_a_drifting_base_station_crystal() -> None:
     drift = 100e-6  # the base station's clock is 100 ppm slow
     for k in range(20000):
         end = (k + 1) * FRAME
-        clock.update(end, 50.0 + (end - 1) / RATE * (1 + drift) + 0.0005)
-    truth = 50.0 + (20000 * FRAME - 1) / RATE * (1 + drift)
-    assert abs(clock.time_of(20000 * FRAME - 1) - truth) < 0.002
+        clock.update(end, 50.0 + end / RATE * (1 + drift) + 0.0005)
+    truth = 50.0 + 20000 * FRAME / RATE * (1 + drift)
+    assert abs(clock.time_of(20000 * FRAME) - truth) < 0.002
 
 
 def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
     clock = SampleClock(RATE, window=1.0, max_slew=0.002)
-    clock.update(FRAME, (FRAME - 1) / RATE + 0.050)  # the first frame arrives 50 ms late
+    clock.update(FRAME, FRAME / RATE + 0.050)  # the first frame arrives 50 ms late
     first = clock.t0
     previous = clock.time_of(0)
     for k in range(1, 5000):
         end = (k + 1) * FRAME
-        clock.update(end, (end - 1) / RATE)
+        clock.update(end, end / RATE)
         stamp = clock.time_of(k * FRAME)
         assert stamp > previous
         previous = stamp
@@ -113,30 +113,44 @@ def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
 
 
 def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
-    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25)
+    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
     t = 10.0
     frame = FRAME / RATE
     for k in range(100):
-        first, missed = tracker.on_samples(FRAME, t + (k + 1) * frame)
-        assert (first, missed) == (k * FRAME, 0)
-    # A 1 s network stall whose backlog arrives in one read: nothing lost.
-    first, missed = tracker.on_samples(FRAME * 75, t + 175 * frame + 0.001)
-    assert (first, missed) == (100 * FRAME, 0)
-    # 40 frames never sent: counted as such, and the index skips them.
-    first, missed = tracker.on_samples(FRAME, t + 216 * frame)
-    assert missed == 40 * FRAME
-    assert first == 215 * FRAME
+        assert tracker.push(FRAME, t + (k + 1) * frame) == [(k * FRAME, 0)]
+    # A 1 s network stall whose backlog arrives in two bursts: held, then released without a gap.
+    assert tracker.push(FRAME * 40, t + 175 * frame) == []
+    assert tracker.held == 40 * FRAME
+    assert tracker.push(FRAME * 35, t + 175 * frame + 0.002) == [(100 * FRAME, 0), (140 * FRAME, 0)]
+    assert tracker.dropped == 0
+    # 40 frames never sent: the stream stays late, so after gap_confirm a gap of 40 frames is declared.
+    for k in range(216, 220):  # held while 4 frames (40.5 ms < gap_confirm) arrive late
+        assert tracker.push(FRAME, t + k * frame) == []
+    released = tracker.push(FRAME, t + 220 * frame)
+    assert released == [(215 * FRAME, 40 * FRAME)] + [((215 + i) * FRAME, 0) for i in range(1, 5)]
     assert tracker.dropped == 40 * FRAME and tracker.gaps == 1
-    assert tracker.stamp(first) == pytest.approx(t + 215 * frame, abs=1e-3)
+    assert tracker.stamp(215 * FRAME) == pytest.approx(t + 215 * frame, abs=1e-3)
+
+
+def test_tracker_flush_releases_held_reads_at_session_end() -> None:
+    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
+    frame = FRAME / RATE
+    for k in range(10):
+        tracker.push(FRAME, (k + 1) * frame)
+    assert tracker.push(FRAME, 1.0 + 11 * frame) == []
+    first, missed = tracker.flush()[0]
+    assert missed == round(1.0 / frame) * FRAME
+    assert first == 10 * FRAME + missed
+    assert tracker.flush() == []
 
 
 def test_tracker_places_a_new_session_on_the_same_time_line() -> None:
     tracker = StreamTracker(RATE, FRAME)
     frame = FRAME / RATE
     for k in range(10):
-        tracker.on_samples(FRAME, (k + 1) * frame)
+        tracker.push(FRAME, (k + 1) * frame)
     tracker.new_session()
-    first, missed = tracker.on_samples(FRAME, 2.0 + 10 * frame)
+    [(first, missed)] = tracker.push(FRAME, 2.0 + 10 * frame)
     assert first == pytest.approx(2.0 * RATE + 9 * FRAME, abs=2)
     assert missed == first - 10 * FRAME
     assert tracker.stamp(first) == pytest.approx(2.0 + 9 * frame, abs=1e-3)
