@@ -144,8 +144,17 @@ class ReferenceACRL:
 
 
 def summarize(times: list) -> str:
+    """Wall-clock median, mean, p99 and max, and the thread's CPU time (less sensitive to load)."""
     a = np.asarray(times) * 1e6
-    return f"median {np.median(a):9.1f} us   p99 {np.percentile(a, 99):9.1f} us   max {a.max():9.1f} us"
+    wall, cpu = a[:, 0], a[:, 1]
+    return (
+        f"median {np.median(wall):7.1f}  mean {wall.mean():7.1f}  p99 {np.percentile(wall, 99):8.1f}"
+        f"  max {wall.max():8.1f} us  (CPU median {np.median(cpu):7.1f}, mean {cpu.mean():7.1f} us)"
+    )
+
+
+def medians(times: list) -> np.ndarray:
+    return np.median(np.asarray(times), axis=0)
 
 
 def bench_group(preset: dict, x: np.ndarray, rewards: np.ndarray, warmup: int) -> tuple[list, ACRLGroup]:
@@ -156,13 +165,13 @@ def bench_group(preset: dict, x: np.ndarray, rewards: np.ndarray, warmup: int) -
     learners.start(code(x[0]))
     learners.act()
     times = []
-    clock = time.perf_counter
+    clock, cpu = time.perf_counter, time.thread_time
     for k in range(1, x.shape[0]):
-        began = clock()
+        began, began_cpu = clock(), cpu()
         features = code(x[k])
         learners.update(rewards[k], features)
         learners.act()
-        times.append(clock() - began)
+        times.append((clock() - began, cpu() - began_cpu))
     return times[warmup:], learners
 
 
@@ -174,13 +183,13 @@ def bench_single(preset: dict, x: np.ndarray, rewards: np.ndarray, warmup: int) 
         learners[j].start(coder.active(windows[j].push(x[0, j])))
         learners[j].act()
     times = []
-    clock = time.perf_counter
+    clock, cpu = time.perf_counter, time.thread_time
     for k in range(1, x.shape[0]):
-        began = clock()
+        began, began_cpu = clock(), cpu()
         for j in range(JOINTS):
             learners[j].update(float(rewards[k, j]), coder.active(windows[j].push(x[k, j])))
             learners[j].act()
-        times.append(clock() - began)
+        times.append((clock() - began, cpu() - began_cpu))
     return times[warmup:]
 
 
@@ -200,19 +209,19 @@ def bench_reference(
     rng = np.random.default_rng(2)
     same_features = True
     times = []
-    clock = time.perf_counter
+    clock, cpu = time.perf_counter, time.thread_time
     for k in range(1, x.shape[0]):
         actions = []
         for j in range(JOINTS):
             mu, sigma = refs[j].policy(idx[j])
             actions.append(mu + sigma * float(rng.standard_normal()))
-        began = clock()
+        began, began_cpu = clock(), cpu()
         nxt = []
         for j in range(JOINTS):
             windows[j] = [list(x[k, j]), *windows[j][:-1]]
             nxt.append(np.array(coder.active(windows[j])))
             refs[j].update(idx[j], actions[j], float(rewards[k, j]), nxt[j])
-        times.append(clock() - began)
+        times.append((clock() - began, cpu() - began_cpu))
         fast_x = np.stack(
             [fast_coder.active(np.array(windows[j]) if k_hist > 1 else windows[j][0]) for j in range(JOINTS)]
         )
@@ -256,12 +265,12 @@ def main() -> int:
         xr, rr = state_stream(args.reference_steps + 21)
         ref_times, mu_diff, same = bench_reference(preset, xr, rr, 20)
         print(f"  reference {summarize(ref_times)}")
-        speedup = np.median(ref_times) / np.median(group_times)
-        print(f"  speed-up of group over reference (medians): {speedup:.0f}x")
-        per_step = float(np.median(group_times))
+        speedup = medians(ref_times) / medians(group_times)
+        print(f"  speed-up of group over reference (medians): {speedup[0]:.0f}x wall, {speedup[1]:.0f}x CPU")
+        per_step = float(np.mean(np.asarray(group_times)[:, 0]))
         print(
-            f"  learning-step throughput: {UPDATE_PERIOD / per_step / 60.0:.1f} simulated minutes per wall "
-            f"second ({45 * 60 / UPDATE_PERIOD * per_step:.1f} s of stepping for 45 simulated minutes)"
+            f"  learning-step throughput (mean step): {UPDATE_PERIOD / per_step / 60.0:.1f} simulated minutes"
+            f" per wall second ({45 * 60 / UPDATE_PERIOD * per_step:.1f} s of steps for 45 simulated minutes)"
         )
         print(f"  check against the reference: same features {same}, max |mu difference| {mu_diff:.2e}")
     print(f"\nload average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")

@@ -131,10 +131,10 @@ class _Group:
 
     def _weights(self) -> np.ndarray:
         self._traces.sync()
-        return self._traces.full.reshape(self.ROWS, self.learners, self.num_features)
+        return self._traces.full.T.reshape(self.ROWS, self.learners, self.num_features)
 
     def _load(self, arrays: Mapping[str, np.ndarray], keys: tuple) -> None:
-        full = self._traces.full.reshape(self.ROWS, self.learners, self.num_features)
+        full = self._traces.full
         for row, key in enumerate(keys):
             a = np.asarray(arrays[key], dtype=float)
             if a.ndim == 1 and self.learners == 1:
@@ -145,7 +145,7 @@ class _Group:
                 )
             if not np.isfinite(a).all():
                 raise ValueError(f"{key} contains non-finite values")
-            full[row] = a
+            full[:, row] = a.reshape(-1)
 
 
 class TDLambdaGroup(_Group):

@@ -150,6 +150,7 @@ class TileCoder:
         self.tiles_per_observation = start
         self.tilings_per_observation = int(self._scale.shape[0])
         self._lag_base = (np.arange(self.history) * start).astype(float)[:, None]
+        self._base = self._tiling_base + self._lag_base
         self.num_tiles = start * self.history
         self.num_features = self.num_tiles + (1 if self.bias else 0)
         self.num_active = self.tilings_per_observation * self.history + (1 if self.bias else 0)
@@ -202,20 +203,22 @@ class TileCoder:
         if obs.ndim != len(lead) + 2 or obs.shape[-2:] != (self.history, self.num_signals):
             want = f"{self.history} observation(s) of {self.num_signals} signals"
             raise ValueError(f"expected {'a batch of ' if batch else ''}{want}, got shape {obs.shape}")
-        return self._clamp(obs)
+        return self._check(obs)
 
     @staticmethod
-    def _clamp(obs: np.ndarray) -> np.ndarray:
+    def _check(obs: np.ndarray) -> np.ndarray:
+        # inputs are clamped to [0, 1] later, at the quantized level in _coords (the same tiles, fewer steps)
         if not np.isfinite(obs).all():
             raise ValueError(f"non-finite input to the tile coder: {obs.tolist()}")
-        clamped = np.maximum(obs, 0.0)
-        return np.minimum(clamped, 1.0, out=clamped)
+        return obs
 
     def _coords(self, obs: np.ndarray) -> np.ndarray:
         # floor((q + d) / n) for integers q + d, as floor((q + d + 1/2) * (1/n)): the half keeps the product
-        # clear of rounding at exact multiples of n, and multiplying is much cheaper than floor_divide
+        # clear of rounding at exact multiples of n, and multiplying is much cheaper than floor_divide.
+        # Clamping q to >= 0 (and c to <= R - 1) gives the tiles of the input clamped to [0, 1].
         q = obs[..., None, :] * self._scale
         np.floor(q, out=q)
+        np.maximum(q, 0.0, out=q)
         q += self._disp_half
         q *= self._inverse
         np.floor(q, out=q)
@@ -226,12 +229,8 @@ class TileCoder:
         return self._coords(self._window(x, False)).astype(np.int64)
 
     def _ids(self, obs: np.ndarray, lags: bool = True) -> np.ndarray:
-        c = self._coords(obs)
-        c *= self._strides
-        ids = c.sum(axis=-1)
-        ids += self._tiling_base
-        if lags:
-            ids += self._lag_base
+        ids = np.einsum("...td,td->...t", self._coords(obs), self._strides)
+        ids += self._base if lags else self._tiling_base
         return ids.reshape(*obs.shape[:-2], -1).astype(np.intp)
 
     def _finish(self, ids: np.ndarray) -> np.ndarray:
@@ -350,7 +349,7 @@ class HistoryCoder:
         o = np.asarray(obs, dtype=float)
         if o.shape != (*self._lead, c.num_signals):
             raise ValueError(f"expected observations of shape {(*self._lead, c.num_signals)}, got {o.shape}")
-        newest = c._ids(c._clamp(o)[..., None, :], lags=False)
+        newest = c._ids(c._check(o)[..., None, :], lags=False)
         ring = self._ring
         if self._count == 0:
             ring[...] = newest[..., None, :]

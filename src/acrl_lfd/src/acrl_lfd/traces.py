@@ -63,7 +63,8 @@ class ActiveTraces:
         rows: weight vectors (and traces) per learner.
         learners: number of independent learners.
         num_features: length of each weight vector.
-        cutoff: an entry leaves the set when every one of its traces is below this in magnitude.
+        cutoff: an entry leaves the set when its traces (as a vector over the rows) are below this in norm, so
+            when every one of them is below it.
         cull_interval: remove such entries every this many steps.
         repeats: whether a feature vector can repeat an index (hashed tile coders).
         capacity: initial entries per learner (the compact arrays grow by doubling).
@@ -88,9 +89,10 @@ class ActiveTraces:
         self.cull_interval = int(cull_interval)
         self.repeats = bool(repeats)
         total = self.learners * self.num_features
-        self.full = np.zeros((self.rows, total))
-        self._full_flat = self.full.reshape(-1)
-        self._full_rows = (np.arange(self.rows) * total).astype(np.intp)[:, None]
+        # feature-major, so the weights of one feature share a cache line: features enter and leave the set
+        # at random places in this large array
+        self.full = np.empty((total, self.rows))
+        self.full.fill(0.0)  # touch every page now rather than fault them in one by one during learning
         self.pos = np.full(total, -1, dtype=np.intp)
         self.count = np.zeros(self.learners, dtype=np.intp)
         self.width = 0
@@ -117,7 +119,6 @@ class ActiveTraces:
         self._w_rows = (np.arange(r) * stride).astype(np.intp)[:, None]
         self._e_rows = self._w_rows + r * stride
         self._both_rows = (np.arange(2 * r) * stride).astype(np.intp)[:, None]
-        self._tmp = np.empty((r, j, capacity))
         self._marks = np.zeros(j * capacity, dtype=np.intp)
         self._base = (np.arange(j) * capacity).astype(np.intp)
         self._slots = np.arange(capacity)
@@ -141,10 +142,10 @@ class ActiveTraces:
         return self._base[j] + k
 
     def _read_full(self, ids: np.ndarray) -> np.ndarray:
-        return self._full_flat[ids + self._full_rows]
+        return self.full[ids].T
 
     def _write_full(self, ids: np.ndarray, values: np.ndarray) -> None:
-        self._full_flat[ids + self._full_rows] = values
+        self.full[ids] = values.T
 
     # -- membership ---------------------------------------------------------------------------------------
 
@@ -166,7 +167,8 @@ class ActiveTraces:
         added = np.bincount(learner, minlength=self.learners)
         total = self.count + added
         top = int(total.max())
-        if top > self.capacity:
+        grown = top > self.capacity
+        if grown:
             self._grow(top)
         # learner j's new entries go to its slots count_j, count_j + 1, ...
         shift = self._base + total - np.cumsum(added)
@@ -176,7 +178,10 @@ class ActiveTraces:
         self.pos[new] = flat
         self.count = total
         self.width = max(top, self.width)
-        return self.pos[ids]
+        if self.repeats or grown:
+            return self.pos[ids]
+        p[missing] = flat
+        return p
 
     def chain(self, positions: np.ndarray) -> list:
         """The :func:`repeat_chain` of flat positions (empty unless an index repeats)."""
@@ -253,9 +258,11 @@ class ActiveTraces:
         width = self.width
         if width == 0:
             return 0
-        tmp = self._tmp[:, :, :width]
-        np.abs(self.e[:, :, :width], out=tmp)
-        keep = (tmp >= self.cutoff / self.scale).any(axis=0)
+        # keep an entry while the norm of its traces reaches the cutoff: every entry with a trace at or above
+        # the cutoff stays, and an entry goes only when all of its traces are below it
+        e = self.e[:, :, :width]
+        threshold = self.cutoff / self.scale
+        keep = np.einsum("rjk,rjk->jk", e, e) >= threshold * threshold
         valid = self._slots[None, :width] < self.count[:, None]
         gone_j, gone_k = np.nonzero(valid & ~keep)
         if gone_j.size == 0:
@@ -265,19 +272,23 @@ class ActiveTraces:
         self._write_full(gone_ids, self._all[gone + self._w_rows])
         self.pos[gone_ids] = -1
         self._all[gone + self._e_rows] = 0.0
-        new_slot = np.cumsum(keep, axis=1) - 1
-        kj, kk = np.nonzero(keep)
-        moved = new_slot[kj, kk] != kk
-        if moved.any():
+        # fill the holes below each learner's new count with its entries above it (swap-remove): only as
+        # many entries move as were removed
+        count = keep.sum(axis=1)
+        below = self._slots[None, :width] < count[:, None]
+        hole_j, hole_k = np.nonzero(valid & ~keep & below)
+        if hole_j.size:
             self.layout += 1
-            src = self._base[kj[moved]] + kk[moved]
-            dst = self._base[kj[moved]] + new_slot[kj[moved], kk[moved]]
-            self.ids_flat[dst] = self.ids_flat[src]
+            mover_j, mover_k = np.nonzero(keep & ~below)
+            src = self._base[mover_j] + mover_k
+            dst = self._base[hole_j] + hole_k
+            moving = self.ids_flat[src]
+            self.ids_flat[dst] = moving
             values = self._all[src + self._both_rows]
             self._all[src + self._e_rows] = 0.0
             self._all[dst + self._both_rows] = values
-            self.pos[self.ids_flat[dst]] = dst
-        self.count = keep.sum(axis=1).astype(np.intp)
+            self.pos[moving] = dst
+        self.count = count.astype(np.intp)
         self.width = int(self.count.max())
         return int(gone.size)
 

@@ -82,11 +82,16 @@ def _params():
     return dict(alpha_v=0.1 / 21, alpha_mu=0.05 / 21, alpha_sigma=0.02 / 21, gamma=0.95, lambda_=0.8)
 
 
-@pytest.mark.parametrize("cutoff,tol", [(1e-14, 1e-10), (1e-4, 2e-3)])
-def test_sparse_traces_match_dense(cutoff, tol):
-    # a small hash memory, so that collisions (repeated indices) are exercised too
-    coder = TileCoder(2, [(10, 5), (10, 3)], memory_size=97, hash_seed=3)
-    sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=cutoff, seed=11, **_params())
+@pytest.mark.parametrize(
+    "cutoff,tol,hashed", [(1e-14, 1e-10, True), (1e-4, 2e-3, True), (1e-14, 1e-10, False)]
+)
+def test_sparse_traces_match_dense(cutoff, tol, hashed):
+    # a small hash memory, so that collisions (repeated indices) are exercised too; unhashed, the compact
+    # arrays start small so that they grow while learning
+    coder = TileCoder(2, [(10, 5), (10, 3)], memory_size=97 if hashed else None, hash_seed=3)
+    sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=cutoff, seed=11, repeats=hashed, **_params())
+    if not hashed:
+        sparse.group._traces = ActiveTraces(3, 1, coder.size, cutoff, 8, repeats=False, capacity=16)
     dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **_params())
     states = list(_stream(coder, 400, 2))
     ids = coder.active(states[0])
@@ -94,7 +99,7 @@ def test_sparse_traces_match_dense(cutoff, tol):
     collided = False
     for s in states[1:]:
         ids_next = coder.active(s)
-        collided |= np.unique(ids_next).size < ids_next.size
+        collided |= np.unique(ids_next).size < ids_next.size or not hashed
         a = sparse.act()
         r = -abs(s[0] - s[1])
         d_dense = dense.update(ids, a, r, ids_next)
@@ -303,15 +308,15 @@ def test_bad_input_gives_clear_errors():
         TDLambda(10, 0.1, 1.5, 0.7)
 
 
-@pytest.mark.parametrize("cull_interval", [1, 5])
-def test_group_equals_independent_learners(cull_interval):
+@pytest.mark.parametrize("cull_interval,hashed", [(1, True), (5, True), (8, False)])
+def test_group_equals_independent_learners(cull_interval, hashed):
     """Three learners updated together give what three separate learners give for the same actions."""
-    coder = TileCoder(3, [(8, 6), (4, 3)], memory_size=5003, hash_seed=2)
+    coder = TileCoder(3, [(8, 6), (4, 3)], memory_size=5003 if hashed else None, hash_seed=2)
     params = dict(_params(), lambda_=0.95)
-    kwargs = dict(sigma_c=0.5, trace_cutoff=1e-5, cull_interval=cull_interval, **params)
+    kwargs = dict(sigma_c=0.5, trace_cutoff=1e-5, cull_interval=cull_interval, repeats=hashed, **params)
     group = ACRLGroup(3, coder.size, seed=0, **kwargs)
     # start the compact arrays small, so that growing them is exercised too
-    group._traces = ActiveTraces(3, 3, coder.size, 1e-5, cull_interval, repeats=True, capacity=16)
+    group._traces = ActiveTraces(3, 3, coder.size, 1e-5, cull_interval, repeats=hashed, capacity=16)
     singles = [ACRL(coder.size, seed=j, **kwargs) for j in range(3)]
     streams = [list(_stream(coder, 700, 10 + j)) for j in range(3)]
     x = np.stack([coder.active(streams[j][0]) for j in range(3)])
