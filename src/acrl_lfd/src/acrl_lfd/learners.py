@@ -483,6 +483,8 @@ class ACRLGroup(_Group):
 
         Returns the TD errors. The held actions persist: several updates may follow one :meth:`act`.
         """
+        if self._g is None:
+            raise RuntimeError("call start(x) before update()")
         if self._action is None:
             raise RuntimeError("call act() (or hold()) before update()")
         r = _finite_vector("reward", rewards, self.learners)

@@ -121,6 +121,25 @@ def test_sparse_traces_match_dense(cutoff, tol, hashed):
         assert sparse.num_traced < coder.size
 
 
+def test_sparse_traces_match_dense_through_rescaling():
+    """gamma lambda = 0.25: the shared trace scale reaches its limit every ~200 steps and is renormalized."""
+    coder = TileCoder(2, [(6, 4)], memory_size=None)
+    params = dict(alpha_v=0.2 / 7, alpha_mu=0.1 / 7, alpha_sigma=0.05 / 7, gamma=0.5, lambda_=0.5)
+    sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=1e-300, seed=3, repeats=False, **params)
+    dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **params)
+    states = list(_stream(coder, 700, 5))
+    ids = coder.active(states[0])
+    sparse.start(ids)
+    for s in states[1:]:
+        ids_next = coder.active(s)
+        a = sparse.act()
+        r = -abs(s[0] - s[1])
+        assert sparse.update(r, ids_next) == pytest.approx(dense.update(ids, a, r, ids_next), abs=1e-10)
+        ids = ids_next
+    np.testing.assert_allclose(sparse.state_dict()["u_mu"], dense.u_mu, atol=1e-10)
+    np.testing.assert_allclose(sparse.group._traces.dense_traces()[1], dense.e_mu, atol=1e-12)
+
+
 @pytest.mark.parametrize("true_online", [False, True])
 def test_sparse_td_matches_dense(true_online):
     coder = TileCoder(2, [(8, 4)], memory_size=61, hash_seed=5)
@@ -292,6 +311,9 @@ def test_bad_input_gives_clear_errors():
     learner = ACRL(10, 0.1, 0.1, 0.1, 0.9, 0.7)
     with pytest.raises(RuntimeError, match="start"):
         learner.act()
+    learner.hold(0.5)
+    with pytest.raises(RuntimeError, match="start"):
+        learner.update(0.0, np.array([1, 2]))
     learner.start(np.array([1, 2]))
     with pytest.raises(RuntimeError, match="act"):
         learner.update(0.0, np.array([1, 2]))
