@@ -31,7 +31,7 @@ import numpy as np
 
 # Tables of hashed indices are precomputed when the unhashed space is at most this large (int64 entries);
 # beyond it, indices are hashed on the fly.
-_HASH_TABLE_LIMIT = 1 << 24
+_HASH_TABLE_LIMIT = 1 << 22
 
 OFFSET_KINDS = ("uniform", "asymmetric")
 

@@ -241,3 +241,15 @@ def test_coordinates_follow_the_integer_definition(offsets):
         d = t if offsets == "uniform" else (t * (2 * np.arange(3) + 1)) % n
         want = np.minimum((q[None, :] + d) // n, r - 1)
         np.testing.assert_array_equal(c.coordinates(x)[0], want)
+
+
+def test_hashed_indices_are_the_hash_of_the_tile_ids():
+    c = _coder("study1")
+    big = TileCoder(4, [(25, 4), (25, 8)], history=60, memory_size=2048, hash_seed=1)
+    assert big._table is None  # too many tiles for a table: hashed on the fly
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        x = rng.random(4)
+        np.testing.assert_array_equal(c.active(x)[:-1], hash_indices(c.tile_ids(x), 2048, 1))
+        window = rng.random((60, 4))
+        np.testing.assert_array_equal(big.active(window)[:-1], hash_indices(big.tile_ids(window), 2048, 1))
