@@ -13,7 +13,7 @@ catkin_install_python(PROGRAMS nodes/message_relay
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every launch file in test/ is a rostest of the whole stack.
-  file(GLOB _stack_rostests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/*.test)
+  file(GLOB _stack_rostests RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS test/*.test)
   foreach(_rostest ${_stack_rostests})
     add_rostest(${_rostest})
   endforeach()

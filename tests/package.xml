@@ -13,6 +13,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>bento_controller</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
   <exec_depend>myo_ros</exec_depend>

@@ -12,7 +12,7 @@ import rospy
 from std_msgs.msg import Header
 
 from acrl_lfd.msg import EmgFeatures, GvfPredictions, LearnerStep
-from bento_controller.msg import JointCommand, MotorState, MotorStateArray
+from bento_controller.msg import EmgProcessed, JointCommand, MotorState, MotorStateArray
 from delsys_trigno.msg import AuxBatch, EmgBatch
 from myo_ros.msg import EmgArray, MyoArm
 
@@ -20,6 +20,7 @@ from myo_ros.msg import EmgArray, MyoArm
 RELAY_NODES = {
     "bento_controller/JointCommand": "relay_joint_command",
     "bento_controller/MotorStateArray": "relay_motor_state_array",
+    "bento_controller/EmgProcessed": "relay_emg_processed",
     "delsys_trigno/EmgBatch": "relay_emg_batch",
     "delsys_trigno/AuxBatch": "relay_aux_batch",
     "myo_ros/EmgArray": "relay_emg_array",
@@ -50,6 +51,10 @@ def sample_messages() -> dict:
             position=[0.0, 0.35], velocity=[-1.5, 0.75],
         ),
         "bento_controller/MotorStateArray": MotorStateArray(header=_header(2), motors=[motor, motor]),
+        "bento_controller/EmgProcessed": EmgProcessed(
+            header=_header(10), name=["biceps_1", "triceps_1"], smoothed=[0.002, 0.0005],
+            amplified=[2.0, 0.5], threshold=[0.05, 0.05], maximum=[1.0, 1.2], output=[1.0, 0.391],
+        ),
         "delsys_trigno/EmgBatch": EmgBatch(
             header=_header(3), rate=2000.0, first_sample=270, sensor_ids=[1, 2, 3, 4], units="V",
             samples=27, data=emg,
