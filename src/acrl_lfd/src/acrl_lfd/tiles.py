@@ -284,15 +284,15 @@ class History:
     """The last ``k`` observations as a (k, d) window, newest first, for a coder with ``history = k``.
 
     Until ``k`` observations have been pushed, the oldest rows repeat the first observation, so the first
-    feature vector of a session is already complete.
+    feature vector of a session is already complete. ``num_signals`` defaults to the first observation's.
     """
 
-    def __init__(self, k: int, num_signals: int) -> None:
+    def __init__(self, k: int, num_signals: int | None = None) -> None:
         if int(k) < 1:
             raise ValueError("k must be >= 1")
         self.k = int(k)
-        self.num_signals = int(num_signals)
-        self._window = np.zeros((self.k, self.num_signals))
+        self.num_signals = None if num_signals is None else int(num_signals)
+        self._window = None if num_signals is None else np.zeros((self.k, self.num_signals))
         self._count = 0
 
     def reset(self) -> None:
@@ -302,6 +302,11 @@ class History:
     def push(self, obs: Any) -> np.ndarray:
         """Add the newest observation and return the window (a view; copy it to keep it)."""
         o = np.asarray(obs, dtype=float)
+        if self._window is None:
+            if o.ndim != 1 or o.size == 0:
+                raise ValueError(f"an observation is a 1-D array of signals, got shape {o.shape}")
+            self.num_signals = o.size
+            self._window = np.zeros((self.k, o.size))
         if o.shape != (self.num_signals,):
             raise ValueError(f"expected {self.num_signals} signals, got shape {o.shape}")
         if self._count == 0:
@@ -315,6 +320,8 @@ class History:
     @property
     def window(self) -> np.ndarray:
         """The current (k, d) window, newest first."""
+        if self._window is None:
+            raise RuntimeError("no observation has been pushed yet")
         return self._window
 
 

@@ -144,6 +144,10 @@ def test_history_window_newest_first():
     np.testing.assert_array_equal(w, [[0.5, 0.6], [0.3, 0.4], [0.1, 0.2]])
     h.reset()
     np.testing.assert_array_equal(h.push([0.9, 0.9]), [[0.9, 0.9]] * 3)
+    inferred = History(2)
+    np.testing.assert_array_equal(inferred.push([0.1, 0.2, 0.3]), [[0.1, 0.2, 0.3]] * 2)
+    with pytest.raises(ValueError, match="3 signals"):
+        inferred.push([0.1, 0.2])
 
 
 def test_config_round_trip():
