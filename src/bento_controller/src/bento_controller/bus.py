@@ -37,7 +37,7 @@ from serial import SerialException
 from bento_controller import control_table as ct
 from bento_controller.commands import CommandState
 from bento_controller.config import ArmConfig
-from bento_controller.units import load_fraction, rad_s_per_unit, speed_to_units, ticks_to_rad, units_to_speed
+from bento_controller.units import load_fraction, rad_s_per_unit, ticks_to_rad, units_to_speed
 
 LOG = logging.getLogger("bento_controller.bus")
 
@@ -52,6 +52,9 @@ _SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
 # Single-servo transactions (start-up, services) are retried: a late reply to a timed-out attempt is
 # flushed first, so it cannot be taken for the answer to the next one.
 _ATTEMPTS = 3
+_TRANSACTION_TIMEOUT_MS = 100.0
+# A servo is declared missing only after it has not answered for this long [s].
+_PING_WINDOW_S = 1.0
 _REQUEST_TIMEOUT_S = 5.0
 # What a vanished port raises: pyserial errors, OS errors (EIO) and termios errors from tcflush.
 _PORT_ERRORS = (OSError, SerialException, termios.error)
@@ -61,10 +64,6 @@ _LATENCY_SAMPLES = 2000
 
 class StartupError(RuntimeError):
     """The bus cannot be brought up as configured (missing servo, wrong model, bad port)."""
-
-
-class BusDisconnectedError(RuntimeError):
-    """An operation needed the bus while the port was gone."""
 
 
 @dataclass
@@ -386,6 +385,16 @@ class ServoBus:
         port = self._port_factory(self.arm.bus.port)
         if not port.setBaudRate(self.arm.bus.baud):
             raise StartupError(f"baud {self.arm.bus.baud} is not supported by the serial driver")
+        sdk_timeout = port.setPacketTimeout
+
+        def patient_timeout(packet_length: int) -> None:
+            # Single-servo transactions (start-up, services) wait longer than the SDK's ~34 ms, so a
+            # busy host does not turn a late reply into a failed torque-on. The per-cycle state read
+            # sets its own timeout after this.
+            sdk_timeout(packet_length)
+            port.packet_timeout = max(port.packet_timeout, _TRANSACTION_TIMEOUT_MS)
+
+        port.setPacketTimeout = patient_timeout
         self._port = port
 
     def _close(self) -> None:
@@ -436,8 +445,12 @@ class ServoBus:
         for joint, table, servo in zip(self.arm.joints, self.tables, self.servos):
             # Reading Model Number is the SDK's ping without its unchecked second reply.
             reg = table["model_number"]
-            data, result, _ = self._transact(
-                lambda j=joint, r=reg: self._ph.readTxRx(self._port, j.id, r.address, r.size), reg.size)
+            deadline = self._clock() + _PING_WINDOW_S
+            while True:
+                data, result, _ = self._transact(
+                    lambda j=joint, r=reg: self._ph.readTxRx(self._port, j.id, r.address, r.size), reg.size)
+                if result == sdk.COMM_SUCCESS or self._clock() > deadline:
+                    break
             if result != sdk.COMM_SUCCESS:
                 problems.append(f"joint '{joint.name}' (id {joint.id}): no reply to ping "
                                 f"({self._ph.getTxRxResult(result)})")
@@ -763,8 +776,3 @@ def wire_limit(arm: ArmConfig, return_delay_us: float) -> float:
     seconds = (request + replies + write) * 10.0 / arm.bus.baud + n * return_delay_us * 1e-6
     return 1.0 / seconds
 
-
-def speed_units_for(arm: ArmConfig, rad_s: float) -> int:
-    """Goal speed register value for ``rad_s`` on this arm's firmware (tests and tools)."""
-    table = ct.get_table(arm.joints[0].model, arm.bus.protocol)
-    return speed_to_units(rad_s, rad_s_per_unit(table), ct.P1_MAX_MOVING_SPEED)

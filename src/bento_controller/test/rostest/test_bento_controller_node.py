@@ -247,8 +247,12 @@ class BentoControllerNodeTest(unittest.TestCase):
                 self.assertTrue(wait_for(lambda: all(s.torque_enabled for s in sim.bus.servos)))
                 mover = rospy.Publisher(f"/{name}/joint_command", JointCommand, queue_size=1)
                 self.assertTrue(wait_for(lambda: mover.get_num_connections() > 0))
-                mover.publish(command(["shoulder_rotation"], [JointCommand.VELOCITY], [], [0.8]))
-                self.assertTrue(wait_for(lambda: servo.goal_position == 3073))
+
+                def moving_up() -> bool:  # keeps the velocity command alive until the servo has it
+                    mover.publish(command(["shoulder_rotation"], [JointCommand.VELOCITY], [], [0.8]))
+                    return servo.goal_position == 3073
+
+                self.assertTrue(wait_for(moving_up))
                 proc.send_signal(signal.SIGINT)
                 self.assertEqual(proc.wait(timeout=TIMEOUT), 0)
             finally:
