@@ -32,6 +32,7 @@ import contextlib
 import ctypes
 import errno
 import logging
+import multiprocessing
 import os
 import select
 import signal
@@ -49,7 +50,8 @@ from .control_table import ALARMS
 LOG = logging.getLogger(__name__)
 
 BITS_PER_BYTE = 10  # start + 8 data + stop
-ADVANCE_PERIOD_S = 0.002  # servos are moved forward at least this often
+ADVANCE_PERIOD_S = 0.002  # moving servos are moved forward at least this often
+IDLE_PERIOD_S = 0.02  # and resting ones (temperature, realtime tick) at least this often
 DISPATCH_ADVANCE_S = 0.001  # state older than this is brought up to date before answering
 IDLE_RESYNC_S = 0.003  # held bytes this old with no new input are rescanned as garbage
 PR_SET_TIMERSLACK = 29  # prctl option (linux/prctl.h)
@@ -74,7 +76,9 @@ class DynamixelSim:
         self.vanished = False
         self.stats = {"packets": 0, "replies": 0, "bytes_in": 0, "bytes_out": 0, "resyncs": 0, "reopens": 0}
         # How late replies left against their modelled wire time (scheduling, load) [s].
-        self.lateness = {"count": 0, "total_s": 0.0, "max_s": 0.0}
+        # longest_gap_s: the longest the serving thread went without running (descheduled) [s].
+        self.lateness = {"count": 0, "total_s": 0.0, "max_s": 0.0, "longest_gap_s": 0.0}
+        self._last_loop = 0.0
         self._master: int | None = None
         self._slave: int | None = None
         self._wake_r, self._wake_w = os.pipe()
@@ -121,6 +125,8 @@ class DynamixelSim:
         with self.lock:
             if self._running:
                 return self.port
+            if self._wake_r < 0:  # started again after stop()
+                self._wake_r, self._wake_w = os.pipe()
             self._open_pty()
             now = time.monotonic()
             self._last_advance = now
@@ -306,6 +312,11 @@ class DynamixelSim:
                     self._do_vanish()
                 master = self._master
                 now = time.monotonic()
+                if self._last_loop:
+                    gap = now - self._last_loop
+                    if gap > self.lateness["longest_gap_s"]:
+                        self.lateness["longest_gap_s"] = gap
+                self._last_loop = now
                 if master is None and self._reappear_at is not None and now >= self._reappear_at:
                     self._reappear_at = None
                     self._open_pty()
@@ -325,6 +336,46 @@ class DynamixelSim:
             if master is not None and master in readable:
                 self._receive(master)
 
+    def snapshot(self) -> dict[str, Any]:
+        """What can be observed from outside: counters, injected faults and each servo's state."""
+        with self.lock:
+            bus = self.bus
+            return {
+                "port": self.slave_path or "",
+                "vanished": self.vanished,
+                "pending_replies": len(self._outbox),
+                "stats": dict(self.stats),
+                "lateness": dict(self.lateness),
+                "replies_dropped": bus.replies_dropped,
+                "replies_corrupted": bus.replies_corrupted,
+                "latency_s": bus.latency_s,
+                "missing": sorted(bus.missing),
+                "servos": {
+                    s.id: {
+                        "model": s.model,
+                        "position": s.position,
+                        "present_speed": s.present_speed,
+                        "load": s.load,
+                        "temperature": s.temperature,
+                        "torque_enabled": s.torque_enabled,
+                        "return_delay_s": s.return_delay_s,
+                        "status_error": s.status_error(),
+                        "alarms": sorted(s.forced_alarms),
+                    }
+                    for s in bus.servos
+                },
+            }
+
+    def register(self, servo_id: int, name: str) -> int:
+        """One register of one servo, by e-manual name or role (e.g. ``"torque_limit"``)."""
+        with self.lock:
+            return self.bus.servo(servo_id).get(name)
+
+    def set_external_load(self, servo_id: int, fraction: float) -> None:
+        """Torque the outside world demands of a servo [fraction of full torque, signed]."""
+        with self.lock:
+            self.bus.servo(servo_id).external_load = float(fraction)
+
     def timing_report(self) -> str:
         """Packets served and how late replies left against their wire time."""
         with self.lock:
@@ -336,7 +387,8 @@ class DynamixelSim:
             )
 
     def _next_timeout(self, now: float) -> float:
-        timeout = ADVANCE_PERIOD_S
+        busy = self._parser.pending or any(s.moving for s in self.bus.servos)
+        timeout = ADVANCE_PERIOD_S if busy else IDLE_PERIOD_S
         if self._outbox:
             timeout = min(timeout, max(0.0, self._outbox[0][0] - now))
         if self._reappear_at is not None:
@@ -420,6 +472,170 @@ class DynamixelSim:
                 self._outbox.append((t, b"".join(r.data for r in replies)))
             self._bus_free_at = t
         self._flush_due(time.monotonic())
+
+
+class DynamixelSimProcess:
+    """A :class:`DynamixelSim` in a child process, driven through a pipe.
+
+    ``dynamixel_sdk`` busy-waits for replies, and a thread that keeps dropping and retaking the GIL
+    in short system calls can starve every other thread of the same process for a whole reply
+    timeout. A client in this process therefore cannot talk reliably to an emulator thread next to
+    it. This class moves the emulator out of the way while keeping the Python API: ``start``,
+    ``stop``, ``port``, ``inject``, ``snapshot``, ``register``, ``set_external_load``,
+    ``vanish``/``reappear`` (through ``inject``). The arguments are those of
+    :meth:`DynamixelSim.from_arm_config`; ``config`` must be a path or a plain mapping.
+    """
+
+    _CALLS = ("inject", "snapshot", "register", "set_external_load", "timing_report")
+
+    def __init__(
+        self,
+        config: Any,
+        link: str | None = None,
+        protocol: object | None = None,
+        return_delay_us: int | None = None,
+        wire_time: bool = True,
+        start_timeout: float = 30.0,
+    ):
+        self.link = link
+        self._kwargs = {
+            "config": config if isinstance(config, (str, dict)) else str(config),
+            "link": link,
+            "protocol": protocol,
+            "return_delay_us": return_delay_us,
+            "wire_time": wire_time,
+        }
+        self._start_timeout = start_timeout
+        self._conn: Any = None
+        self._process: Any = None
+        self._call_lock = threading.Lock()
+        self.slave_path: str | None = None
+
+    def start(self) -> str:
+        if self._process is not None:
+            return self.port
+        methods = multiprocessing.get_all_start_methods()
+        ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+        parent, child = ctx.Pipe()
+        self._process = ctx.Process(target=_run_child, args=(child, self._kwargs), daemon=True)
+        self._process.start()
+        child.close()
+        self._conn = parent
+        if not parent.poll(self._start_timeout):
+            self.stop()
+            raise TimeoutError(f"the emulator process did not start within {self._start_timeout} s")
+        reply = parent.recv()
+        if reply[0] != "ok":
+            self.stop()
+            _raise(reply)
+        self.slave_path = reply[1]
+        return self.port
+
+    @property
+    def port(self) -> str:
+        if self.link:
+            return self.link
+        if self.slave_path is None:
+            raise RuntimeError("the emulator is not started")
+        return self.slave_path
+
+    def _call(self, name: str, *args: Any, **kwargs: Any) -> Any:
+        if self._conn is None:
+            raise RuntimeError("the emulator is not started")
+        with self._call_lock:
+            self._conn.send((name, args, kwargs))
+            reply = self._conn.recv()
+        if reply[0] != "ok":
+            _raise(reply)
+        return reply[1]
+
+    def inject(
+        self, fault: str, servo_id: int = 0, alarm: str = "", count: int = 1, value: float = 0.0
+    ) -> str:
+        return self._call("inject", fault, servo_id, alarm, count, value)
+
+    def snapshot(self) -> dict[str, Any]:
+        snap = self._call("snapshot")
+        self.slave_path = snap["port"] or None
+        return snap
+
+    def register(self, servo_id: int, name: str) -> int:
+        return self._call("register", servo_id, name)
+
+    def set_external_load(self, servo_id: int, fraction: float) -> None:
+        self._call("set_external_load", servo_id, fraction)
+
+    def timing_report(self) -> str:
+        return self._call("timing_report")
+
+    def stop(self) -> None:
+        if self._conn is not None:
+            try:
+                with self._call_lock:
+                    self._conn.send(("stop", (), {}))
+                    if self._conn.poll(5.0):
+                        self._conn.recv()
+            except (OSError, EOFError):
+                pass
+            self._conn.close()
+            self._conn = None
+        if self._process is not None:
+            self._process.join(timeout=5.0)
+            if self._process.is_alive():
+                self._process.terminate()
+                self._process.join(timeout=5.0)
+            self._process = None
+
+    def __enter__(self) -> DynamixelSimProcess:
+        self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+
+_CHILD_ERRORS: dict[str, type] = {
+    "ValueError": ValueError,
+    "KeyError": KeyError,
+    "FileExistsError": FileExistsError,
+    "ConfigError": ValueError,
+    "RuntimeError": RuntimeError,
+}
+
+
+def _raise(reply: tuple) -> None:
+    _, kind, message = reply
+    raise _CHILD_ERRORS.get(kind, RuntimeError)(message)
+
+
+def _run_child(conn: Any, kwargs: dict[str, Any]) -> None:
+    """Body of the :class:`DynamixelSimProcess` child: serve the bus, answer calls until "stop"."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when we stop
+    try:
+        sim = DynamixelSim.from_arm_config(**kwargs)
+        sim.start()
+    except Exception as exc:  # report any start-up failure to the parent, whatever it is
+        conn.send(("error", type(exc).__name__, str(exc)))
+        return
+    conn.send(("ok", sim.slave_path))
+    try:
+        while True:
+            try:
+                name, args, call_kwargs = conn.recv()
+            except (EOFError, OSError):
+                return
+            if name == "stop":
+                conn.send(("ok", None))
+                return
+            if name not in DynamixelSimProcess._CALLS:
+                conn.send(("error", "RuntimeError", f"unknown call {name!r}"))
+                continue
+            try:
+                conn.send(("ok", getattr(sim, name)(*args, **call_kwargs)))
+            except (ValueError, KeyError) as exc:
+                conn.send(("error", type(exc).__name__, exc.args[0] if exc.args else repr(exc)))
+    finally:
+        sim.stop()
 
 
 def _tighten_timer_slack() -> None:

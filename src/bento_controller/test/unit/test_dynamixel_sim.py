@@ -1,8 +1,14 @@
-"""The servo-bus emulator driven by the real dynamixel_sdk over its pseudo-terminal, on both protocols."""
+"""The servo-bus emulator driven by the real dynamixel_sdk over its pseudo-terminal, on both protocols.
+
+The SDK busy-waits and would starve an emulator thread in the same process, so these tests run the
+emulator in a child process (``DynamixelSimProcess``), as the driver meets it in a ROS launch.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import os
+import select
 import termios
 import time
 from pathlib import Path
@@ -13,11 +19,12 @@ import serial
 dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
-from bento_controller.dynamixel_sim import DynamixelSim, main, parse_fault  # noqa: E402
+from bento_controller import protocol as pr  # noqa: E402
+from bento_controller.dynamixel_sim import DynamixelSim, DynamixelSimProcess, main, parse_fault  # noqa: E402
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
-BENTO = CONFIG_DIR / "bento_arm.yaml"
-MX2 = CONFIG_DIR / "mx2_arm.yaml"
+BENTO = str(CONFIG_DIR / "bento_arm.yaml")
+MX2 = str(CONFIG_DIR / "mx2_arm.yaml")
 IDS = [1, 2, 3, 4, 5]
 P1_MODELS = {1: 310, 2: 320, 3: 29, 4: 29, 5: 29}
 P2_MODELS = {1: 311, 2: 321, 3: 30, 4: 30, 5: 30}
@@ -30,6 +37,31 @@ def wait_for(condition, timeout=5.0, period=0.01):
             return True
         time.sleep(period)
     return condition()
+
+
+SDK_LATENCY_TIMER = dxl.port_handler.LATENCY_TIMER
+
+
+@pytest.fixture(autouse=True)
+def tolerate_a_loaded_machine(monkeypatch):
+    """The SDK waits 2 x LATENCY_TIMER + 2 ms (34 ms) for a reply. On a loaded 2-core machine the
+    emulator process has been seen descheduled for 0.4 s, so replies get 2 s here, except where a
+    test waits for a timeout on purpose (``sdk_timeout``)."""
+    monkeypatch.setattr(dxl.port_handler, "LATENCY_TIMER", 1000)
+
+
+@contextlib.contextmanager
+def sdk_timeout(sim, port):
+    """The SDK's own reply timeout, for calls that are meant to time out. Replies of the other
+    servos that a loaded machine delays past it are then flushed, as a driver does after a timeout."""
+    dxl.port_handler.LATENCY_TIMER = SDK_LATENCY_TIMER
+    try:
+        yield
+    finally:
+        dxl.port_handler.LATENCY_TIMER = 1000
+        assert wait_for(lambda: sim.snapshot()["pending_replies"] == 0)
+        time.sleep(0.02)
+        port.ser.reset_input_buffer()
 
 
 @pytest.fixture
@@ -45,7 +77,7 @@ def open_port(path):
 
 @pytest.fixture
 def p1(link):
-    sim = DynamixelSim.from_arm_config(BENTO, link=link, return_delay_us=0)
+    sim = DynamixelSimProcess(BENTO, link=link, return_delay_us=0)
     sim.start()
     port = open_port(link)
     yield sim, port, dxl.PacketHandler(1.0)
@@ -55,7 +87,7 @@ def p1(link):
 
 @pytest.fixture
 def p2(link):
-    sim = DynamixelSim.from_arm_config(MX2, link=link, return_delay_us=0)
+    sim = DynamixelSimProcess(MX2, link=link, return_delay_us=0)
     sim.start()
     port = open_port(link)
     yield sim, port, dxl.PacketHandler(2.0)
@@ -129,21 +161,24 @@ def test_p1_present_speed_sign_while_moving(p1):
     ph.write1ByteTxRx(port, 1, 24, 1)
     ph.write2ByteTxRx(port, 1, 32, 100)
     ph.write2ByteTxRx(port, 1, 30, 1100)  # from 2048 clockwise
-    assert wait_for(lambda: ph.read1ByteTxRx(port, 1, 46)[0] == 1)
+    assert wait_for(lambda: ph.read2ByteTxRx(port, 1, 38)[0] != 0)
     speed, comm, _ = ph.read2ByteTxRx(port, 1, 38)
     assert comm == dxl.COMM_SUCCESS and ct.decode_p1_signed(speed) == -100
+    assert ph.read1ByteTxRx(port, 1, 46)[:2] == (1, dxl.COMM_SUCCESS)  # Moving
 
 
 def test_p1_missing_servo_times_out_and_the_others_still_answer(p1):
     sim, port, ph = p1
     assert sim.inject("missing", servo_id=3)
-    assert ph.ping(port, 3)[1] == dxl.COMM_RX_TIMEOUT
+    with sdk_timeout(sim, port):
+        assert ph.ping(port, 3)[1] == dxl.COMM_RX_TIMEOUT
     group = dxl.GroupBulkRead(port, ph)
     for i in (1, 2, 4, 5):
         group.addParam(i, 34, 10)
     assert group.txRxPacket() == dxl.COMM_SUCCESS
     group.addParam(3, 34, 10)
-    assert group.txRxPacket() == dxl.COMM_RX_TIMEOUT
+    with sdk_timeout(sim, port):
+        assert group.txRxPacket() == dxl.COMM_RX_TIMEOUT
     sim.inject("restore", servo_id=3)
     assert ph.ping(port, 3)[1] == dxl.COMM_SUCCESS
 
@@ -154,9 +189,11 @@ def test_p1_corrupt_and_dropped_replies(p1):
     assert ph.read2ByteTxRx(port, 2, 36)[1] == dxl.COMM_RX_CORRUPT
     assert ph.read2ByteTxRx(port, 2, 36)[1] == dxl.COMM_SUCCESS
     sim.inject("drop", servo_id=4, count=1)
-    assert ph.read2ByteTxRx(port, 4, 36)[1] == dxl.COMM_RX_TIMEOUT
+    with sdk_timeout(sim, port):
+        assert ph.read2ByteTxRx(port, 4, 36)[1] == dxl.COMM_RX_TIMEOUT
     assert ph.read2ByteTxRx(port, 4, 36)[1] == dxl.COMM_SUCCESS
-    assert sim.bus.replies_corrupted == 1 and sim.bus.replies_dropped == 1
+    snap = sim.snapshot()
+    assert snap["replies_corrupted"] == 1 and snap["replies_dropped"] == 1
 
 
 def test_p1_checksum_error_bit_for_a_corrupt_instruction(p1):
@@ -194,12 +231,12 @@ def test_p1_port_vanishes_and_reappears_at_the_same_link(p1):
         assert ph.ping(port2, 1)[:2] == (310, dxl.COMM_SUCCESS)
     finally:
         port2.closePort()
-    assert sim.stats["reopens"] == 1
+    assert sim.snapshot()["stats"]["reopens"] == 1
 
 
 def test_p1_wire_time_includes_the_return_delay(link):
     # Factory Return Delay Time 500 us: a ping cannot come back sooner.
-    with DynamixelSim.from_arm_config(BENTO, link=link) as sim:
+    with DynamixelSimProcess(BENTO, link=link) as sim:
         port = open_port(sim.port)
         ph = dxl.PacketHandler(1.0)
         start = time.perf_counter()
@@ -207,7 +244,7 @@ def test_p1_wire_time_includes_the_return_delay(link):
             assert ph.ping(port, 1)[1] == dxl.COMM_SUCCESS
         assert (time.perf_counter() - start) / 10 >= 500e-6 + 18 * 10 / 1e6
         assert ph.write1ByteTxRx(port, 1, 5, 0) == (dxl.COMM_SUCCESS, 0)
-        assert sim.bus.servo(1).return_delay_s == 0.0
+        assert sim.snapshot()["servos"][1]["return_delay_s"] == 0.0
         port.closePort()
 
 
@@ -258,7 +295,8 @@ def test_p2_errors_missing_servo_and_broadcast_ping(p2):
     reader = dxl.GroupSyncRead(port, ph, 132, 4)
     for i in IDS:
         reader.addParam(i)
-    assert reader.txRxPacket() == dxl.COMM_RX_TIMEOUT
+    with sdk_timeout(sim, port):
+        assert reader.txRxPacket() == dxl.COMM_RX_TIMEOUT
 
 
 def test_p2_alarm_sets_the_alert_bit_and_needs_a_reboot(p2):
@@ -296,7 +334,8 @@ def test_fault_specs_and_errors(p1):
     sim.inject("latency", value=0.002)
     sim.inject("missing", servo_id=1)
     assert sim.inject("clear") == "all faults cleared"
-    assert sim.bus.latency_s == 0.0 and not sim.bus.missing
+    snap = sim.snapshot()
+    assert snap["latency_s"] == 0.0 and not snap["missing"]
     assert ph.ping(port, 1)[1] == dxl.COMM_SUCCESS
 
 
@@ -310,8 +349,49 @@ def test_cli_rejects_a_bad_configuration(tmp_path, capsys):
 def test_link_refuses_to_replace_a_regular_file(tmp_path):
     path = tmp_path / "not_a_link"
     path.write_text("keep")
-    sim = DynamixelSim.from_arm_config(BENTO, link=str(path))
+    sim = DynamixelSimProcess(BENTO, link=str(path))
     with pytest.raises(FileExistsError):
         sim.start()
     sim.stop()
     assert path.read_text() == "keep"
+    with pytest.raises(FileExistsError):
+        DynamixelSim.from_arm_config(BENTO, link=str(path)).start()
+
+
+def exchange(fd: int, packet: bytes, timeout: float = 5.0) -> bytes:
+    """Send one packet and collect the reply bytes, waiting in select (never busy)."""
+    os.write(fd, packet)
+    data = b""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        ready, _, _ = select.select([fd], [], [], 0.05)
+        if ready:
+            data += os.read(fd, 4096)
+            if len(data) >= 6 and len(data) >= data[3] + 4:
+                return data
+    return data
+
+
+def test_in_process_emulator_vanishes_until_cleared(link):
+    # In-process use (the ROS node, the driver's tests) with a client that waits in select.
+    with DynamixelSim.from_arm_config(BENTO, link=link, return_delay_us=0) as sim:
+        ping = pr.encode_instruction(1.0, 1, pr.PING)
+        fd = os.open(link, os.O_RDWR | os.O_NOCTTY)
+        try:
+            assert exchange(fd, ping) == pr.encode_status(1.0, 1, 0)
+            sim.inject("vanish")
+            assert not os.path.lexists(link) and sim.vanished
+            with pytest.raises(OSError):
+                exchange(fd, ping, timeout=0.5)
+        finally:
+            os.close(fd)
+        sim.inject("clear")
+        assert os.path.islink(link) and not sim.vanished
+        fd = os.open(link, os.O_RDWR | os.O_NOCTTY)
+        try:
+            assert exchange(fd, ping) == pr.encode_status(1.0, 1, 0)
+        finally:
+            os.close(fd)
+        snap = sim.snapshot()
+        assert snap["stats"]["reopens"] == 1 and snap["stats"]["replies"] == 2
+        assert sim.timing_report().startswith("2 packets, 2 replies")
