@@ -17,7 +17,6 @@ from acrl_lfd.bags import BagError, Streams, read_streams
 from acrl_lfd.config import number
 from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll
 from acrl_lfd.features import EmgFeatures
-from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 
 @dataclass
@@ -158,6 +157,9 @@ def load_dataset(paths: Sequence[str], config: Mapping[str, Any]) -> Dataset:
     emg = config["emg"]
     notes: list[str] = []
     parts = []
+    # Only the glove joints the demonstration mapping reads (used when a bag has no /lfd/targets).
+    mapping = DemonstrationMapping(config["demonstration"])
+    glove_joints = [mapping.pitch_joint, *mapping.finger_joints]
     for path in paths:
         try:
             streams = read_streams(
@@ -167,7 +169,7 @@ def load_dataset(paths: Sequence[str], config: Mapping[str, Any]) -> Dataset:
                 imu_sensor=int(config["demonstration"]["imu_sensor"]),
                 joint_names=[config["elbow_joint"]],
                 target_names=joints,
-                glove_names=list(GLOVE_18_JOINT_NAMES),
+                glove_names=glove_joints,
             )
         except BagError as error:
             notes.append(str(error))

@@ -26,7 +26,7 @@ class JointServo:
         self.servo.set_torque(True)
         self._unit = rad_s_per_unit(self.servo.table)
         self._max_units = int(joint.max_velocity / self._unit)
-        self._last_tick = self.servo.position
+        self._velocity = 0.0
 
     @property
     def position(self) -> float:
@@ -61,5 +61,3 @@ class JointServo:
         after = self.position
         self._velocity = (after - before) / dt
         return after
-
-    _velocity = 0.0
