@@ -53,10 +53,12 @@ def _unit(name: str, value: float) -> float:
 
 
 def _finite_vector(name: str, values: Any, n: int) -> np.ndarray:
-    v = np.asarray(values, dtype=float).reshape(-1)
-    if v.size != n:
-        raise ValueError(f"expected {n} {name} value(s), got {v.size}")
-    if not np.isfinite(v).all():
+    v = np.array(values, dtype=float, ndmin=1)
+    if v.shape != (n,):
+        v = v.reshape(-1)
+        if v.size != n:
+            raise ValueError(f"expected {n} {name} value(s), got {v.size}")
+    if not math.isfinite(v.sum()) and not np.isfinite(v).all():
         raise ValueError(f"{name} must be finite, got {v.tolist()}")
     return v
 
@@ -489,11 +491,10 @@ class ACRLGroup(_Group):
             raise RuntimeError("call act() (or hold()) before update()")
         r = _finite_vector("reward", rewards, self.learners)
         s = self._traces
-        d = self._action - self._mu
         g = self._grad  # row 0 stays 1: the critic's feature is x itself
-        g[1] = d
-        np.multiply(d, d, out=g[2])
-        g[2] -= self._sigma2
+        np.subtract(self._action, self._mu, out=g[1])  # a - mu
+        np.multiply(g[1], g[1], out=g[2])
+        g[2] -= self._sigma2  # (a - mu)^2 - sigma^2
         s.decay(self.gamma * self.lambda_)
         s.add_traces(self._p, g, self._m, self._chain)
         g_next, m_next, p_next = self._advance(x_next)
@@ -502,10 +503,12 @@ class ACRLGroup(_Group):
         sums = s.both_sums(p_next, m_next)
         delta = r + self.gamma * sums[0] - self._value  # self._value is w . x, computed after the last step
         np.multiply(self._alphas, delta, out=self._coef)
-        s.step_weights(self._coef)
+        scaled = s.step_weights(self._coef)
         self._g, self._m, self._p = g_next, m_next, p_next
         self._chain = s.chain(p_next)
-        self._set_current(sums[:3] + self._coef * s.scale * sums[3:])
+        scaled *= sums[3:]
+        scaled += sums[:3]
+        self._set_current(scaled)
         self._delta = delta
         return delta.copy()
 

@@ -241,13 +241,17 @@ class ActiveTraces:
         for lost in chain:
             w[positions[lost]] += amounts[lost]
 
-    def step_weights(self, coefficients: np.ndarray) -> None:
-        """``w[r, j] += coefficients[r, j] * e[r, j]`` over the set, for every row and learner."""
+    def step_weights(self, coefficients: np.ndarray) -> np.ndarray:
+        """``w[r, j] += coefficients[r, j] * e[r, j]`` over the set, for every row and learner.
+
+        Returns the coefficients times :attr:`scale` (what multiplies the stored traces), a new array.
+        """
         counts = self.count.tolist() * self.rows
-        scaled = (coefficients * self.scale).ravel().tolist()
-        for (w, e), k, a in zip(self._pairs, counts, scaled):
+        scaled = coefficients * self.scale
+        for (w, e), k, a in zip(self._pairs, counts, scaled.ravel().tolist()):
             if k:
                 _axpy(e[:k], w[:k], a=a)
+        return scaled
 
     def due(self) -> bool:
         """True on the steps when entries below the cutoff are to be removed."""
