@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import inspect
 import logging
 import select
 import termios
@@ -171,6 +172,10 @@ class ServoBus:
         self._period = 1.0 / arm.bus.loop_rate
         self._byte_time = 10.0 / arm.bus.baud
         self._read_stamp = 0.0
+        # dynamixel-sdk 4.x added a fast_option argument to the P2 syncReadTx; plain SYNC READ is False.
+        sync_read = getattr(self._ph, "syncReadTx", None)
+        takes_fast = sync_read is not None and "fast_option" in inspect.signature(sync_read).parameters
+        self._sync_read_extra: tuple = (False,) if takes_fast else ()
 
     def can_reconfigure(self, arm: ArmConfig) -> bool:
         """Whether ``arm`` differs only in joint limits/speeds/rates (no new port, protocol or servos)."""
@@ -612,7 +617,8 @@ class ServoBus:
                 param += [self._state_len, servo_id, self._state_addr]
             result = ph.bulkReadTx(port, param, len(param))
         else:
-            result = ph.syncReadTx(port, self._state_addr, self._state_len, ids, len(ids))
+            result = ph.syncReadTx(port, self._state_addr, self._state_len, ids, len(ids),
+                                   *self._sync_read_extra)
         self._read_stamp = time.time()
         if result != sdk.COMM_SUCCESS:
             port.is_using = False

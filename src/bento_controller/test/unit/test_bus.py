@@ -252,3 +252,18 @@ def test_wire_limit_matches_the_bus_arithmetic() -> None:
     arm = load_arm_config(BENTO)
     assert 700 < wire_limit(arm, 0) < 760
     assert 240 < wire_limit(arm, 500) < 270
+
+
+def test_p2_sync_read_with_the_sdk_4_signature(rig, monkeypatch) -> None:
+    """dynamixel-sdk 4.x's P2 syncReadTx takes a fast_option argument; plain SYNC READ passes False."""
+    original = dynamixel_sdk.Protocol2PacketHandler.syncReadTx
+    options = []
+
+    def sync_read_4x(self, port, start_address, data_length, param, param_length, fast_option):
+        options.append(fast_option)
+        return original(self, port, start_address, data_length, param, param_length)
+
+    monkeypatch.setattr(dynamixel_sdk.Protocol2PacketHandler, "syncReadTx", sync_read_4x)
+    _, bus = rig(MX2)
+    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos))
+    assert options and not any(options)
