@@ -16,6 +16,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from acrl_lfd.files import atomic_output
 from acrl_lfd.messages import message_class
 from acrl_lfd.subject import Session
 
@@ -139,20 +140,10 @@ def write_session(
 
     records.sort(key=lambda r: (r[0], r[1]))
     counts: dict[str, int] = {}
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    # Written beside the target and renamed, so an interrupted run never leaves a half-written bag.
-    handle, partial = tempfile.mkstemp(suffix=".bag.active", dir=directory)
-    os.close(handle)
-    try:
-        with rosbag.Bag(partial, "w", compression=compression) as bag:
-            for when, _, topic, msg in records:
-                bag.write(topic, msg, _stamp(when))
-                counts[topic] = counts.get(topic, 0) + 1
-        os.replace(partial, path)
-    finally:
-        if os.path.exists(partial):
-            os.remove(partial)
+    with atomic_output(path, ".bag") as partial, rosbag.Bag(partial, "w", compression=compression) as bag:
+        for when, _, topic, msg in records:
+            bag.write(topic, msg, _stamp(when))
+            counts[topic] = counts.get(topic, 0) + 1
     return counts
 
 

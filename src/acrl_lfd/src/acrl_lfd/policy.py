@@ -11,12 +11,12 @@ from __future__ import annotations
 import json
 import os
 import re
-import tempfile
 from functools import lru_cache
 from typing import Any, Mapping
 
 import numpy as np
 
+from acrl_lfd.files import atomic_output
 from acrl_lfd.learners import ACRLGroup
 from acrl_lfd.tiles import TileCoder
 
@@ -72,16 +72,9 @@ class Policy:
             self.metadata, format=FORMAT, tiles=self.coder.config(), learners=self.learners.config()
         )
         arrays["metadata"] = np.array(json.dumps(metadata, sort_keys=True))
-        directory = os.path.dirname(os.path.abspath(path))
-        os.makedirs(directory, exist_ok=True)
-        handle, partial = tempfile.mkstemp(suffix=".npz", dir=directory)
-        os.close(handle)
-        try:
-            np.savez_compressed(partial, **arrays)
-            os.replace(partial, path)
-        finally:
-            if os.path.exists(partial):
-                os.remove(partial)
+        # Written to an open file: np.savez would append .npz to the temporary name.
+        with atomic_output(path, suffix=".npz") as partial, open(partial, "wb") as stream:
+            np.savez_compressed(stream, **arrays)
 
     @classmethod
     def load(cls, path: str, seed: int = 0) -> Policy:
