@@ -32,6 +32,7 @@ from .control_table import (
 )
 from .servo_model import ACCESS_DENIED, ACCESS_LIMIT, AccessError, SimulatedServo
 
+MAX_READ_REPLY = 240  # longest data a refused read is padded to (fits both protocols' status packets)
 STATUS_RETURN_PING_ONLY = 0
 STATUS_RETURN_READ = 1
 
@@ -266,7 +267,9 @@ class ServoBus:
         try:
             return servo.read(address, length), 0
         except AccessError as exc:
-            return b"", self._error_code(exc)
+            # Zeros of the asked length with the error, so a client that indexes the data it asked
+            # for (dynamixel_sdk's read2ByteTxRx does) sees the error instead of crashing.
+            return bytes(min(max(length, 0), MAX_READ_REPLY)), self._error_code(exc)
 
     def _write(self, servo: SimulatedServo, address: int, data: bytes) -> int:
         try:

@@ -112,6 +112,15 @@ def test_faults_drop_corrupt_latency_missing():
         bus.remove_servo(42)
 
 
+@pytest.mark.parametrize("protocol", [1.0, 2.0])
+def test_refused_read_answers_with_the_error_and_zeros(protocol):
+    bus = make_bus(protocol)
+    params = bytes([70, 10]) if protocol == 1.0 else bytes([250, 0, 10, 0])
+    status = ask(bus, 1, pr.READ, params)[0][0]
+    assert status.error == (ct.ERROR_RANGE if protocol == 1.0 else ct.P2_ERROR_DATA_RANGE)
+    assert status.params == bytes(10)
+
+
 def test_bus_refuses_mixed_protocols_and_duplicate_ids():
     with pytest.raises(ValueError):
         ServoBus([SimulatedServo("MX-28", protocol=2.0)], 1.0)
