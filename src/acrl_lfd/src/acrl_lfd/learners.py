@@ -110,17 +110,16 @@ class _Group:
         self._chain = s.chain(self._p)
         self._layout = s.layout
 
-    def _advance(self, x_next: Any) -> tuple[np.ndarray, int, np.ndarray]:
-        """Cull if due, bring ``x_next`` in; returns its ids, m and positions (and refreshes x's)."""
+    def _advance(self, g_next: np.ndarray) -> np.ndarray:
+        """Cull if due, bring the next state's ids in; returns their positions (and refreshes x's)."""
         s = self._traces
         if s.due():
             s.cull()
-        g_next, m_next = self._global(x_next)
         p_next = s.insert(g_next)
         if s.layout != self._layout:
             self._p = s.pos[self._g]
             self._layout = s.layout
-        return g_next, m_next, p_next
+        return p_next
 
     def _read(self, x: Any) -> np.ndarray:
         g, m = self._global(x)
@@ -224,6 +223,7 @@ class TDLambdaGroup(_Group):
         if self._g is None:
             raise RuntimeError("call start(x) before update()")
         c = _finite_vector("cumulant", cumulants, self.learners)
+        g_next, m_next = self._global(x_next)  # checked before anything changes
         s, beta, m = self._traces, self.gamma * self.lambda_, self._m
         v = self._value  # w . x, computed after the last step
         if self.true_online:
@@ -233,7 +233,7 @@ class TDLambdaGroup(_Group):
         else:
             s.decay(beta)
             s.add_traces(self._p, self._ones, m, self._chain)
-        g_next, m_next, p_next = self._advance(x_next)
+        p_next = self._advance(g_next)
         v_next = s.sums(p_next, m_next, row=0)
         delta = c + self.gamma * v_next - v
         if self.true_online:
@@ -490,6 +490,7 @@ class ACRLGroup(_Group):
         if self._action is None:
             raise RuntimeError("call act() (or hold()) before update()")
         r = _finite_vector("reward", rewards, self.learners)
+        g_next, m_next = self._global(x_next)  # checked before anything changes
         s = self._traces
         g = self._grad  # row 0 stays 1: the critic's feature is x itself
         np.subtract(self._action, self._mu, out=g[1])  # a - mu
@@ -497,7 +498,7 @@ class ACRLGroup(_Group):
         g[2] -= self._sigma2  # (a - mu)^2 - sigma^2
         s.decay(self.gamma * self.lambda_)
         s.add_traces(self._p, g, self._m, self._chain)
-        g_next, m_next, p_next = self._advance(x_next)
+        p_next = self._advance(g_next)
         # weights (rows 0-2) and new traces (rows 3-5) summed over x': w . x' before the step, and what the
         # step adds to each weight sum, so the next state's mu and sigma need no second gather
         sums = s.both_sums(p_next, m_next)

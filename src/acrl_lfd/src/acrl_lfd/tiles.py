@@ -252,19 +252,7 @@ class TileCoder:
         return self._ids(self._window(x, False))
 
     def _features(self, obs: np.ndarray) -> np.ndarray:
-        ids = self._ids(obs)
-        if self.memory_size is not None:
-            ids = (
-                self._table[ids]
-                if self._table is not None
-                else hash_indices(ids, self.memory_size, self.hash_seed)
-            )
-        if not self.bias:
-            return ids
-        out = np.empty((*ids.shape[:-1], ids.shape[-1] + 1), dtype=np.intp)
-        out[..., :-1] = ids
-        out[..., -1] = self.bias_index
-        return out
+        return self._finish(self._ids(obs))
 
     def active(self, x: Any) -> np.ndarray:
         """Indices of the active features, shape (num_active,), each in ``[0, size)``.

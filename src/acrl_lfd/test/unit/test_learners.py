@@ -383,3 +383,23 @@ def test_td_group_matches_singles_true_online():
         d = group.update([st[0], st[1]], np.stack([x, x]))
         assert singles[0].update(st[0], x) == pytest.approx(d[0], abs=1e-12)
         assert singles[1].update(st[1], x) == pytest.approx(d[1], abs=1e-12)
+
+
+def test_a_refused_update_changes_nothing():
+    coder = TileCoder(2, [(8, 4)], memory_size=None)
+    kwargs = dict(sigma_c=0.5, seed=4, **_params())
+    a, b = ACRL(coder.size, **kwargs), ACRL(coder.size, **kwargs)
+    states = list(_stream(coder, 60, 6))
+    for learner in (a, b):
+        learner.start(coder.active(states[0]))
+    for k, s in enumerate(states[1:]):
+        x = coder.active(s)
+        actions = a.act(), b.act()
+        if k % 10 == 5:
+            with pytest.raises(ValueError):
+                a.update(-0.1, np.array([0, coder.size]))
+            with pytest.raises(ValueError):
+                a.update(float("inf"), x)
+        assert a.update(-s[0], x) == b.update(-s[0], x)
+        assert actions[0] == actions[1]
+    np.testing.assert_array_equal(a.state_dict()["u_mu"], b.state_dict()["u_mu"])
