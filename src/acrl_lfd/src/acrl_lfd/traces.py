@@ -117,6 +117,7 @@ class ActiveTraces:
         self._all = self.both.reshape(-1)
         stride = j * capacity
         self._w_rows = (np.arange(r) * stride).astype(np.intp)[:, None]
+        self._w_cols = self._w_rows.T
         self._e_rows = self._w_rows + r * stride
         self._both_rows = (np.arange(2 * r) * stride).astype(np.intp)[:, None]
         self._marks = np.zeros(j * capacity, dtype=np.intp)
@@ -141,11 +142,13 @@ class ActiveTraces:
         j, k = np.nonzero(mask)
         return self._base[j] + k
 
-    def _read_full(self, ids: np.ndarray) -> np.ndarray:
-        return self.full[ids].T
+    def _fetch(self, flat: np.ndarray, ids: np.ndarray) -> None:
+        """Copy the full weights of ``ids`` into the compact entries at ``flat`` (both (n, rows) blocks)."""
+        self._all[flat[:, None] + self._w_cols] = self.full[ids]
 
-    def _write_full(self, ids: np.ndarray, values: np.ndarray) -> None:
-        self.full[ids] = values.T
+    def _store(self, ids: np.ndarray, flat: np.ndarray) -> None:
+        """Write the compact weights at ``flat`` back to the full weights of ``ids``."""
+        self.full[ids] = self._all[flat[:, None] + self._w_cols]
 
     # -- membership ---------------------------------------------------------------------------------------
 
@@ -174,7 +177,7 @@ class ActiveTraces:
         shift = self._base + total - np.cumsum(added)
         flat = shift[learner] + np.arange(new.size)
         self.ids_flat[flat] = new
-        self._all[flat + self._w_rows] = self._read_full(new)
+        self._fetch(flat, new)
         self.pos[new] = flat
         self.count = total
         self.width = max(top, self.width)
@@ -189,7 +192,7 @@ class ActiveTraces:
 
     def read(self, ids: np.ndarray) -> np.ndarray:
         """Current weights (rows, len(ids)) of any global ids, in the set or not (no learning)."""
-        values = self._read_full(ids)
+        values = self.full[ids].T
         p = self.pos[ids]
         inside = p >= 0
         if inside.any():
@@ -273,7 +276,7 @@ class ActiveTraces:
             return 0
         gone = self._base[gone_j] + gone_k
         gone_ids = self.ids_flat[gone]
-        self._write_full(gone_ids, self._all[gone + self._w_rows])
+        self._store(gone_ids, gone)
         self.pos[gone_ids] = -1
         self._all[gone + self._e_rows] = 0.0
         # fill the holes below each learner's new count with its entries above it (swap-remove): only as
@@ -301,13 +304,13 @@ class ActiveTraces:
     def sync(self) -> None:
         """Write the compact weights back into the full arrays (the set is kept)."""
         valid = self._valid_flat()
-        self._write_full(self.ids_flat[valid], self._all[valid + self._w_rows])
+        self._store(self.ids_flat[valid], valid)
 
     def clear(self) -> None:
         """Write the weights back and drop every entry (all traces become zero)."""
         valid = self._valid_flat()
         ids = self.ids_flat[valid]
-        self._write_full(ids, self._all[valid + self._w_rows])
+        self._store(ids, valid)
         self.pos[ids] = -1
         self.e[:, :, : self.width] = 0.0
         self.count[:] = 0
