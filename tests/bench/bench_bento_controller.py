@@ -146,7 +146,15 @@ def node_checks(tmp: str, seconds: float) -> None:
         for loop_rate, label in ((200.0, "jitter"), (100.0, "cpu")):
             data = arm_data("bento_arm.yaml", loop_rate=loop_rate, publish_rate=50)
             link = os.path.join(tmp, f"ttyNODE_{int(loop_rate)}")
-            with DynamixelSim.from_arm_config(data, link=link, return_delay_us=0):
+            config = os.path.join(tmp, f"arm_{int(loop_rate)}.yaml")
+            with open(config, "w") as stream:
+                yaml.safe_dump(data, stream)
+            # The emulator in its own process, as the arm is: it must not share the listener's GIL.
+            emulator = subprocess.Popen(
+                [sys.executable, "-m", "bento_controller.dynamixel_sim", "--config", config, "--link", link,
+                 "--return-delay-us", "0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+            try:
                 rospy.set_param("/bento_controller/bus", data["bus"])
                 rospy.set_param("/bento_controller/joints", data["joints"])
                 rospy.set_param("/bento_controller/port", link)
@@ -172,6 +180,9 @@ def node_checks(tmp: str, seconds: float) -> None:
                         node.wait(timeout=15.0)
                     except subprocess.TimeoutExpired:
                         node.kill()
+            finally:
+                emulator.terminate()
+                emulator.wait(timeout=15.0)
             if label == "jitter":
                 period = 1.0 / 50.0
                 print(f"  joint_states at {1.0 / received.mean():.2f} Hz over {received.size} intervals "
