@@ -17,6 +17,10 @@ from bento_controller.srv import InjectFault
 
 NODE = "/dynamixel_sim"
 TIMEOUT = 20.0
+# The SDK waits 2 x LATENCY_TIMER + 2 ms for a reply (34 ms). A loaded CI machine can deschedule the
+# emulator for longer, so replies get 2 s here, except the one this test expects to time out.
+SDK_LATENCY_TIMER = dxl.port_handler.LATENCY_TIMER
+dxl.port_handler.LATENCY_TIMER = 1000
 
 
 def wait_for(condition, timeout: float = TIMEOUT) -> bool:
@@ -68,7 +72,12 @@ class DynamixelSimNodeTest(unittest.TestCase):
         port, ph = self.open()
         reply = self.inject(fault="missing", servo_id=4)
         self.assertTrue(reply.success, reply.message)
-        self.assertEqual(ph.ping(port, 4)[1], dxl.COMM_RX_TIMEOUT)
+        dxl.port_handler.LATENCY_TIMER = SDK_LATENCY_TIMER
+        try:
+            self.assertEqual(ph.ping(port, 4)[1], dxl.COMM_RX_TIMEOUT)
+        finally:
+            dxl.port_handler.LATENCY_TIMER = 1000
+        port.ser.reset_input_buffer()
         reply = self.inject(fault="alarm", servo_id=2, alarm="overheat")
         self.assertTrue(reply.success, reply.message)
         _, comm, error = ph.read1ByteTxRx(port, 2, 43)
