@@ -496,13 +496,16 @@ class ACRLGroup(_Group):
         np.subtract(self._action, self._mu, out=g[1])  # a - mu
         np.multiply(g[1], g[1], out=g[2])
         g[2] -= self._sigma2  # (a - mu)^2 - sigma^2
+        # e_v, e_mu, e_sigma <- gamma lambda e + (1, a - mu, (a - mu)^2 - sigma^2) x
         s.decay(self.gamma * self.lambda_)
         s.add_traces(self._p, g, self._m, self._chain)
         p_next = self._advance(g_next)
         # weights (rows 0-2) and new traces (rows 3-5) summed over x': w . x' before the step, and what the
         # step adds to each weight sum, so the next state's mu and sigma need no second gather
         sums = s.both_sums(p_next, m_next)
-        delta = r + self.gamma * sums[0] - self._value  # self._value is w . x, computed after the last step
+        # delta = r + gamma w . x' - w . x   (w . x was computed at the end of the previous update)
+        delta = r + self.gamma * sums[0] - self._value
+        # w += alpha_v delta e_v,  u_mu += alpha_mu delta e_mu,  u_sigma += alpha_sigma delta e_sigma
         np.multiply(self._alphas, delta, out=self._coef)
         scaled = s.step_weights(self._coef)
         self._g, self._m, self._p = g_next, m_next, p_next
