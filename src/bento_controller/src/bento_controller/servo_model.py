@@ -179,6 +179,7 @@ class SimulatedServo:
         return self._get("return_delay_time") * 2e-6
 
     def set_torque(self, enabled: bool) -> None:
+        """Torque Enable, as a WRITE would set it (refused after a 2.0 shutdown until a reboot)."""
         self.write(self.table.address("torque_enable"), bytes([1 if enabled else 0]))
 
     def set_goal(self, position: int, speed: int | None = None) -> None:
@@ -190,26 +191,26 @@ class SimulatedServo:
             self.write(reg.address, _pack(reg, int(speed)))
 
     def advance(self, dt: float) -> None:
-        """Move the simulated servo ``dt`` seconds forward."""
-        if dt <= 0.0:
+        """Move the simulated servo ``dt`` seconds forward (ValueError for a negative or non-finite dt)."""
+        if not (math.isfinite(dt) and dt >= 0.0):
+            raise ValueError(f"advance needs a finite dt >= 0 s, got {dt!r}")
+        if dt == 0.0:
             return
         self._tick_ms = (self._tick_ms + dt * 1000.0) % 32768.0
         self._check_alarms(dt)
         output_on = self._output_on()
-        velocity = self._target_velocity_ticks() if output_on else 0.0
         start = self.position
-        if output_on:
-            if self._continuous_mode():
-                self.position = start + velocity * dt
-                if self.protocol == PROTOCOL_1:
-                    self.position %= TICKS_PER_REV
-            else:
-                target = self._clamped_target()
-                step = min(abs(target - start), abs(velocity) * dt)
-                self.position = start + math.copysign(step, target - start)
-        moved = self.position - start
-        if self._continuous_mode() and self.protocol == PROTOCOL_1 and output_on:
-            moved = velocity * dt
+        moved = 0.0
+        if output_on and self._continuous_mode():
+            moved = self._target_velocity_ticks() * dt
+            self.position = start + moved
+            if self.protocol == PROTOCOL_1:
+                self.position %= TICKS_PER_REV
+        elif output_on:
+            target = self._clamped_target()
+            step = min(abs(target - start), abs(self._target_velocity_ticks()) * dt)
+            self.position = start + math.copysign(step, target - start)
+            moved = self.position - start
         ticks_per_s = moved / dt
         self._speed_raw = ticks_per_s * 60.0 / TICKS_PER_REV / self.table.speed_unit_rpm
         self._update_load(output_on, ticks_per_s)

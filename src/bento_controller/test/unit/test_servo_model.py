@@ -196,6 +196,10 @@ def test_access_errors():
         SimulatedServo("MX-28", min_position=3000, max_position=100)
     with pytest.raises(ValueError):
         servo.inject_alarm("gremlins")
+    with pytest.raises(ValueError):
+        servo.advance(float("nan"))
+    with pytest.raises(ValueError):
+        servo.advance(-0.1)
 
 
 def test_initial_control_table():
