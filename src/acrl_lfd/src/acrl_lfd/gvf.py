@@ -114,3 +114,20 @@ class Horde:
     def state_dict(self) -> dict:
         """Weights ``w`` (GVFs, features) as plain arrays."""
         return self.td.state_dict()
+
+    def config(self) -> dict:
+        """Everything but the weights, JSON-compatible: the coder, the learners, names and cumulants."""
+        return {
+            "tiles": self.coder.config(),
+            "td": self.td.config(),
+            "names": self.names,
+            "cumulants": self.cumulants,
+        }
+
+    @classmethod
+    def from_arrays(cls, config: Mapping[str, Any], arrays: Mapping[str, np.ndarray]) -> Horde:
+        """Rebuild from :meth:`config` and :meth:`state_dict`; the next :meth:`update` starts an episode."""
+        coder = TileCoder.from_config(config["tiles"])
+        return cls(
+            coder, TDLambdaGroup.from_arrays(config["td"], arrays), config["names"], config["cumulants"]
+        )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -75,3 +76,16 @@ def test_gvf_anticipates_a_periodic_cumulant():
     err = np.abs(np.array(preds) - np.array(truths)).max()
     assert err < 0.1 * 0.4 * gain + 0.02
     assert np.ptp(preds) == pytest.approx(2 * 0.4 * gain, rel=0.2)
+
+
+def test_horde_round_trip():
+    horde = Horde.from_preset(load_preset("gvf"), ["a", "b"], ["x/angle", "y/angle"])
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        horde.update(rng.random(4), rng.random(2))
+    config = json.loads(json.dumps(horde.config()))
+    restored = Horde.from_arrays(config, horde.state_dict())
+    probe = rng.random(4)
+    x = np.broadcast_to(horde.coder.active(probe), (2, horde.coder.num_active))
+    np.testing.assert_array_equal(restored.td.predict(x), horde.td.predict(x))
+    assert restored.names == ["a", "b"] and restored.cumulants == ["x/angle", "y/angle"]
