@@ -128,6 +128,12 @@ def test_evaluate_scores_stored_policies_on_a_later_day(trained, tmp_path):
         assert row["reactive"] > 0 and row["training_day_test_median"] is not None
     for path in result["files"] + result["plots"]:
         assert os.path.getsize(path) > 0
+    sampled = evaluate(
+        policies[:1], [fixture("demo_later_day.bag")], str(tmp_path / "sampled"), action="sample", quiet=True
+    )
+    for joint, row in sampled["joints"].items():  # sampled actions: the policy's exploration noise acts
+        mean_action_error = result["joints"][joint]["per_policy"][0]
+        assert np.isfinite(row["median"]) and row["median"] != mean_action_error
 
 
 def test_a_file_that_is_not_a_policy_is_refused(tmp_path):
