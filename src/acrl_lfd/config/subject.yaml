@@ -1,9 +1,10 @@
 # The virtual subject: a synthesized bicep-curl demonstration session, recorded with the record phase's
 # topics and types. During elbow flexion the training wrist supinates, the hand closes and the wrist
 # flexes; during extension it pronates, opens and extends. The elbow is moved by proportional EMG control
-# (bento_controller's bento_trigno mapping) through bento_controller's simulated MX servo; the Bento's wrist and hand mirror
-# the training arm by position control. Every value here can be overridden on the command line of
-# synthesize_demonstration. Schema: docs/acrl_lfd.md.
+# (bento_controller's bento_trigno mapping) through bento_controller's simulated MX servo; the
+# Bento's wrist and hand mirror the training arm by position control. A YAML file given to
+# synthesize_demonstration --config overrides the keys it holds; the common ones also have their own
+# options. Schema: docs/acrl_lfd.md.
 
 session:
   duration: 150.0             # [s]
@@ -26,6 +27,20 @@ task:
     wrist_rotation: {extended: -0.7, flexed: 0.7, delay: 0.0, duration: 0.8}   # pronated -> supinated
     wrist_flexion: {extended: -0.5, flexed: 0.6, delay: 0.2, duration: 0.7}    # extended -> flexed
     hand: {extended: 0.05, flexed: 0.95, delay: 0.3, duration: 0.6}             # open -> closed
+
+glove:                        # how the training hand's glove angles follow its closure
+  mpj_share: 0.9              # knuckle (MPJ) and middle (PIJ) joints' shares of the finger flexion;
+  pij_share: 1.1              # the finger joints' mean is the flexion the demonstration mapping reads
+  other_joints:               # [open, closed] angles [rad] of the joints the mapping does not read
+    G_ThumbRotate: [0.3, 0.8]
+    G_ThumbMPJ: [0.1, 0.6]
+    G_ThumbIJ: [0.1, 0.7]
+    G_ThumbAb: [0.4, 0.2]
+    G_MiddleIndexAb: [0.15, 0.0]
+    G_RingMiddleAb: [0.12, 0.0]
+    G_PinkieRingAb: [0.15, 0.02]
+    G_PalmArch: [0.05, 0.3]
+    G_WristYaw: [0.0, 0.0]
 
 subject_control:              # how the subject drives the elbow: feedforward + visual feedback
   feedback_gain: 4.0          # [1/s] correction of the elbow angle error

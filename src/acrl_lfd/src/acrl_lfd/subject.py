@@ -36,6 +36,14 @@ LEARNED_JOINTS = DemonstrationMapping.JOINTS
 ARM_JOINTS = ("shoulder_rotation", "elbow_flexion", "wrist_rotation", "wrist_flexion", "hand")
 QUAT_CHANNELS = ("quat_w", "quat_x", "quat_y", "quat_z")
 _MEAN_ABS_OF_GAUSSIAN = math.sqrt(2.0 / math.pi)
+#: Draws of per-curl variation are truncated to these factors of the nominal value, so that a rare draw
+#: cannot make a curl vanish or the elbow hit its limit.
+_PERIOD_RANGE = (0.5, 1.5)
+_AMPLITUDE_RANGE = (0.3, 1.7)
+#: Posture extremes and transition onsets vary by half as much as tempo and amplitude.
+_POSTURE_VARIATION = 0.5
+#: Orientation of the still upper-arm sensors: a different roll per sensor [rad].
+_UPPER_ARM_ROLL = 0.1
 #: One servo encoder tick [rad]: /bento/joint_states positions are whole ticks.
 RAD_PER_TICK = float(ticks_to_rad(1) - ticks_to_rad(0))
 
@@ -94,32 +102,32 @@ class Schedule:
         starts, periods = [], []
         t = float(lead_in)
         while t < duration:
-            period = tempo * float(np.clip(1.0 + var * rng.standard_normal(), 0.5, 1.5))
+            period = tempo * float(np.clip(1.0 + var * rng.standard_normal(), *_PERIOD_RANGE))
             starts.append(t)
             periods.append(period)
             t += period
         n = len(starts)
         self.starts = np.array(starts)
         self.periods = np.array(periods)
-        self.amplitudes = amplitude * np.clip(1.0 + var * rng.standard_normal(n), 0.3, 1.7)
+        self.amplitudes = amplitude * np.clip(1.0 + var * rng.standard_normal(n), *_AMPLITUDE_RANGE)
         self.postures: dict[str, dict[str, np.ndarray]] = {}
         for joint in LEARNED_JOINTS:
             spec = task["postures"][joint]
             ext, flex = number(spec["extended"], "postures.ext"), number(spec["flexed"], "postures.flexed")
             span = abs(flex - ext)
-            jitter = 0.5 * var * span
+            jitter = _POSTURE_VARIATION * var * span
             self.postures[joint] = {
                 # extended value before trial i (index i) and after the last (index n)
                 "extended": ext + jitter * rng.standard_normal(n + 1),
                 "flexed": flex + jitter * rng.standard_normal(n),
                 "delay": np.clip(
                     number(spec["delay"], "postures.delay", nonnegative=True)
-                    + 0.5 * var * rng.standard_normal(n),
+                    + _POSTURE_VARIATION * var * rng.standard_normal(n),
                     0.0,
                     None,
                 ),
                 "duration": number(spec["duration"], "postures.duration", positive=True)
-                * np.clip(1.0 + var * rng.standard_normal(n), 0.5, 1.5),
+                * np.clip(1.0 + var * rng.standard_normal(n), *_PERIOD_RANGE),
             }
 
     def _trial(self, t: np.ndarray) -> np.ndarray:
@@ -173,33 +181,39 @@ class Schedule:
 
 
 def _glove_from_posture(
-    mapping: DemonstrationMapping, pitch: np.ndarray, hand: np.ndarray, noise: float, rng: np.random.Generator
+    mapping: DemonstrationMapping,
+    hand_model: Mapping[str, Any],
+    pitch: np.ndarray,
+    hand: np.ndarray,
+    noise: float,
+    rng: np.random.Generator,
 ) -> np.ndarray:
-    """The 18 glove angles of a hand whose fingers give ``hand`` and whose wrist pitches by ``pitch``."""
+    """The 18 glove angles of a hand whose fingers give ``hand`` and whose wrist pitches by ``pitch``.
+
+    ``hand_model`` is the subject configuration's ``glove`` section: how the finger flexion divides
+    between the knuckle (MPJ) and middle (PIJ) joints, and the open and closed angles of the other joints.
+    """
     names = list(GLOVE_18_JOINT_NAMES)
     n = pitch.shape[0]
     span = mapping.hand_closed - mapping.hand_open
     closure = np.clip((hand - mapping.hand_open) / span, 0.0, 1.0)
     flexion = mapping.flexion_open + (mapping.flexion_closed - mapping.flexion_open) * closure
     glove = np.zeros((n, len(names)))
-    # Finger joints: MPJ a little less, PIJ a little more than the mean; their mean is ``flexion``.
+    # Finger joints share the flexion so that their mean is exactly what the mapping reads.
     fingers = mapping.finger_joints
-    shares = np.array([0.9 if name.endswith("MPJ") else 1.1 for name in fingers])
+    shares = np.array(
+        [
+            float(hand_model["mpj_share"] if name.endswith("MPJ") else hand_model["pij_share"])
+            for name in fingers
+        ]
+    )
     shares = shares / shares.mean()
     for name, share in zip(fingers, shares):
         glove[:, names.index(name)] = share * flexion
-    # Thumb, abductions and palm follow the grasp loosely; the wrist's yaw stays near zero.
-    for name, rest, closed in (
-        ("G_ThumbRotate", 0.3, 0.8),
-        ("G_ThumbMPJ", 0.1, 0.6),
-        ("G_ThumbIJ", 0.1, 0.7),
-        ("G_ThumbAb", 0.4, 0.2),
-        ("G_MiddleIndexAb", 0.15, 0.0),
-        ("G_RingMiddleAb", 0.12, 0.0),
-        ("G_PinkieRingAb", 0.15, 0.02),
-        ("G_PalmArch", 0.05, 0.3),
-    ):
-        glove[:, names.index(name)] = rest + (closed - rest) * closure
+    for name, (opened, closed) in hand_model["other_joints"].items():
+        if name not in names:
+            raise ConfigError(f"glove.other_joints: {name!r} is not a glove joint")
+        glove[:, names.index(name)] = opened + (closed - opened) * closure
     glove[:, names.index(mapping.pitch_joint)] = pitch / mapping.pitch_sign
     glove += noise * rng.standard_normal(glove.shape)
     return glove
@@ -263,8 +277,10 @@ class VirtualSubject:
         for sensor in electrodes:
             if sensor == imu_sensor:
                 quat = wrist_quat
-            else:  # the upper-arm sensors hold still
-                quat = roll_quaternion(np.full(n_aux, 0.1 * sensor), np.zeros(n_aux), np.zeros(n_aux))
+            else:  # the upper-arm sensors hold still, each at its own orientation
+                quat = roll_quaternion(
+                    np.full(n_aux, _UPPER_ARM_ROLL * sensor), np.zeros(n_aux), np.zeros(n_aux)
+                )
             aux_columns.append(quat)
             aux_ids.extend([sensor] * 4)
             aux_names.extend(QUAT_CHANNELS)
@@ -275,7 +291,7 @@ class VirtualSubject:
         pitch_true = schedule.posture("wrist_flexion", glove_t)
         hand_true = schedule.posture("hand", glove_t)
         glove = _glove_from_posture(
-            self.mapping, pitch_true, hand_true, number(noise["glove"], "noise.glove"), rng
+            self.mapping, cfg["glove"], pitch_true, hand_true, number(noise["glove"], "noise.glove"), rng
         )
         glove = _quantize(
             glove, number(sensors["glove_resolution"], "sensors.glove_resolution", positive=True)
