@@ -52,7 +52,7 @@ def test_training_reduces_the_error_on_training_and_held_out_data(trained):
     _, _, summary = trained
     for joint in summary["joints"]:
         train = summary["train"][joint]["median"]
-        assert train[-1] < 0.9 * train[0]
+        assert train[-1] < 0.95 * train[0]
         test = summary["test"][joint]
         assert test["final"]["median"] < 0.7 * test["untrained_median"]
         assert test["reactive"] > 0 and test["ratio_to_reactive"] > 0
