@@ -36,6 +36,7 @@ _LOG_2PI = math.log(2.0 * math.pi)
 # Defaults for presets that do not say.
 DEFAULT_TRACE_CUTOFF = 1e-6
 DEFAULT_CULL_INTERVAL = 8
+DEFAULT_SIGMA_MAX = 1e3
 
 
 def _positive(name: str, value: float) -> float:
@@ -282,31 +283,47 @@ def _rename(config: Mapping[str, Any]) -> dict:
     return out
 
 
+_TD_KEYS = ("alpha", "gamma", "lambda")
+_TD_OPTIONAL = ("trace_cutoff", "trace_cull_interval", "true_online")
+_ACRL_KEYS = ("alpha_v", "alpha_mu", "alpha_sigma_over_alpha_mu", "gamma", "lambda", "sigma_c", "sigma_min")
+_ACRL_OPTIONAL = ("sigma_max", "trace_cutoff", "trace_cull_interval")
+
+
+def _checked(config: Mapping[str, Any], section: str, required: tuple, optional: tuple) -> Mapping[str, Any]:
+    missing = [k for k in required if k not in config]
+    unknown = sorted(set(config) - set(required) - set(optional))
+    if missing or unknown:
+        raise ValueError(f"the {section!r} preset section lacks {missing} / has unknown keys {unknown}")
+    return config
+
+
 def _td_kwargs(config: Mapping[str, Any], num_active: int) -> dict:
+    c = _checked(config, "td", _TD_KEYS, _TD_OPTIONAL)
     return {
-        "alpha": float(config["alpha"]) / int(num_active),
-        "gamma": config["gamma"],
-        "lambda_": config["lambda"],
-        "trace_cutoff": config.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
-        "true_online": config.get("true_online", False),
-        "cull_interval": config.get("trace_cull_interval", DEFAULT_CULL_INTERVAL),
+        "alpha": float(c["alpha"]) / int(num_active),
+        "gamma": c["gamma"],
+        "lambda_": c["lambda"],
+        "trace_cutoff": c.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
+        "true_online": c.get("true_online", False),
+        "cull_interval": c.get("trace_cull_interval", DEFAULT_CULL_INTERVAL),
     }
 
 
 def _acrl_kwargs(config: Mapping[str, Any], num_active: int) -> dict:
+    c = _checked(config, "acrl", _ACRL_KEYS, _ACRL_OPTIONAL)
     m = int(num_active)
-    alpha_mu = float(config["alpha_mu"]) / m
+    alpha_mu = float(c["alpha_mu"]) / m
     return {
-        "alpha_v": float(config["alpha_v"]) / m,
+        "alpha_v": float(c["alpha_v"]) / m,
         "alpha_mu": alpha_mu,
-        "alpha_sigma": float(config["alpha_sigma_over_alpha_mu"]) * alpha_mu,
-        "gamma": config["gamma"],
-        "lambda_": config["lambda"],
-        "sigma_c": config["sigma_c"],
-        "sigma_min": config["sigma_min"],
-        "sigma_max": config["sigma_max"],
-        "trace_cutoff": config.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
-        "cull_interval": config.get("trace_cull_interval", DEFAULT_CULL_INTERVAL),
+        "alpha_sigma": float(c["alpha_sigma_over_alpha_mu"]) * alpha_mu,
+        "gamma": c["gamma"],
+        "lambda_": c["lambda"],
+        "sigma_c": c["sigma_c"],
+        "sigma_min": c["sigma_min"],
+        "sigma_max": c.get("sigma_max", DEFAULT_SIGMA_MAX),
+        "trace_cutoff": c.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
+        "cull_interval": c.get("trace_cull_interval", DEFAULT_CULL_INTERVAL),
     }
 
 
@@ -338,7 +355,7 @@ class ACRLGroup(_Group):
         lambda_: float,
         sigma_c: float = 1.0,
         sigma_min: float = 0.01,
-        sigma_max: float = 1e3,
+        sigma_max: float = DEFAULT_SIGMA_MAX,
         trace_cutoff: float = DEFAULT_TRACE_CUTOFF,
         cull_interval: int = DEFAULT_CULL_INTERVAL,
         repeats: bool = True,

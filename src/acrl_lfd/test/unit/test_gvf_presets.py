@@ -28,6 +28,10 @@ def test_presets_carry_the_thesis_parameters():
     assert g["td"]["gamma"] == 0.99
     with pytest.raises(KeyError, match="study1"):
         load_preset("study3")
+    broken = dict(s1["acrl"], alpha_mu_typo=0.1)
+    del broken["alpha_mu"]
+    with pytest.raises(ValueError, match="alpha_mu"):
+        ACRL.from_config(broken, 10, 2)
 
 
 def test_load_preset_from_a_user_file(tmp_path):
