@@ -197,10 +197,10 @@ class TileCoder:
 
     def _window(self, x: Any, batch: bool) -> np.ndarray:
         obs = np.asarray(x, dtype=float)
-        lead = obs.shape[:1] if batch else ()
-        if self.history == 1 and obs.shape == (*lead, self.num_signals):
+        batch_shape = obs.shape[:1] if batch else ()
+        if self.history == 1 and obs.shape == (*batch_shape, self.num_signals):
             obs = obs[..., None, :]
-        if obs.ndim != len(lead) + 2 or obs.shape[-2:] != (self.history, self.num_signals):
+        if obs.ndim != len(batch_shape) + 2 or obs.shape[-2:] != (self.history, self.num_signals):
             want = f"{self.history} observation(s) of {self.num_signals} signals"
             raise ValueError(f"expected {'a batch of ' if batch else ''}{want}, got shape {obs.shape}")
         return self._check(obs)
@@ -272,7 +272,7 @@ class History:
     """The last ``k`` observations as a (k, d) window, newest first, for a coder with ``history = k``.
 
     Until ``k`` observations have been pushed, the oldest rows repeat the first observation, so the first
-    feature vector of a session is already complete. ``num_signals`` defaults to the first observation's.
+    feature vector of a recording is already complete. ``num_signals`` defaults to the first observation's.
     """
 
     def __init__(self, k: int, num_signals: int | None = None) -> None:
@@ -284,7 +284,7 @@ class History:
         self._count = 0
 
     def reset(self) -> None:
-        """Forget all observations (start of a new session)."""
+        """Forget all observations (start of a new recording)."""
         self._count = 0
 
     def push(self, obs: Any) -> np.ndarray:
@@ -328,22 +328,23 @@ class HistoryCoder:
     def __init__(self, coder: TileCoder, batch: int | None = None) -> None:
         self.coder = coder
         self.batch = None if batch is None else int(batch)
-        lead = () if self.batch is None else (self.batch,)
-        self._lead = lead
-        self._ring = np.zeros((*lead, coder.history, coder.tilings_per_observation), dtype=np.intp)
+        batch_shape = () if self.batch is None else (self.batch,)
+        self._batch_shape = batch_shape
+        self._ring = np.zeros((*batch_shape, coder.history, coder.tilings_per_observation), dtype=np.intp)
         self._lag_base = (np.arange(coder.history) * coder.tiles_per_observation).astype(np.intp)[:, None]
         self._count = 0
 
     def reset(self) -> None:
-        """Forget all observations (start of a new session)."""
+        """Forget all observations (start of a new recording)."""
         self._count = 0
 
     def push(self, obs: Any) -> np.ndarray:
         """Add the newest observation(s), (num_signals,) or (batch, num_signals); return the features."""
         c = self.coder
         o = np.asarray(obs, dtype=float)
-        if o.shape != (*self._lead, c.num_signals):
-            raise ValueError(f"expected observations of shape {(*self._lead, c.num_signals)}, got {o.shape}")
+        want = (*self._batch_shape, c.num_signals)
+        if o.shape != want:
+            raise ValueError(f"expected observations of shape {want}, got {o.shape}")
         newest = c._ids(c._check(o)[..., None, :], lags=False)
         ring = self._ring
         if self._count == 0:
@@ -353,4 +354,4 @@ class HistoryCoder:
             ring[..., 0, :] = newest
         self._count += 1
         ids = ring + self._lag_base
-        return c._finish(ids.reshape(*self._lead, -1))
+        return c._finish(ids.reshape(*self._batch_shape, -1))

@@ -60,7 +60,7 @@ def test_gvf_normalized_prediction_returns_to_signal_units():
 
 
 def test_gvf_anticipates_a_periodic_cumulant():
-    """Predicting a sine from its phase: P(1-gamma) leads the signal, as a discounted future average."""
+    """Predicting a sine from its phase: P(1-gamma) anticipates the signal, as a discounted future average."""
     preset = load_preset("gvf")
     horde = Horde.from_preset(preset, ["angle"], ["angle"])
     period, gamma = 200, preset["td"]["gamma"]
