@@ -37,18 +37,20 @@ def repeat_chain(positions: np.ndarray, marks: np.ndarray) -> list:
     """Element indices of ``positions`` that a fancy ``a[positions] += v`` leaves out, level by level.
 
     Numpy applies one occurrence per repeated index (the last); the first list entry holds the others, the
-    next the ones that list still repeats, and so on. Empty when no index repeats.
+    next the ones that list still repeats, and so on. Empty when no index repeats. ``marks`` is scratch
+    space indexable by every position.
     """
     chain = []
     sel = np.arange(positions.size)
+    p = positions
     while sel.size > 1:
-        p = positions[sel]
         marks[p] = sel
         lost = sel[marks[p] != sel]
         if lost.size == 0:
             break
         chain.append(lost)
         sel = lost
+        p = positions[sel]
     return chain
 
 

@@ -403,3 +403,21 @@ def test_a_refused_update_changes_nothing():
         assert a.update(-s[0], x) == b.update(-s[0], x)
         assert actions[0] == actions[1]
     np.testing.assert_array_equal(a.state_dict()["u_mu"], b.state_dict()["u_mu"])
+
+
+def test_repeat_chain_counts_every_occurrence():
+    from acrl_lfd.traces import repeat_chain
+
+    rng = np.random.default_rng(0)
+    marks = np.zeros(8, dtype=np.intp)
+    for _ in range(200):
+        positions = rng.integers(0, 8, size=rng.integers(1, 12))
+        values = rng.normal(size=positions.size)
+        got = np.zeros(8)
+        got[positions] += values
+        for lost in repeat_chain(positions, marks):
+            got[positions[lost]] += values[lost]
+        want = np.zeros(8)
+        np.add.at(want, positions, values)
+        np.testing.assert_allclose(got, want)
+    assert repeat_chain(np.array([4, 1, 6]), marks) == []
