@@ -11,7 +11,7 @@ import pytest
 from acrl_lfd.learners import ACRL, ACRLGroup, TDLambda, TDLambdaGroup
 from acrl_lfd.presets import load_preset
 from acrl_lfd.tiles import TileCoder
-from acrl_lfd.traces import ActiveTraces
+from acrl_lfd.traces import ActiveTraces, repeat_chain
 
 
 class DenseACRL:
@@ -406,8 +406,6 @@ def test_a_refused_update_changes_nothing():
 
 
 def test_repeat_chain_counts_every_occurrence():
-    from acrl_lfd.traces import repeat_chain
-
     rng = np.random.default_rng(0)
     marks = np.zeros(8, dtype=np.intp)
     for _ in range(200):
