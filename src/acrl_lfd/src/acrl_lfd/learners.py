@@ -6,7 +6,8 @@ collision) is a feature of value 2. Traces are accumulating and kept on an activ
 are zero. Step sizes are passed as they are used; ``from_config`` divides a preset's numerators by the number
 of active features ``m``, so that one update moves a prediction by about ``alpha * delta``.
 
-The ACRL step, for each learned joint (Degris, Pilarski & Sutton 2012; the thesis's Algorithm 2)::
+The ACRL step, for each learned joint (the continuous actor-critic of Degris, Pilarski & Sutton 2012 that the
+thesis uses)::
 
     mu = u_mu . x,   sigma = max(exp(u_sigma . x + log sigma_c), sigma_min),   a ~ N(mu, sigma^2)
     delta = r + gamma w . x' - w . x
