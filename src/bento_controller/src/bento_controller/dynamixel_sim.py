@@ -748,9 +748,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     ids = ", ".join(f"{s.id}:{s.model}" for s in sim.bus.servos)
     print(f"dynamixel_sim: Protocol {sim.bus.protocol:.1f} at {sim.bus.baud} bps, servos {ids}", flush=True)
-    print(f"PORT {port}", flush=True)
-    for fault in faults:
+    for fault in faults:  # in effect before PORT is printed, so a script waiting for it can rely on them
         print(f"dynamixel_sim: {sim.inject(**fault)}", flush=True)
+    print(f"PORT {port}", flush=True)
     try:
         while not stop.wait(0.5):
             pass

@@ -9,6 +9,9 @@ from __future__ import annotations
 import contextlib
 import os
 import select
+import signal
+import subprocess
+import sys
 import termios
 import time
 from pathlib import Path
@@ -395,3 +398,46 @@ def test_in_process_emulator_vanishes_until_cleared(link):
         snap = sim.snapshot()
         assert snap["stats"]["reopens"] == 1 and snap["stats"]["replies"] == 2
         assert sim.timing_report().startswith("2 packets, 2 replies")
+
+
+def test_cli_serves_until_interrupted(link):
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "bento_controller.dynamixel_sim",
+            "--config",
+            MX2,
+            "--link",
+            link,
+            "--return-delay-us",
+            "0",
+            "--fault",
+            "missing:5",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    try:
+        lines = []
+        for line in proc.stdout:
+            lines.append(line)
+            if line.startswith("PORT "):
+                break
+        assert lines and lines[-1].split() == ["PORT", link], lines
+        port = open_port(link)
+        ph = dxl.PacketHandler(2.0)
+        assert ph.ping(port, 1) == (311, dxl.COMM_SUCCESS, 0)
+        port.closePort()
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0
+    assert "servo 5 no longer answers" in "".join(lines)
+    assert "packets" in out and not os.path.lexists(link)
