@@ -172,6 +172,7 @@ class ServoBus:
         self._period = 1.0 / arm.bus.loop_rate
         self._byte_time = 10.0 / arm.bus.baud
         self._read_stamp = 0.0
+        self._torque_wanted = False
         # dynamixel-sdk 4.x added a fast_option argument to the P2 syncReadTx; plain SYNC READ is False.
         sync_read = getattr(self._ph, "syncReadTx", None)
         takes_fast = sync_read is not None and "fast_option" in inspect.signature(sync_read).parameters
@@ -221,6 +222,7 @@ class ServoBus:
             with self.lock:
                 self._check_servos(strict=True)
                 self._configure_servos()
+                self._torque_wanted = any(s.torque_enabled for s in self.servos)
                 self._read_state()
                 self.commands.hold(self._present())
                 if self.arm.bus.torque_on_start:
@@ -428,9 +430,12 @@ class ServoBus:
                     self.commands.hold(self._present())
                     self.connected = True
                     self.reconnects += 1
-                    wanted_torque = any(s.torque_enabled for s in self.servos) or self.arm.bus.torque_on_start
-                    if wanted_torque:
-                        self._torque_on()
+                    # Torque goes back to what was asked for last: never on behind the back of
+                    # someone who switched it off.
+                    if self._torque_wanted:
+                        ok, message = self._torque_on()
+                        if not ok:
+                            LOG.warning("after the reconnect: %s", message)
                     self._run_requests()
                 LOG.info("%s reconnected; every joint holds its present position", self.arm.bus.port)
                 self.last_error = ""
@@ -548,6 +553,7 @@ class ServoBus:
     # -- torque --------------------------------------------------------------------------------
     def _torque_on(self) -> tuple[bool, str]:
         """Safe torque-on: goal = present position at a slow speed first, then Torque Enable."""
+        self._torque_wanted = True
         self._read_state()
         if self.protocol == ct.PROTOCOL_2 and any(s.alert for s in self.servos):
             self._reboot_shut_down()
@@ -591,6 +597,7 @@ class ServoBus:
                     break
 
     def _torque_off(self) -> tuple[bool, str]:
+        self._torque_wanted = False
         problems = []
         for index, servo in enumerate(self.servos):
             ok, message = self._write_register(index, "torque_enable", 0)

@@ -209,6 +209,15 @@ def test_vanished_port_reconnects_and_resumes(rig) -> None:
     assert wait_for(lambda: abs(sim.bus.servo(5).present_position - rad_to_ticks(0.3)) <= 2)
 
 
+def test_torque_switched_off_stays_off_after_a_reconnect(rig) -> None:
+    sim, bus = rig(BENTO, reconnect_backoff=[0.05, 0.2])
+    assert bus.torque_enable(False)[0]
+    sim.inject("vanish", value=0.3)
+    assert wait_for(lambda: not bus.snapshot().connected)
+    assert wait_for(lambda: bus.snapshot().connected and not any(s.stale for s in bus.snapshot().servos))
+    assert not any(s.torque_enabled for s in sim.bus.servos)
+
+
 @pytest.mark.parametrize("behaviour, torque", [("hold", True), ("torque_off", False)])
 def test_shutdown_behaviour(rig, behaviour: str, torque: bool) -> None:
     sim, bus = rig(BENTO, shutdown=behaviour)
