@@ -738,9 +738,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, OSError, KeyError) as exc:
         print(f"dynamixel_sim: {exc}", file=sys.stderr)
         return 2
-    stop = threading.Event()
-    signal.signal(signal.SIGINT, lambda *_: stop.set())
-    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    # The handlers only record the signal: taking a lock in a handler (Event.set) can deadlock
+    # against the very wait it interrupts.
+    signals: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, _frame: signals.append(signum))
+    signal.signal(signal.SIGTERM, lambda signum, _frame: signals.append(signum))
     try:
         port = sim.start()
     except OSError as exc:
@@ -752,8 +754,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"dynamixel_sim: {sim.inject(**fault)}", flush=True)
     print(f"PORT {port}", flush=True)
     try:
-        while not stop.wait(0.5):
-            pass
+        while not signals:
+            time.sleep(0.2)
     finally:
         sim.stop()
         print(f"dynamixel_sim: {sim.timing_report()}", flush=True)

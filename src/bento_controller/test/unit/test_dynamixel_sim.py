@@ -400,7 +400,8 @@ def test_in_process_emulator_vanishes_until_cleared(link):
         assert sim.timing_report().startswith("2 packets, 2 replies")
 
 
-def test_cli_serves_until_interrupted(link):
+@pytest.mark.parametrize("stop_signal", [signal.SIGINT, signal.SIGTERM])
+def test_cli_serves_until_interrupted(link, stop_signal):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen(
         [
@@ -432,7 +433,7 @@ def test_cli_serves_until_interrupted(link):
         ph = dxl.PacketHandler(2.0)
         assert ph.ping(port, 1) == (311, dxl.COMM_SUCCESS, 0)
         port.closePort()
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(stop_signal)
         out, _ = proc.communicate(timeout=20)
     finally:
         if proc.poll() is None:
