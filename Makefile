@@ -4,12 +4,15 @@
 SHELL := /bin/bash
 ENV := tools/env.sh
 
-.PHONY: setup build test lint bench clean
+.PHONY: setup build demo test lint bench clean
 
 setup:
 	@tools/setup.sh
 
 build: setup
+
+demo: setup
+	@$(ENV) python -m acrl_lfd.demo --out out/demo
 
 test: setup
 	@$(ENV) python tools/run_tests.py

@@ -4,6 +4,9 @@
 #   tools/env.sh rostest bento_controller bento_arm.test
 set -eo pipefail
 ws="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# catkin's setup scripts read the positional parameters: keep the command aside while sourcing them.
+run_args=("$@")
+set --
 
 # The ROS 1 Python is /usr/bin/python3 on both Debian and Noetic; another python3 first on PATH
 # (pyenv, conda) has no rospy.
@@ -23,7 +26,7 @@ fi
 export PATH="$ws/.venv/bin:$PATH"
 export PYTHONDONTWRITEBYTECODE=1
 
-if [ "$#" -eq 0 ]; then
+if [ "${#run_args[@]}" -eq 0 ]; then
   exec bash
 fi
-exec "$@"
+exec "${run_args[@]}"

@@ -10,6 +10,10 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_msgs)
 
+catkin_install_python(PROGRAMS scripts/demo scripts/evaluate scripts/synthesize_demonstration scripts/train
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
 endif()

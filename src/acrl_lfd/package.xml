@@ -20,6 +20,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>bento_controller</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
+  <exec_depend>cyberglove</exec_depend>
+  <exec_depend>genpy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>
