@@ -716,11 +716,15 @@ class ServoBus:
         servo.stale = False
 
     def _read_hardware_errors(self) -> None:
+        """Protocol 2.0 alert: the reason, and whether the alarm shutdown switched torque off."""
         for index, servo in enumerate(self.servos):
             if servo.alert and not servo.stale:
                 status = self._read_register(index, "hardware_error_status")
                 if status is not None:
                     servo.error = status
+                enabled = self._read_register(index, "torque_enable")
+                if enabled is not None:
+                    servo.torque_enabled = bool(enabled)
 
     def _update_alarms(self) -> None:
         for index, servo in enumerate(self.servos):

@@ -176,6 +176,7 @@ def test_p2_alarm_shutdown_and_reboot_on_torque_on(rig) -> None:
     sim.inject("alarm", servo_id=3, alarm="overheat")
     assert wait_for(lambda: _servo(bus, "wrist_rotation").alarm)
     assert "overheating" in _servo(bus, "wrist_rotation").alarm_reasons
+    assert wait_for(lambda: not _servo(bus, "wrist_rotation").torque_enabled)  # the shutdown cut torque
     sim.inject("clear_alarm", servo_id=3)
     ok, message = bus.torque_enable(True)
     assert ok, message
