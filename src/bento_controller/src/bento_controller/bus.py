@@ -214,7 +214,8 @@ class ServoBus:
                 break
             except _PORT_ERRORS as exc:
                 if self._clock() + backoff > deadline:
-                    raise StartupError(f"cannot open {self.arm.bus.port}: {exc}") from exc
+                    raise StartupError(f"cannot open {self.arm.bus.port}: {exc} (is the adapter plugged in "
+                                       "and its udev rule installed? another device: port:=...)") from exc
                 LOG.warning("waiting for %s: %s", self.arm.bus.port, exc)
                 time.sleep(backoff)
                 backoff = min(2 * backoff, self.arm.bus.reconnect_backoff[1])
