@@ -1,20 +1,20 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(delsys_trigno)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs diagnostic_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs message_generation std_msgs)
 
 catkin_python_setup()
 
-add_message_files(FILES EmgBatch.msg AuxBatch.msg)
-add_service_files(FILES Query.srv SetActivation.srv SetRoll.srv InjectFault.srv)
+add_message_files(FILES AuxBatch.msg EmgBatch.msg)
+add_service_files(FILES InjectFault.srv Query.srv SetActivation.srv SetRoll.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs diagnostic_msgs)
+catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/trigno nodes/trigno_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch config
+install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

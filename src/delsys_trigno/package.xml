@@ -16,4 +16,5 @@
   <exec_depend>python3-scipy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-yaml</test_depend>
 </package>

@@ -219,8 +219,10 @@ def run_node(duration: float, work: str) -> int:
         rows = np.asarray(msg.data, dtype=np.float32).reshape(msg.samples, -1)
         acc.batch(msg.first_sample, rows, msg.header.stamp.to_sec())
 
-    rospy.Subscriber("/trigno/emg", EmgBatch, on_emg, queue_size=2000)
-    rospy.Subscriber("/trigno/acc", AuxBatch, on_acc, queue_size=2000)
+    subscribers = [
+        rospy.Subscriber("/trigno/emg", EmgBatch, on_emg, queue_size=2000),
+        rospy.Subscriber("/trigno/acc", AuxBatch, on_acc, queue_size=2000),
+    ]
     deadline = time.monotonic() + 60.0
     while emg.samples == 0 or not rospy.has_param("/trigno_sim/session_start"):
         if time.monotonic() > deadline:
@@ -238,6 +240,9 @@ def run_node(duration: float, work: str) -> int:
     cpu = process_cpu_seconds(pid) - cpu0
     elapsed = time.monotonic() - t0
     time.sleep(0.5)
+    for subscriber in subscribers:
+        subscriber.unregister()
+    time.sleep(0.2)
     # Values are checked against the counter of their first_sample, so the newest index + 1 is what the
     # emulator had sent by then (from sample 0 of its session).
     report("node", "EMG 16 ch", emg, emg.next, elapsed, cpu)

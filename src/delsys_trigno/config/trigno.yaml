@@ -27,8 +27,9 @@ backoff_max: 5.0             # ... up to this
 # sample accounting and time stamps
 gap_threshold: 0.25          # reads later than predicted by this much [s] are held: a backlog or lost frames
 gap_confirm: 0.05            # still late after this long [s]: those frames were lost (a gap), else a backlog
-clock_window: 2.0            # window of the arrival-time minimum filter [s]
-max_slew: 0.002              # how fast the time anchor may move [s per s]
+clock_window: 5.0            # window of the arrival-time minimum filter [s]
+max_slew: 0.0005             # how fast the time anchor may move later [s per s of data]
+catch_up_slew: 0.02          # how fast it may move earlier, when data arrives before predicted [s per s]
 latency: 0.0                 # known fixed transport latency subtracted from arrival times [s]
 emg_limit: 0.1               # |EMG| above this [V] cannot be real: the stream is misaligned
 aux_limit: 10000.0           # same for AUX values (g, deg/s, uT)

@@ -11,6 +11,7 @@
   <arg name="sim_config" default="$(find delsys_trigno)/config/trigno_sim.yaml" doc="emulator preset"/>
   <arg name="signal" default="synthetic" doc="emulator signal: synthetic, counter or file"/>
   <arg name="signal_file" default="" doc="emulator signal file (.npz or .csv) for signal:=file"/>
+  <arg name="ports_param" default="" doc="take the ports from this parameter (trigno_sim's ~bound_ports)"/>
   <arg name="output" default="screen"/>
 
   <node if="$(arg sim)" pkg="delsys_trigno" type="trigno_sim" name="trigno_sim" output="$(arg output)">
@@ -33,5 +34,6 @@
     <param name="acc_port" value="$(arg acc_port)"/>
     <param name="im_emg_port" value="$(arg im_emg_port)"/>
     <param name="im_aux_port" value="$(arg im_aux_port)"/>
+    <param name="ports_param" value="$(arg ports_param)"/>
   </node>
 </launch>

@@ -111,8 +111,8 @@ def _check(config: StreamerConfig, options: PublishOptions) -> None:
     for name in positive:
         if getattr(config, name) <= 0:
             raise SettingsError(f"~{name} must be positive, got {getattr(config, name)!r}")
-    if config.max_slew < 0 or config.latency < 0:
-        raise SettingsError("~max_slew and ~latency must not be negative")
+    if config.max_slew < 0 or config.catch_up_slew < 0 or config.latency < 0:
+        raise SettingsError("~max_slew, ~catch_up_slew and ~latency must not be negative")
     if config.realign_after < 1:
         raise SettingsError("~realign_after must be at least 1")
     if options.diagnostics_period <= 0:

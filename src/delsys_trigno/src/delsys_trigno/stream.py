@@ -73,18 +73,26 @@ class SampleClock:
     The base station sends a frame once it is complete, so a read ending with sample n-1 marks the
     end of that sample's period: each arrival gives an anchor estimate a = arrival - latency - n / rate.
     Network and scheduling delays only ever make a later, so the minimum over a sliding window is the
-    best estimate. t0 moves toward that minimum by at most `max_slew` seconds per second of samples,
-    so jitter never makes stamps jump and a drifting base-station crystal is followed.
+    best estimate. t0 moves toward that minimum at a bounded rate per second of samples, so jitter
+    never makes stamps jump: quickly (`catch_up_slew`) when data arrived earlier than predicted, which
+    proves t0 too late, and slowly (`max_slew`, still far above a crystal's drift) when a whole window
+    arrived late, which a loaded computer can cause as well as a drifting base station.
     """
 
     def __init__(
-        self, rate: float, window: float = 2.0, max_slew: float = 0.002, latency: float = 0.0
+        self,
+        rate: float,
+        window: float = 5.0,
+        max_slew: float = 0.0005,
+        latency: float = 0.0,
+        catch_up_slew: float = 0.02,
     ) -> None:
         if rate <= 0:
             raise ValueError("rate must be positive")
         self.rate = rate
         self.window = window
         self.max_slew = max_slew
+        self.catch_up_slew = catch_up_slew
         self.latency = latency
         self.t0: float | None = None
         self._minima: collections.deque[tuple[float, float]] = collections.deque()
@@ -121,8 +129,8 @@ class SampleClock:
         # The anchor may move by max_slew per second of *data*, so a stall cannot save up a jump.
         dt = max(0, end_index - self._last_end) / self.rate
         self._last_end = end_index
-        step = self.max_slew * dt
         error = minima[0][1] - self.t0
+        step = (self.catch_up_slew if error < 0 else self.max_slew) * dt
         self.t0 += min(step, max(-step, error))
 
 
@@ -141,15 +149,16 @@ class StreamTracker:
         rate: float,
         samples_per_frame: int,
         gap_threshold: float = 0.25,
-        clock_window: float = 2.0,
-        max_slew: float = 0.002,
+        clock_window: float = 5.0,
+        max_slew: float = 0.0005,
         latency: float = 0.0,
         gap_confirm: float = 0.05,
+        catch_up_slew: float = 0.02,
     ) -> None:
         self.samples_per_frame = samples_per_frame
         self.gap_threshold = gap_threshold
         self.gap_confirm = gap_confirm
-        self.clock = SampleClock(rate, clock_window, max_slew, latency)
+        self.clock = SampleClock(rate, clock_window, max_slew, latency, catch_up_slew)
         self.next_index = 0
         self.received = 0
         self.dropped = 0
@@ -169,7 +178,8 @@ class StreamTracker:
     def set_rate(self, rate: float, samples_per_frame: int) -> None:
         """A new session may run at a different rate: keep the time line, restart the anchor."""
         if rate != self.clock.rate:
-            self.clock = SampleClock(rate, self.clock.window, self.clock.max_slew, self.clock.latency)
+            c = self.clock
+            self.clock = SampleClock(rate, c.window, c.max_slew, c.latency, c.catch_up_slew)
         self.samples_per_frame = samples_per_frame
 
     def new_session(self) -> None:

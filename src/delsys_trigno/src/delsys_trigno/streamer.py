@@ -67,8 +67,9 @@ class StreamerConfig:
     backoff_max: float = 5.0
     gap_threshold: float = 0.25
     gap_confirm: float = 0.05
-    clock_window: float = 2.0
-    max_slew: float = 0.002
+    clock_window: float = 5.0
+    max_slew: float = 0.0005
+    catch_up_slew: float = 0.02
     latency: float = 0.0
     emg_rate: float = EMG_SAMPLES_PER_FRAME / FRAME_INTERVAL
     aux_rate: float = AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL
@@ -171,7 +172,7 @@ class TrignoStreamer:
     def query(self, command: str, timeout: float | None = None) -> tuple[bool, str]:
         """Pass one SDK command through; (False, reason) when refused or not connected."""
         if not self.client.connected:
-            return False, "not connected to the base station (%s)" % (self.state_detail or self.state)
+            return False, f"not connected to the base station ({self.state_detail or self.state})"
         try:
             reply = self.client.exchange(command, timeout)
         except (TrignoError, ValueError) as exc:
@@ -227,7 +228,14 @@ class TrignoStreamer:
             tracker = self.trackers.get(name)
             if tracker is None:
                 tracker = StreamTracker(
-                    rate, spf, cfg.gap_threshold, cfg.clock_window, cfg.max_slew, cfg.latency
+                    rate,
+                    spf,
+                    cfg.gap_threshold,
+                    cfg.clock_window,
+                    cfg.max_slew,
+                    cfg.latency,
+                    cfg.gap_confirm,
+                    cfg.catch_up_slew,
                 )
                 self.trackers[name] = tracker
                 self.stats[name] = StreamStats()

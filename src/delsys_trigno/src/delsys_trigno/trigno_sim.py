@@ -632,6 +632,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--orientation-sensor", type=int, action="append", default=[])
     parser.add_argument("--roll-amplitude", type=float, default=45.0, help="deg, for orientation/IMU sensors")
     parser.add_argument("--roll-period", type=float, default=4.0, help="s")
+    parser.add_argument("--split-writes", type=int, default=0, metavar="BYTES", help="fault: write in pieces")
+    parser.add_argument("--start-delay", type=float, default=0.0, help="s from START to the first sample")
     args = parser.parse_args(argv)
     entries = []
     for n in range(1, SENSOR_COUNT + 1):
@@ -650,6 +652,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     sim = TrignoSim(
         args.host, args.command_port, ports, sensors_from_config(entries), args.signal, config, args.file
     )
+    sim.start_delay = args.start_delay
+    sim.split_writes(args.split_writes)
     sim.start()
     print("trigno_sim listening on " + ", ".join(f"{name} {port}" for name, port in sim.ports.items()))
     sys.stdout.flush()

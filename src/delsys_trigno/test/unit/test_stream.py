@@ -70,7 +70,7 @@ def test_misaligned_emg_is_implausible_and_aligned_emg_is_not() -> None:
 
 def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
     rng = np.random.default_rng(5)
-    clock = SampleClock(RATE, window=2.0, max_slew=0.002)
+    clock = SampleClock(RATE)
     true_t0 = 1000.0
     errors = []
     stamps = []
@@ -88,7 +88,7 @@ def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
 
 
 def test_clock_follows_a_drifting_base_station_crystal() -> None:
-    clock = SampleClock(RATE, window=2.0, max_slew=0.002)
+    clock = SampleClock(RATE)
     drift = 100e-6  # the base station's clock is 100 ppm slow
     for k in range(20000):
         end = (k + 1) * FRAME
@@ -98,7 +98,7 @@ def test_clock_follows_a_drifting_base_station_crystal() -> None:
 
 
 def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
-    clock = SampleClock(RATE, window=1.0, max_slew=0.002)
+    clock = SampleClock(RATE)
     clock.update(FRAME, FRAME / RATE + 0.050)  # the first frame arrives 50 ms late
     first = clock.t0
     previous = clock.time_of(0)
@@ -110,6 +110,19 @@ def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
         previous = stamp
     assert first == pytest.approx(0.050)
     assert abs(clock.t0) < 1e-6
+
+
+def test_a_loaded_computer_barely_moves_the_stamps() -> None:
+    clock = SampleClock(RATE, window=5.0, max_slew=0.0005)
+    frame = FRAME / RATE
+    worst = 0.0
+    for k in range(4000):  # 54 s; from 20 s to 30 s every frame is read 5 ms late
+        end = (k + 1) * FRAME
+        late = 0.005 if 20.0 < k * frame < 30.0 else 0.0
+        clock.update(end, end / RATE + 0.0003 + late)
+        worst = max(worst, abs(clock.time_of(k * FRAME) - (k * FRAME / RATE + 0.0003)))
+    assert worst < 0.0005 * 5.0 + 1e-4  # only the 5 s beyond the window, at max_slew
+    assert abs(clock.time_of(0) - 0.0003) < 1e-6  # and back as soon as data is on time again
 
 
 def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
