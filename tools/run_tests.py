@@ -2,9 +2,10 @@
 """Run every test of the workspace and print one summary line, `N passed, N failed`.
 
 Steps: lint (ruff, vermin for Python 3.8, catkin_lint), the pytest suites of every package's core
-and of tests/unit, then the rostests through `catkin_make run_tests`. All results land as JUnit XML in
-build/test_results, which is also what `catkin_test_results` reads, so the summary counts exactly what
-the XML records.
+and of tests/unit, the ROS-free core suites again under Python 3.8 with ROS Noetic's numpy and scipy
+(when a Python 3.8 is available), then the rostests through `catkin_make run_tests`. All results land
+as JUnit XML in build/test_results, which is also what `catkin_test_results` reads, so the summary
+counts exactly what the XML records.
 """
 
 from __future__ import annotations
@@ -38,14 +39,16 @@ def run(step: str, command: list, log_name: str) -> tuple:
     return proc.returncode, elapsed, proc.stdout
 
 
-def write_junit(path: str, suite: str, cases: list) -> None:
+def write_junit(path: str, suite: str, cases: list, skipped: bool = False) -> None:
     """Record non-JUnit steps (lint) as test cases: cases are (name, ok, output, seconds)."""
     os.makedirs(os.path.dirname(path), exist_ok=True)
     failures = sum(1 for _, ok, _, _ in cases if not ok)
     lines = [f'<testsuite name={quoteattr(suite)} tests="{len(cases)}" failures="{failures}" errors="0">']
     for name, ok, output, seconds in cases:
         lines.append(f'  <testcase classname={quoteattr(suite)} name={quoteattr(name)} time="{seconds:.3f}">')
-        if not ok:
+        if skipped:
+            lines.append('    <skipped message="not available on this machine"/>')
+        elif not ok:
             lines.append(f'    <failure message="{name} failed">{escape(output[-20000:])}</failure>')
         lines.append("  </testcase>")
     lines.append("</testsuite>")
@@ -80,6 +83,65 @@ def pytest_suites() -> None:
     if code not in (0, 1) or not os.path.exists(junit):
         # Collection errors, an internal error or no tests at all: record it as a failed case.
         write_junit(os.path.join(RESULTS, "pytest", "pytest_run.xml"), "pytest",
+                    [("pytest run", False, output, seconds)])
+
+
+def read_text(path: str) -> str:
+    """The file's contents, or "" when it does not exist."""
+    if not os.path.exists(path):
+        return ""
+    with open(path) as text:
+        return text.read()
+
+
+def find_python38() -> str:
+    """A Python 3.8 interpreter: $PYTHON38, python3.8 on PATH, or one installed by pyenv."""
+    candidates = [os.environ.get("PYTHON38", ""), shutil.which("python3.8") or ""]
+    pyenv_root = os.environ.get("PYENV_ROOT", os.path.expanduser("~/.pyenv"))
+    candidates += sorted(glob.glob(os.path.join(pyenv_root, "versions", "3.8*", "bin", "python3.8")))
+    for candidate in candidates:
+        # A pyenv shim is on PATH even where that version is not selected: ask the interpreter itself.
+        if candidate and subprocess.run(
+            [candidate, "-c", "import sys; sys.exit(sys.version_info[:2] != (3, 8))"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        ).returncode == 0:
+            return candidate
+    return ""
+
+
+def noetic_core_suites() -> None:
+    """The ROS-free core tests under Python 3.8 with Noetic's numpy 1.17 and scipy 1.3."""
+    junit = os.path.join(RESULTS, "pytest_noetic", "pytest.xml")
+    python38 = find_python38()
+    if not python38:
+        print("[test] noetic core: no Python 3.8 interpreter found; skipped")
+        write_junit(junit, "noetic_core", [("python 3.8 core tests", True, "", 0.0)], skipped=True)
+        return
+    venv = os.path.join(WORKSPACE, "build", "venv_noetic")
+    requirements = os.path.join(WORKSPACE, "tools", "requirements-noetic.txt")
+    stamp = os.path.join(venv, "requirements.txt")
+    if read_text(stamp) != read_text(requirements):
+        shutil.rmtree(venv, ignore_errors=True)
+        for step, command in (("noetic venv", [python38, "-m", "venv", venv]),
+                              ("noetic pip", [os.path.join(venv, "bin", "python"), "-m", "pip", "install",
+                                              "-q", "--disable-pip-version-check", "-r", requirements])):
+            code, seconds, output = run(step, command, "noetic_venv.log")
+            if code != 0:
+                print(output[-3000:])
+                write_junit(junit, "noetic_core", [(step, False, output, seconds)])
+                return
+        shutil.copyfile(requirements, stamp)
+    cores = sorted(glob.glob(os.path.join("src", "*", "src")))
+    env_path = os.pathsep.join(os.path.join(WORKSPACE, core) for core in cores)
+    command = ["env", f"PYTHONPATH={env_path}", os.path.join(venv, "bin", "python"), "-m", "pytest", "-q",
+               "--import-mode=importlib", "-p", "no:cacheprovider", "-m", "not ros", f"--junitxml={junit}",
+               "-o", "junit_family=xunit1", "-o", "junit_suite_name=noetic_core",
+               *sorted(glob.glob(os.path.join("src", "*", "test", "unit")))]
+    code, seconds, output = run("noetic core (Python 3.8, numpy 1.17, scipy 1.3)", command,
+                                "pytest_noetic.log")
+    print("\n".join(output.rstrip().splitlines()[-5:]))
+    if code not in (0, 1) or not os.path.exists(junit):
+        write_junit(os.path.join(RESULTS, "pytest_noetic", "pytest_run.xml"), "noetic_core",
                     [("pytest run", False, output, seconds)])
 
 
@@ -130,6 +192,7 @@ def main() -> int:
     if args.lint_only:
         return summarize()
     pytest_suites()
+    noetic_core_suites()
     if not args.skip_rostest:
         rostests(args.jobs)
     return summarize()

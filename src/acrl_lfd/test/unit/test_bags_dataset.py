@@ -13,6 +13,9 @@ from acrl_lfd.config import load_config
 from acrl_lfd.dataset import load_dataset
 from acrl_lfd.subject import VirtualSubject
 
+# Bag reading and writing go through rosbag and the generated message classes.
+pytestmark = pytest.mark.ros
+
 TYPES = {
     "/trigno/emg": "delsys_trigno/EmgBatch",
     "/trigno/imu": "delsys_trigno/AuxBatch",

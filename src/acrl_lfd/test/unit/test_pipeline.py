@@ -17,6 +17,9 @@ from acrl_lfd.presets import load_preset
 from acrl_lfd.train import train_and_report
 from acrl_lfd.training import build_problem, play_policy, run_training
 
+# Bag reading and writing go through rosbag and the generated message classes.
+pytestmark = pytest.mark.ros
+
 BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
 
 
