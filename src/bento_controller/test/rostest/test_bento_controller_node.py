@@ -219,8 +219,27 @@ class BentoControllerNodeTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: abs(self.angle("wrist_rotation") - 0.25) < 0.03))
 
     def test_reload_config(self) -> None:
-        response = self.reload()
-        self.assertTrue(response.success, response.message)
+        original = rospy.get_param(f"{DRIVER}/joints")
+        try:
+            narrower = [dict(j) for j in original]
+            narrower[4]["max"] = 2400
+            rospy.set_param(f"{DRIVER}/joints", narrower)
+            response = self.reload()
+            self.assertTrue(response.success, response.message)
+            self.send(["hand"], [JointCommand.POSITION], [3.0])
+            self.assertTrue(wait_for(lambda: self.sim.bus.servo(5).goal_position == 2400))
+            broken = [dict(j) for j in original]
+            broken[1]["min"] = 3000
+            rospy.set_param(f"{DRIVER}/joints", broken)
+            response = self.reload()
+            self.assertFalse(response.success)
+            self.assertIn("joint 'elbow_flexion'", response.message)
+            self.send(["hand"], [JointCommand.POSITION], [3.0])  # the narrower limits still apply
+            time.sleep(0.2)
+            self.assertEqual(self.sim.bus.servo(5).goal_position, 2400)
+        finally:
+            rospy.set_param(f"{DRIVER}/joints", original)
+            self.assertTrue(self.reload().success)
         self.send(["hand"], [JointCommand.POSITION], [0.6])
         self.assertTrue(wait_for(lambda: abs(self.angle("hand") - 0.6) < 0.03))
 
