@@ -25,6 +25,7 @@ after the hashed memory.
 
 from __future__ import annotations
 
+import math
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -151,6 +152,7 @@ class TileCoder:
         self.tilings_per_observation = int(self._scale.shape[0])
         self._lag_base = (np.arange(self.history) * start).astype(float)[:, None]
         self._base = self._tiling_base + self._lag_base
+        self._tabulate()
         self.num_tiles = start * self.history
         self.num_features = self.num_tiles + (1 if self.bias else 0)
         self.num_active = self.tilings_per_observation * self.history + (1 if self.bias else 0)
@@ -164,6 +166,47 @@ class TileCoder:
         self._table = None
         if self.memory_size is not None and self.num_tiles <= _HASH_TABLE_LIMIT:
             self._table = hash_indices(np.arange(self.num_tiles), self.memory_size, self.hash_seed)
+
+    def _tabulate(self) -> None:
+        """Tabulate each signal's share of the tile ids, per level, for every quantized input value.
+
+        A tile id is ``base_t + sum_i c_i stride_i`` and ``c_i`` depends only on the level's quantized
+        ``q_i`` (at most ``R_i n - n + 2`` values), so one row per (level, signal, q_i) holding
+        ``c_i stride_i`` for every tiling (zero outside the level) turns coding into a gather and a sum:
+        a handful of numpy calls per step instead of a dozen passes over (tilings, signals) arrays. The
+        rows come from :meth:`_tile_coordinates`, the definition.
+        """
+        d = self.num_signals
+        units = self._scale  # (tilings, d): q runs over 0 .. units (x = 1 gives units)
+        grid = np.minimum(np.arange(int(units.max()) + 1, dtype=float)[:, None, None], units)
+        coords = self._tile_coordinates(grid)  # (q, tilings, d)
+        shares = coords * self._strides
+        steps, starts, rows = [], [], []
+        first = 0
+        for n, _ in self.levels:
+            level = slice(first, first + n)
+            for i in range(d):
+                top = int(units[first, i])
+                row = np.zeros((top + 1, self.tilings_per_observation), dtype=np.intp)
+                row[:, level] = shares[: top + 1, level, i]
+                steps.append(top)
+                starts.append(sum(r.shape[0] for r in rows))
+                rows.append(row)
+            first += n
+        self._units = np.array(steps, dtype=float).reshape(len(self.levels), d)
+        self._row_start = np.array(starts, dtype=np.intp)
+        self._share = np.vstack(rows)
+        self._base_ids = self._base.astype(np.intp)
+        self._tiling_base_ids = self._tiling_base.astype(np.intp)
+
+    def _fast_ids(self, obs: np.ndarray) -> np.ndarray:
+        """Tile ids (..., tilings) of observations (..., d), through the tables of :meth:`_tabulate`."""
+        q = obs[..., None, :] * self._units  # (..., levels, d)
+        np.maximum(q, 0.0, out=q)  # clamping the input to [0, 1] clamps q to [0, units]
+        np.minimum(q, self._units, out=q)
+        keys = q.astype(np.intp).reshape(*obs.shape[:-1], -1)  # truncation = floor for q >= 0
+        keys += self._row_start
+        return np.add.reduce(self._share.take(keys, axis=0), axis=-2)
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> TileCoder:
@@ -207,18 +250,24 @@ class TileCoder:
 
     @staticmethod
     def _check(obs: np.ndarray) -> np.ndarray:
-        # inputs are clamped to [0, 1] later, at the quantized level in _coords (the same tiles, fewer steps)
-        if not np.isfinite(obs).all():
+        # Inputs are clamped to [0, 1] later, at the quantized level (the same tiles, fewer steps). A finite
+        # sum means finite values (NaN and inf propagate); only an overflowing sum needs the full check.
+        if not math.isfinite(np.add.reduce(obs, axis=None)) and not np.isfinite(obs).all():
             raise ValueError(f"non-finite input to the tile coder: {obs.tolist()}")
         return obs
 
     def _coords(self, obs: np.ndarray) -> np.ndarray:
-        # floor((q + d) / n) for integers q + d, as floor((q + d + 1/2) * (1/n)): the half keeps the product
-        # clear of rounding at exact multiples of n, and multiplying is much cheaper than floor_divide.
-        # Clamping q to >= 0 (and c to <= R - 1) gives the tiles of the input clamped to [0, 1].
+        # Clamping q to >= 0 (and c to <= R - 1 in _tile_coordinates) gives the tiles of the input clamped
+        # to [0, 1].
         q = obs[..., None, :] * self._scale
         np.floor(q, out=q)
         np.maximum(q, 0.0, out=q)
+        return self._tile_coordinates(q)
+
+    def _tile_coordinates(self, q: np.ndarray) -> np.ndarray:
+        """c = min((q + d) // n, R - 1) of quantized inputs q (..., tilings, d) >= 0, in place."""
+        # floor((q + d) / n) for integers q + d, as floor((q + d + 1/2) * (1/n)): the half keeps the product
+        # clear of rounding at exact multiples of n, and multiplying is much cheaper than floor_divide.
         q += self._disp_half
         q *= self._inverse
         np.floor(q, out=q)
@@ -229,9 +278,9 @@ class TileCoder:
         return self._coords(self._window(x, False)).astype(np.int64)
 
     def _ids(self, obs: np.ndarray, lags: bool = True) -> np.ndarray:
-        ids = np.einsum("...td,td->...t", self._coords(obs), self._strides)
-        ids += self._base if lags else self._tiling_base
-        return ids.reshape(*obs.shape[:-2], -1).astype(np.intp)
+        ids = self._fast_ids(obs)
+        ids += self._base_ids if lags else self._tiling_base_ids
+        return ids.reshape(*obs.shape[:-2], -1)
 
     def _finish(self, ids: np.ndarray) -> np.ndarray:
         if self.memory_size is not None:

@@ -257,3 +257,18 @@ def test_hashed_indices_are_the_hash_of_the_tile_ids():
         np.testing.assert_array_equal(c.active(x)[:-1], hash_indices(c.tile_ids(x), 2048, 1))
         window = rng.random((60, 4))
         np.testing.assert_array_equal(big.active(window)[:-1], hash_indices(big.tile_ids(window), 2048, 1))
+
+
+@pytest.mark.parametrize("offsets", ["uniform", "asymmetric"])
+def test_tabulated_ids_are_the_ravelled_coordinates(offsets):
+    """The lookup tables that code a step give base + ravel(c) of the coordinates' definition."""
+    c = TileCoder(3, [(5, (4, 8, 3)), (3, 6)], history=2, offsets=offsets, bias=False)
+    rng = np.random.default_rng(5)
+    per_tiling = np.array([4 * 8 * 3] * 5 + [6**3] * 3)
+    base = np.concatenate([[0], np.cumsum(per_tiling)[:-1]])
+    strides = np.array([[8 * 3, 3, 1]] * 5 + [[36, 6, 1]] * 3)
+    edges = np.array([[0, 0, 0], [1, 1, 1], [-0.5, 1.5, 0.5]] * 2, dtype=float).reshape(3, 2, 3)
+    for window in np.vstack([rng.random((50, 2, 3)), edges]):
+        coords = c.coordinates(window)  # (lag, tiling, signal)
+        want = (coords * strides).sum(axis=2) + base + (np.arange(2) * c.tiles_per_observation)[:, None]
+        np.testing.assert_array_equal(c.tile_ids(window), want.reshape(-1))
