@@ -4,28 +4,18 @@
 from __future__ import annotations
 
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rostest_support import TIMEOUT, wait_for
 from sensor_msgs.msg import JointState
 
 from bento_controller.msg import JointCommand
 from bento_controller.srv import InjectFault
 
-TIMEOUT = 30.0
 NAMES = ["shoulder_rotation", "elbow_flexion", "wrist_rotation", "wrist_flexion", "hand"]
-
-
-def wait_for(condition, timeout: float = TIMEOUT) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(0.02)
-    return condition()
 
 
 class BentoArmSimLaunchTest(unittest.TestCase):

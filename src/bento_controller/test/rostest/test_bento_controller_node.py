@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 import os
 import signal
+import statistics
 import subprocess
 import sys
-import threading
 import time
 import unittest
 
@@ -20,6 +20,7 @@ import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rostest_support import TIMEOUT, Listener, wait_for
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
@@ -28,17 +29,7 @@ from bento_controller.dynamixel_sim import DynamixelSim
 from bento_controller.msg import JointCommand, MotorStateArray
 from bento_controller.units import rad_to_ticks
 
-TIMEOUT = 20.0
 DRIVER = "/bento_controller"
-
-
-def wait_for(condition, timeout: float = TIMEOUT) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(0.02)
-    return condition()
 
 
 def command(names, modes, positions=(), velocities=()) -> JointCommand:
@@ -46,25 +37,6 @@ def command(names, modes, positions=(), velocities=()) -> JointCommand:
                        velocity=list(velocities))
     msg.header.stamp = rospy.Time.now()
     return msg
-
-
-class Listener:
-    """The latest message of a topic plus receive times, thread-safe."""
-
-    def __init__(self, topic: str, msg_type) -> None:
-        self.lock = threading.Lock()
-        self.latest = None
-        self.times: list[float] = []
-        self.sub = rospy.Subscriber(topic, msg_type, self._on, queue_size=50, tcp_nodelay=True)
-
-    def _on(self, msg) -> None:
-        with self.lock:
-            self.latest = msg
-            self.times.append(time.monotonic())
-
-    def get(self):
-        with self.lock:
-            return self.latest
 
 
 class BentoControllerNodeTest(unittest.TestCase):
@@ -89,6 +61,7 @@ class BentoControllerNodeTest(unittest.TestCase):
         cls.hold = rospy.ServiceProxy(f"{DRIVER}/hold", Trigger)
         cls.reload = rospy.ServiceProxy(f"{DRIVER}/reload_config", Trigger)
         assert wait_for(lambda: cls.joints.get() is not None and cls.pub.get_num_connections() > 0)
+        assert wait_for(lambda: cls.diagnostics.get() is not None)
 
     @classmethod
     def tearDownClass(cls) -> None:
@@ -123,11 +96,14 @@ class BentoControllerNodeTest(unittest.TestCase):
 
     # -- the tests -----------------------------------------------------------------------------
     def test_joint_states_at_the_publish_rate(self) -> None:
-        start = len(self.joints.times)
-        time.sleep(2.0)
-        times = self.joints.times[start:]
-        rate = (len(times) - 1) / (times[-1] - times[0])
-        self.assertAlmostEqual(rate, self.arm.bus.publish_rate, delta=0.3 * self.arm.bus.publish_rate)
+        # The header stamps are the state-read times on the bus thread: their median interval is the
+        # publish period, however late a loaded machine delivers some of the messages.
+        start = self.joints.count()
+        self.assertTrue(wait_for(lambda: self.joints.count() >= start + 100))
+        intervals = [b - a for a, b in zip(self.joints.stamps_since(start)[:-1],
+                                           self.joints.stamps_since(start)[1:])]
+        period = 1.0 / self.arm.bus.publish_rate
+        self.assertAlmostEqual(statistics.median(intervals), period, delta=0.25 * period)
         msg = self.joints.get()
         self.assertEqual(list(msg.name), self.arm.names)
         self.assertEqual(len(msg.position), 5)
@@ -151,16 +127,28 @@ class BentoControllerNodeTest(unittest.TestCase):
     def test_velocity_command_expires_after_the_watchdog(self) -> None:
         self.send(["wrist_flexion"], [JointCommand.POSITION], [0.0])
         self.assertTrue(wait_for(lambda: abs(self.angle("wrist_flexion")) < 0.03))
-        self.send(["wrist_flexion"], [JointCommand.VELOCITY], [], [1.0])
-        self.assertTrue(wait_for(lambda: self.angle("wrist_flexion") > 0.05, timeout=5.0))
-        # One command, never repeated: the joint stops within the watchdog timeout, far from its limit.
-        time.sleep(self.arm.bus.watchdog_timeout + 0.5)
+        expiries = int(self.value("bus", "watchdog expiries") or 0)
+
+        def moving() -> bool:  # repeated until the joint moves: a stalled driver may expire one
+            self.send(["wrist_flexion"], [JointCommand.VELOCITY], [], [0.5])
+            return self.angle("wrist_flexion") > 0.05
+
+        self.assertTrue(wait_for(moving))
+        # The last command is never repeated: the joint stops on its own, far from its limit
+        # (at 0.5 rad/s it would need 3 s to get there).
+        self.assertTrue(wait_for(self.settled))
         stopped = self.angle("wrist_flexion")
         limit = (3328 - 2048) * 2 * math.pi / 4096
         self.assertLess(stopped, limit - 0.5)
-        time.sleep(0.5)
+        self.assertTrue(wait_for(lambda: int(self.value("bus", "watchdog expiries")) > expiries))
         self.assertAlmostEqual(self.angle("wrist_flexion"), stopped, delta=0.02)
-        self.assertTrue(wait_for(lambda: int(self.value("bus", "watchdog expiries") or 0) >= 1))
+
+    def settled(self) -> bool:
+        """No joint moves in two consecutive joint_states."""
+        before = self.joints.get()
+        self.assertTrue(wait_for(lambda: self.joints.get() is not before))
+        after = self.joints.get()
+        return all(abs(a - b) < 1e-3 for a, b in zip(before.position, after.position))
 
     def test_torque_off_and_on(self) -> None:
         response = self.torque(False)
@@ -209,11 +197,13 @@ class BentoControllerNodeTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.2) < 0.03))
 
     def test_unplugged_port_then_recovery(self) -> None:
-        self.sim.inject("vanish", value=1.0)
-        self.assertTrue(wait_for(lambda: self.status("bus") is not None
-                                 and self.status("bus").level == DiagnosticStatus.ERROR))
+        reconnects = int(self.value("bus", "reconnects"))
+        self.sim.inject("vanish")  # gone until the test plugs it back in
+        self.assertTrue(wait_for(lambda: self.status("bus").level == DiagnosticStatus.ERROR))
+        self.assertTrue(wait_for(lambda: self.value("hand", "stale") == "True"))
+        self.sim.inject("clear")
         self.assertTrue(wait_for(lambda: self.value("bus", "connected") == "True"
-                                 and int(self.value("bus", "reconnects")) >= 1))
+                                 and int(self.value("bus", "reconnects")) > reconnects))
         self.assertTrue(wait_for(lambda: not any(m.stale for m in self.motors.get().motors)))
         self.send(["wrist_rotation"], [JointCommand.POSITION], [0.25])
         self.assertTrue(wait_for(lambda: abs(self.angle("wrist_rotation") - 0.25) < 0.03))

@@ -4,32 +4,22 @@
 from __future__ import annotations
 
 import os
-import time
 import unittest
 
 import dynamixel_sdk as dxl
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rostest_support import TIMEOUT, wait_for
 from std_msgs.msg import String
 
 from bento_controller.srv import InjectFault
 
 NODE = "/dynamixel_sim"
-TIMEOUT = 20.0
 # The SDK waits 2 x LATENCY_TIMER + 2 ms for a reply (34 ms). A loaded CI machine can deschedule the
 # emulator for longer, so replies get 2 s here, except the one this test expects to time out.
 SDK_LATENCY_TIMER = dxl.port_handler.LATENCY_TIMER
 dxl.port_handler.LATENCY_TIMER = 1000
-
-
-def wait_for(condition, timeout: float = TIMEOUT) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(0.02)
-    return condition()
 
 
 class DynamixelSimNodeTest(unittest.TestCase):
