@@ -403,6 +403,20 @@ class ServoBus:
             port.packet_timeout = max(port.packet_timeout, _TRANSACTION_TIMEOUT_MS)
 
         port.setPacketTimeout = patient_timeout
+        sdk_read = port.readPort
+
+        def read_without_spinning(length: int):
+            # The SDK polls a non-blocking port in a loop until the reply is in or the packet times
+            # out. Waiting in select for the first byte instead keeps a single-servo transaction from
+            # spinning a core, and from starving other threads of this process (an emulator thread in
+            # a test) of the GIL.
+            if port.ser.in_waiting == 0:
+                remaining_ms = port.packet_timeout - port.getTimeSinceStart()
+                if remaining_ms > 0:
+                    select.select([port.ser.fileno()], [], [], remaining_ms / 1000.0)
+            return sdk_read(length)
+
+        port.readPort = read_without_spinning
         self._port = port
 
     def _close(self) -> None:
@@ -414,7 +428,11 @@ class ServoBus:
 
     def _lost(self, exc: BaseException) -> None:
         self.last_error = f"port lost: {exc}"
-        LOG.error("%s: %s; reconnecting", self.arm.bus.port, exc)
+        if self._stop.is_set():
+            # Stopping anyway (the emulator of a roslaunch may go first): not worth an alarm.
+            LOG.info("%s closed while stopping: %s", self.arm.bus.port, exc)
+        else:
+            LOG.error("%s: %s; reconnecting", self.arm.bus.port, exc)
         self._close()
         for servo in self.servos:
             servo.stale = True
@@ -573,16 +591,7 @@ class ServoBus:
                     else:
                         LOG.warning(message)
         self._write_goals(force=True)
-        problems = []
-        for index, servo in enumerate(self.servos):
-            ok, message = self._write_register(index, "torque_enable", 1)
-            if ok:
-                servo.torque_enabled = True
-            else:
-                problems.append(message)
-        if problems:
-            return False, "; ".join(problems)
-        return True, "torque on; every joint holds its present position"
+        return self._write_torque_enable(True, "torque on; every joint holds its present position")
 
     def _reboot_shut_down(self) -> None:
         """Protocol 2.0 keeps an alarm shutdown until REBOOT; a torque-on request is that request."""
@@ -599,16 +608,18 @@ class ServoBus:
 
     def _torque_off(self) -> tuple[bool, str]:
         self._torque_wanted = False
+        return self._write_torque_enable(False, f"torque off on {len(self.servos)} servos")
+
+    def _write_torque_enable(self, enable: bool, done: str) -> tuple[bool, str]:
+        """Torque Enable on every servo; every refusal is reported, not just the first."""
         problems = []
         for index, servo in enumerate(self.servos):
-            ok, message = self._write_register(index, "torque_enable", 0)
+            ok, message = self._write_register(index, "torque_enable", int(enable))
             if ok:
-                servo.torque_enabled = False
+                servo.torque_enabled = enable
             else:
                 problems.append(message)
-        if problems:
-            return False, "; ".join(problems)
-        return True, f"torque off on {len(self.servos)} servos"
+        return (False, "; ".join(problems)) if problems else (True, done)
 
     # -- the cycle -----------------------------------------------------------------------------
     def _present(self) -> list[int | None]:

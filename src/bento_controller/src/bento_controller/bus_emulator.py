@@ -242,19 +242,9 @@ class ServoBus:
                 if servo is not None:
                     self._write(servo, address, data)
         elif inst == pr.BULK_READ and len(params) >= 1:
-            replies = []
-            seen: set[int] = set()
-            body = params[1:]
-            for i in range(0, len(body) - len(body) % 3, 3):
-                length, servo_id, address = body[i], body[i + 1], body[i + 2]
-                if servo_id in seen:
-                    continue
-                seen.add(servo_id)
-                servo = self._listening(servo_id)
-                if servo is not None:
-                    data, error = self._read(servo, address, length)
-                    replies.append(self._status(servo, error, data))
-            return replies
+            body = params[1:]  # after the 0x00 byte: (length, id, address) per servo
+            entries = range(0, len(body) - len(body) % 3, 3)
+            return self._reads((body[i + 1], body[i + 2], body[i]) for i in entries)
         elif inst == pr.ACTION:
             for servo in self._present():
                 self._action(servo)
@@ -343,12 +333,12 @@ class ServoBus:
                     self._write(servo, address, data)
         elif inst == pr.SYNC_READ and len(params) >= 4:
             address, length = _u16(params, 0), _u16(params, 2)
-            return self._p2_reads((servo_id, address, length) for servo_id in params[4:])
+            return self._reads((servo_id, address, length) for servo_id in params[4:])
         elif inst == pr.BULK_READ:
             entries = [
                 (params[i], _u16(params, i + 1), _u16(params, i + 3)) for i in range(0, len(params) - 4, 5)
             ]
-            return self._p2_reads(entries)
+            return self._reads(entries)
         elif inst == pr.BULK_WRITE:
             i = 0
             while i + 5 <= len(params):
@@ -366,7 +356,9 @@ class ServoBus:
                 self._write(servo, _u16(params, 0), params[2:])
         return []
 
-    def _p2_reads(self, entries: Iterable[tuple[int, int, int]]) -> list[Reply]:
+    def _reads(self, entries: Iterable[tuple[int, int, int]]) -> list[Reply]:
+        """One status packet per listed (id, address, length), in the listed order: the SDK collects
+        them in that order. An ID listed twice answers once, as the e-manual says of BULK READ."""
         replies = []
         seen: set[int] = set()
         for servo_id, address, length in entries:

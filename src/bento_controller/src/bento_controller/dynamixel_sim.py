@@ -41,7 +41,7 @@ import threading
 import time
 import tty
 from collections import deque
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, Sequence, TypeVar
 
 from . import protocol as pr
 from .bus_emulator import ServoBus
@@ -59,7 +59,34 @@ TIMER_SLACK_NS = 1000
 FAULTS = ("missing", "restore", "alarm", "clear_alarm", "drop", "corrupt", "latency", "vanish", "clear")
 
 
-class DynamixelSim:
+_Port = TypeVar("_Port", bound="_EmulatedPort")
+
+
+class _EmulatedPort:
+    """What the thread and the process forms of the emulator share: the path a client opens, and
+    ``with`` use. Subclasses set ``link`` and ``slave_path`` and define ``start``/``stop``."""
+
+    link: str | None
+    slave_path: str | None
+
+    @property
+    def port(self) -> str:
+        """The path a client opens: the link if there is one, else the pty's own name."""
+        if self.link:
+            return self.link
+        if self.slave_path is None:
+            raise RuntimeError("the emulator is not started")
+        return self.slave_path
+
+    def __enter__(self: _Port) -> _Port:
+        self.start()  # type: ignore[attr-defined]
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()  # type: ignore[attr-defined]
+
+
+class DynamixelSim(_EmulatedPort):
     """A :class:`ServoBus` on a pseudo-terminal, served by one background thread.
 
     ``link``: a path to symlink to the pty (an existing symlink there is replaced; any other file
@@ -107,14 +134,24 @@ class DynamixelSim:
         return cls(bus, link=link, wire_time=wire_time)
 
     # ------------------------------------------------------------------ lifecycle
-    @property
-    def port(self) -> str:
-        """The path a client opens: the link if there is one, else the pty's own name."""
-        if self.link:
-            return self.link
-        if self.slave_path is None:
-            raise RuntimeError("the emulator is not started")
-        return self.slave_path
+    def wait_until_quiet(self, quiet_s: float, timeout_s: float) -> bool:
+        """Block until no byte has arrived for ``quiet_s`` (True), or ``timeout_s`` has passed (False).
+
+        A real adapter outlives the driver talking through it. roslaunch stops every node at once,
+        so the node waits for its client to fall silent before it closes the pty: the driver's
+        shutdown behaviour (hold or torque off) still reaches the servos, and the driver does not
+        see its port vanish.
+        """
+        deadline = time.monotonic() + timeout_s
+        while True:
+            with self.lock:
+                idle = time.monotonic() - self._last_rx
+            remaining = deadline - time.monotonic()
+            if idle >= quiet_s:
+                return True
+            if remaining <= 0:
+                return False
+            time.sleep(min(quiet_s - idle, remaining))
 
     def on_port_change(self, callback: Callable[[str], None]) -> None:
         """Call ``callback(slave_path)`` whenever a pty is (re)created ('' when the port vanishes)."""
@@ -151,13 +188,6 @@ class DynamixelSim:
             with contextlib.suppress(OSError):
                 os.close(fd)
         self._wake_r = self._wake_w = -1
-
-    def __enter__(self) -> DynamixelSim:
-        self.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()
 
     def _open_pty(self) -> None:
         master, slave = os.openpty()
@@ -474,7 +504,7 @@ class DynamixelSim:
         self._flush_due(time.monotonic())
 
 
-class DynamixelSimProcess:
+class DynamixelSimProcess(_EmulatedPort):
     """A :class:`DynamixelSim` in a child process, driven through a pipe.
 
     ``dynamixel_sdk`` busy-waits for replies, and a thread that keeps dropping and retaking the GIL
@@ -531,14 +561,6 @@ class DynamixelSimProcess:
         self.slave_path = reply[1]
         return self.port
 
-    @property
-    def port(self) -> str:
-        if self.link:
-            return self.link
-        if self.slave_path is None:
-            raise RuntimeError("the emulator is not started")
-        return self.slave_path
-
     def _call(self, name: str, *args: Any, **kwargs: Any) -> Any:
         if self._conn is None:
             raise RuntimeError("the emulator is not started")
@@ -585,13 +607,6 @@ class DynamixelSimProcess:
                 self._process.terminate()
                 self._process.join(timeout=5.0)
             self._process = None
-
-    def __enter__(self) -> DynamixelSimProcess:
-        self.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()
 
 
 _CHILD_ERRORS: dict[str, type] = {
