@@ -9,6 +9,7 @@
   <arg name="sim" default="false" doc="run against the emulated servo bus instead of the arm"/>
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="path the emulator links its pseudo-terminal to (sim:=true)"/>
   <arg name="connect_timeout" default="10.0" doc="how long the driver waits for the port to appear [s]"/>
+  <arg name="shutdown" default="" doc="hold | torque_off at exit; empty: bus.shutdown of the configuration"/>
   <arg name="output" default="screen"/>
 
   <node if="$(arg sim)" pkg="bento_controller" type="dynamixel_sim" name="dynamixel_sim" output="$(arg output)">
@@ -21,5 +22,6 @@
     <param if="$(arg sim)" name="port" value="$(arg sim_link)"/>
     <param unless="$(arg sim)" name="port" value="$(arg port)"/>
     <param name="connect_timeout" value="$(arg connect_timeout)"/>
+    <param if="$(eval arg('shutdown') != '')" name="bus/shutdown" value="$(arg shutdown)"/>
   </node>
 </launch>

@@ -751,7 +751,8 @@ class ServoBus:
                 if servo.alert and not reasons:
                     reasons = ["hardware alert"]
             if reasons and not servo.alarm:
-                LOG.error("joint '%s' (id %d) alarm: %s; it is held and takes no commands until it clears",
+                LOG.error("joint '%s' (id %d) alarm: %s; it is held and takes no commands until the servo "
+                          "reports clear (after an alarm shutdown: remove the cause, then torque on)",
                           servo.name, servo.id, ", ".join(reasons))
                 self.commands.latch(index, servo.position)
             elif not reasons and servo.alarm:
