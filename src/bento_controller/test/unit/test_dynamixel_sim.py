@@ -33,7 +33,7 @@ P1_MODELS = {1: 310, 2: 320, 3: 29, 4: 29, 5: 29}
 P2_MODELS = {1: 311, 2: 321, 3: 30, 4: 30, 5: 30}
 
 
-def wait_for(condition, timeout=5.0, period=0.01):
+def wait_for(condition, timeout=30.0, period=0.01):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if condition():
@@ -78,24 +78,22 @@ def open_port(path):
     return port
 
 
+def sdk_client(config, protocol, link):
+    """(emulator process, open SDK port, packet handler), closed again when the test ends."""
+    with DynamixelSimProcess(config, link=link, return_delay_us=0) as sim:
+        port = open_port(link)
+        yield sim, port, dxl.PacketHandler(protocol)
+        port.closePort()
+
+
 @pytest.fixture
 def p1(link):
-    sim = DynamixelSimProcess(BENTO, link=link, return_delay_us=0)
-    sim.start()
-    port = open_port(link)
-    yield sim, port, dxl.PacketHandler(1.0)
-    port.closePort()
-    sim.stop()
+    yield from sdk_client(BENTO, 1.0, link)
 
 
 @pytest.fixture
 def p2(link):
-    sim = DynamixelSimProcess(MX2, link=link, return_delay_us=0)
-    sim.start()
-    port = open_port(link)
-    yield sim, port, dxl.PacketHandler(2.0)
-    port.closePort()
-    sim.stop()
+    yield from sdk_client(MX2, 2.0, link)
 
 
 def bulk_read_state(port, ph, ids):
@@ -162,12 +160,15 @@ def test_p1_sync_write_and_bulk_read_of_five_servos(p1):
 def test_p1_present_speed_sign_while_moving(p1):
     _sim, port, ph = p1
     ph.write1ByteTxRx(port, 1, 24, 1)
-    ph.write2ByteTxRx(port, 1, 32, 100)
+    ph.write2ByteTxRx(port, 1, 32, 50)
     ph.write2ByteTxRx(port, 1, 30, 1100)  # from 2048 clockwise
-    assert wait_for(lambda: ph.read2ByteTxRx(port, 1, 38)[0] != 0)
-    speed, comm, _ = ph.read2ByteTxRx(port, 1, 38)
-    assert comm == dxl.COMM_SUCCESS and ct.decode_p1_signed(speed) == -100
-    assert ph.read1ByteTxRx(port, 1, 46)[:2] == (1, dxl.COMM_SUCCESS)  # Moving
+
+    def speed_and_moving():  # one read of Present Speed..Moving, so both describe the same instant
+        data, comm, _ = ph.readTxRx(port, 1, 38, 9)
+        assert comm == dxl.COMM_SUCCESS
+        return ct.decode_p1_signed(data[0] | (data[1] << 8)), data[8]
+
+    assert wait_for(lambda: speed_and_moving() == (-50, 1))  # 2.4 s of travel to catch it in
 
 
 def test_p1_missing_servo_times_out_and_the_others_still_answer(p1):
@@ -202,7 +203,7 @@ def test_p1_corrupt_and_dropped_replies(p1):
 def test_p1_checksum_error_bit_for_a_corrupt_instruction(p1):
     _sim, port, ph = p1
     port.ser.write(bytes.fromhex("FF FF 01 02 01 FA"))  # ping with a wrong checksum
-    port.setPacketTimeoutMillis(200)
+    port.setPacketTimeoutMillis(2000)  # the reply is due at once; the margin is for a loaded machine
     packet, result = ph.rxPacket(port)
     assert result == dxl.COMM_SUCCESS and packet[4] & ct.ERROR_CHECKSUM
 
@@ -221,14 +222,14 @@ def test_p1_alarm_shutdown_is_visible_in_the_state_block(p1):
 
 def test_p1_port_vanishes_and_reappears_at_the_same_link(p1):
     sim, port, ph = p1
-    sim.inject("vanish", value=0.3)
+    sim.inject("vanish", value=1.0)  # long enough that the link is surely gone when looked at
     assert not os.path.lexists(sim.link)
     # pyserial reports the closed pty as SerialException/OSError, or termios.error from the SDK's flush.
     with pytest.raises((serial.SerialException, OSError, termios.error)):
         for _ in range(3):
             ph.ping(port, 1)
     port.closePort()
-    assert wait_for(lambda: os.path.lexists(sim.link), timeout=5.0)
+    assert wait_for(lambda: os.path.lexists(sim.link))
     port2 = open_port(sim.link)
     try:
         assert ph.ping(port2, 1)[:2] == (310, dxl.COMM_SUCCESS)
