@@ -35,10 +35,11 @@ WORKSPACE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__fi
 CONFIG_DIR = os.path.join(WORKSPACE, "src", "bento_controller", "config")
 sys.path.insert(0, os.path.join(WORKSPACE, "src", "bento_controller", "src"))
 
-from bento_controller.bus import ServoBus, wire_limit  # noqa: E402
+from bento_controller.bus import ServoBus  # noqa: E402
 from bento_controller.commands import POSITION, VELOCITY  # noqa: E402
 from bento_controller.config import load_arm_config  # noqa: E402
 from bento_controller.dynamixel_sim import DynamixelSim  # noqa: E402
+from bento_controller.servo_link import wire_limit  # noqa: E402
 
 
 def arm_data(name: str, **bus) -> dict:

@@ -1,15 +1,9 @@
 """The servo bus owner: one thread, one lock, one state read and one sync write per cycle.
 
-Protocol 1.0 reads the Torque Limit..Temperature block of every servo with one BULK READ;
-Protocol 2.0 reads its state block with one SYNC READ. Both are sent with the packet handler's
-``bulkReadTx``/``syncReadTx`` and the replies collected packet by packet, rather than through
-``GroupBulkRead``/``GroupSyncRead``: the SDK's P1 GroupBulkRead raises TypeError from 3.8.2 on, the
-group classes drop the status error byte the alarms need, and they abandon the remaining servos at
-the first missing reply. Waiting for the replies blocks in ``select`` instead of the SDK's
-busy-wait, which keeps the node's CPU use low.
-
-Goal position and goal speed of every torque-enabled servo go out in one SYNC WRITE per cycle, and
-also as soon as a new command arrives, so a command reaches the bus without waiting a whole cycle.
+Each cycle reads every servo's state with one BULK READ (Protocol 1.0, Torque Limit..Temperature)
+or SYNC READ (2.0), then sends goal position and goal speed of every torque-enabled servo in one
+SYNC WRITE. A new command is also written as soon as it arrives, so it reaches the bus without
+waiting a whole cycle. The packets themselves are :mod:`bento_controller.servo_link`'s.
 
 Faults: a servo that does not answer or answers garbage is counted and marked stale; an alarm
 (status error bits, or Torque Limit 0 after an alarm shutdown) latches its joint out of command
@@ -20,51 +14,29 @@ and the arm resumes holding where it is. No ROS here: the node wires this to top
 from __future__ import annotations
 
 import collections
-import contextlib
-import inspect
 import logging
-import select
-import termios
 import threading
 import time
 from dataclasses import dataclass, field, replace
 from typing import Callable, Sequence
 
 import dynamixel_sdk as sdk
-from dynamixel_sdk import protocol1_packet_handler as sdk_p1
-from dynamixel_sdk import protocol2_packet_handler as sdk_p2
-from serial import SerialException
 
 from bento_controller import control_table as ct
 from bento_controller.commands import CommandState
 from bento_controller.config import ArmConfig
+from bento_controller.servo_link import P1_ALARM_BITS, PORT_ERRORS, ServoLink, StartupError, StateReply
 from bento_controller.units import load_fraction, rad_s_per_unit, ticks_to_rad, units_to_speed
 
 LOG = logging.getLogger("bento_controller.bus")
 
-# Status packet layout as the SDK returns it: (error byte index, first data byte index, overhead).
-_STATUS_LAYOUT = {
-    ct.PROTOCOL_1: (sdk_p1.PKT_ERROR, sdk_p1.PKT_PARAMETER0, sdk_p1.PKT_PARAMETER0 + 1),
-    ct.PROTOCOL_2: (sdk_p2.PKT_ERROR, sdk_p2.PKT_PARAMETER0 + 1, sdk_p2.PKT_PARAMETER0 + 3),
-}
-_P1_ALARM_BITS = ct.ERROR_INPUT_VOLTAGE | ct.ERROR_ANGLE_LIMIT | ct.ERROR_OVERHEATING | ct.ERROR_OVERLOAD
-# The SDK's own reply timeout: two USB latency periods plus 2 ms, on top of the wire time.
-_SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
-# Single-servo transactions (start-up, services) are retried: a late reply to a timed-out attempt is
-# flushed first, so it cannot be taken for the answer to the next one.
-_ATTEMPTS = 3
-_TRANSACTION_TIMEOUT_MS = 100.0
 # A servo is declared missing only after it has not answered for this long [s].
 _PING_WINDOW_S = 1.0
 _REQUEST_TIMEOUT_S = 5.0
-# What a vanished port raises: pyserial errors, OS errors (EIO) and termios errors from tcflush.
-_PORT_ERRORS = (OSError, SerialException, termios.error)
 _REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
-
-
-class StartupError(RuntimeError):
-    """The bus cannot be brought up as configured (missing servo, wrong model, bad port)."""
+# StartupError is part of this module's interface: the node catches it from here.
+__all__ = ["BusSnapshot", "ServoBus", "ServoState", "StartupError"]
 
 
 @dataclass
@@ -141,7 +113,6 @@ class ServoBus:
         self._wake = threading.Event()
         self._thread: threading.Thread | None = None
         self._requests: collections.deque[_Request] = collections.deque()
-        self._port: sdk.PortHandler | None = None
         self.connected = False
         self.reconnects = 0
         self.cycles = 0
@@ -157,8 +128,8 @@ class ServoBus:
     def _setup(self, arm: ArmConfig) -> None:
         self.arm = arm
         self.protocol = arm.bus.protocol
-        self.tables = [ct.get_table(j.model, self.protocol) for j in arm.joints]
-        self._ph = sdk.PacketHandler(self.protocol)
+        self.link = ServoLink(arm, self._port_factory, self._clock)
+        self.tables = self.link.tables
         reference = self.tables[0]
         self.speed_unit = rad_s_per_unit(reference)
         max_units = ct.P1_MAX_MOVING_SPEED if self.protocol == ct.PROTOCOL_1 else \
@@ -166,17 +137,9 @@ class ServoBus:
         self.commands = CommandState(arm, self.speed_unit, max_units, arm.bus.watchdog_timeout)
         self.servos = [ServoState(name=j.name, id=j.id) for j in arm.joints]
         self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
-        self._state_addr, self._state_len = reference.state_block
-        self._command_addr, self._command_len = reference.command_block
         self._publish_every = max(1, round(arm.bus.loop_rate / arm.bus.publish_rate))
         self._period = 1.0 / arm.bus.loop_rate
-        self._byte_time = 10.0 / arm.bus.baud
-        self._read_stamp = 0.0
         self._torque_wanted = False
-        # dynamixel-sdk 4.x added a fast_option argument to the P2 syncReadTx; plain SYNC READ is False.
-        sync_read = getattr(self._ph, "syncReadTx", None)
-        takes_fast = sync_read is not None and "fast_option" in inspect.signature(sync_read).parameters
-        self._sync_read_extra: tuple = (False,) if takes_fast else ()
 
     def can_reconfigure(self, arm: ArmConfig) -> bool:
         """Whether ``arm`` differs only in joint limits/speeds/rates (no new port, protocol or servos)."""
@@ -210,9 +173,9 @@ class ServoBus:
         backoff = self.arm.bus.reconnect_backoff[0]
         while True:
             try:
-                self._open()
+                self.link.open()
                 break
-            except _PORT_ERRORS as exc:
+            except PORT_ERRORS as exc:
                 if self._clock() + backoff > deadline:
                     raise StartupError(f"cannot open {self.arm.bus.port}: {exc} (is the adapter plugged in "
                                        "and its udev rule installed? another device: port:=...)") from exc
@@ -230,7 +193,7 @@ class ServoBus:
                     ok, message = self._torque_on()
                     if not ok:
                         raise StartupError(message)
-        except _PORT_ERRORS as exc:
+        except PORT_ERRORS as exc:
             self._close()
             raise StartupError(f"lost {self.arm.bus.port} during start-up: {exc}") from exc
         except StartupError:
@@ -253,7 +216,7 @@ class ServoBus:
             self._thread = None
         message = "port already closed; the servos keep their last goal"
         with self.lock:
-            if self._port is not None and self.connected:
+            if self.link.is_open and self.connected:
                 try:
                     if behaviour == "torque_off":
                         _, message = self._torque_off()
@@ -261,7 +224,7 @@ class ServoBus:
                         self.commands.hold(self._present())
                         self._write_goals(force=False)
                         message = "holding every joint at its present position; torque stays on"
-                except _PORT_ERRORS as exc:
+                except PORT_ERRORS as exc:
                     message = f"shutdown behaviour {behaviour!r} failed, port lost: {exc}"
             self._close()
         LOG.info("shutdown (%s): %s", behaviour, message)
@@ -304,11 +267,11 @@ class ServoBus:
         return request.result
 
     def _guarded(self, action: Callable[[], tuple[bool, str]]) -> tuple[bool, str]:
-        if not self.connected and self._port is None:
+        if not self.connected and not self.link.is_open:
             return False, f"{self.arm.bus.port} is disconnected"
         try:
             return action()
-        except _PORT_ERRORS as exc:
+        except PORT_ERRORS as exc:
             self._lost(exc)
             return False, f"port lost: {exc}"
 
@@ -324,7 +287,7 @@ class ServoBus:
                 self._run_requests()
                 try:
                     self._cycle()
-                except _PORT_ERRORS as exc:
+                except PORT_ERRORS as exc:
                     self._lost(exc)
                     continue
             next_cycle += self._period
@@ -345,7 +308,7 @@ class ServoBus:
                     if self._pending_since is not None and self.connected:
                         try:
                             self._write_goals()
-                        except _PORT_ERRORS as exc:
+                        except PORT_ERRORS as exc:
                             self._lost(exc)
                             return
 
@@ -381,7 +344,7 @@ class ServoBus:
             servo.reached = self.commands.reached(index, servo.position)
             servo.mode = self.commands.mode_name(index)
         return BusSnapshot(
-            stamp=self._read_stamp or stamp, servos=[replace(s) for s in self.servos],
+            stamp=self.link.read_stamp or stamp, servos=[replace(s) for s in self.servos],
             connected=self.connected, loop_rate=self.loop_rate, cycles=self.cycles,
             reconnects=self.reconnects, rejected=self.commands.rejected,
             last_rejection=self.commands.last_rejection, watchdog_expiries=self.commands.watchdog_expiries,
@@ -389,41 +352,8 @@ class ServoBus:
             last_error=self.last_error)
 
     # -- port ----------------------------------------------------------------------------------
-    def _open(self) -> None:
-        port = self._port_factory(self.arm.bus.port)
-        if not port.setBaudRate(self.arm.bus.baud):
-            raise StartupError(f"baud {self.arm.bus.baud} is not supported by the serial driver")
-        sdk_timeout = port.setPacketTimeout
-
-        def patient_timeout(packet_length: int) -> None:
-            # Single-servo transactions (start-up, services) wait longer than the SDK's ~34 ms, so a
-            # busy host does not turn a late reply into a failed torque-on. The per-cycle state read
-            # sets its own timeout after this.
-            sdk_timeout(packet_length)
-            port.packet_timeout = max(port.packet_timeout, _TRANSACTION_TIMEOUT_MS)
-
-        port.setPacketTimeout = patient_timeout
-        sdk_read = port.readPort
-
-        def read_without_spinning(length: int):
-            # The SDK polls a non-blocking port in a loop until the reply is in or the packet times
-            # out. Waiting in select for the first byte instead keeps a single-servo transaction from
-            # spinning a core, and from starving other threads of this process (an emulator thread in
-            # a test) of the GIL.
-            if port.ser.in_waiting == 0:
-                remaining_ms = port.packet_timeout - port.getTimeSinceStart()
-                if remaining_ms > 0:
-                    select.select([port.ser.fileno()], [], [], remaining_ms / 1000.0)
-            return sdk_read(length)
-
-        port.readPort = read_without_spinning
-        self._port = port
-
     def _close(self) -> None:
-        if self._port is not None:
-            with contextlib.suppress(*_PORT_ERRORS, AttributeError):
-                self._port.closePort()
-        self._port = None
+        self.link.close()
         self.connected = False
 
     def _lost(self, exc: BaseException) -> None:
@@ -443,7 +373,7 @@ class ServoBus:
         while not self._stop.is_set():
             try:
                 with self.lock:
-                    self._open()
+                    self.link.open()
                     self._check_servos(strict=False)
                     self._read_state()
                     self.commands.hold(self._present())
@@ -459,7 +389,7 @@ class ServoBus:
                 LOG.info("%s reconnected; every joint holds its present position", self.arm.bus.port)
                 self.last_error = ""
                 return
-            except (*_PORT_ERRORS, StartupError) as exc:
+            except (*PORT_ERRORS, StartupError) as exc:
                 self._close()
                 self.last_error = f"reconnecting to {self.arm.bus.port}: {exc}"
                 LOG.warning("%s; next attempt in %.1f s", self.last_error, backoff)
@@ -471,20 +401,17 @@ class ServoBus:
     # -- start-up checks -----------------------------------------------------------------------
     def _check_servos(self, strict: bool) -> None:
         problems = []
-        for joint, table, servo in zip(self.arm.joints, self.tables, self.servos):
+        for index, (joint, table, servo) in enumerate(zip(self.arm.joints, self.tables, self.servos)):
             # Reading Model Number is the SDK's ping without its unchecked second reply.
-            reg = table["model_number"]
             deadline = self._clock() + _PING_WINDOW_S
             while True:
-                data, result, _ = self._transact(
-                    lambda j=joint, r=reg: self._ph.readTxRx(self._port, j.id, r.address, r.size), reg.size)
-                if result == sdk.COMM_SUCCESS or self._clock() > deadline:
+                model, result = self.link.read(index, "model_number")
+                if model is not None or self._clock() > deadline:
                     break
-            if result != sdk.COMM_SUCCESS:
+            if model is None:
                 problems.append(f"joint '{joint.name}' (id {joint.id}): no reply to ping "
-                                f"({self._ph.getTxRxResult(result)})")
+                                f"({self.link.result_text(result)})")
                 continue
-            model = int.from_bytes(bytes(data), "little")
             servo.model_number = model
             if model != table.model_number:
                 try:
@@ -500,54 +427,18 @@ class ServoBus:
         for problem in problems:
             LOG.warning(problem)
 
-    def _read_register(self, index: int, name: str) -> int | None:
-        table, joint = self.tables[index], self.arm.joints[index]
-        reg = table[name]
-        value, result, _ = self._transact(
-            lambda: self._ph.readTxRx(self._port, joint.id, reg.address, reg.size), reg.size)
-        if result != sdk.COMM_SUCCESS:
-            return None
-        return int.from_bytes(bytes(value), "little")
-
-    def _transact(self, call: Callable[[], tuple], size: int | None = None) -> tuple:
-        """Run a single-servo SDK transaction with retries; ``size`` = expected data length of a read."""
-        outcome: tuple = ([], sdk.COMM_RX_TIMEOUT, 0)
-        for _ in range(_ATTEMPTS):
-            self._port.ser.reset_input_buffer()
-            outcome = call()
-            result = outcome[-2]
-            if result == sdk.COMM_SUCCESS and (size is None or len(outcome[0]) == size):
-                return outcome
-            if result == sdk.COMM_SUCCESS:
-                outcome = (outcome[0], sdk.COMM_RX_CORRUPT, outcome[-1])
-        return outcome
-
-    def _write_register(self, index: int, name: str, value: int) -> tuple[bool, str]:
-        table, joint = self.tables[index], self.arm.joints[index]
-        reg = table[name]
-        data = list(int(value).to_bytes(reg.size, "little"))
-        result, error = self._transact(
-            lambda: self._ph.writeTxRx(self._port, joint.id, reg.address, reg.size, data))
-        if result != sdk.COMM_SUCCESS:
-            return False, f"joint '{joint.name}': writing {name} failed ({self._ph.getTxRxResult(result)})"
-        # Alarm bits ride along on every status packet; only instruction errors mean "refused".
-        refused = error & ct.P2_ERROR_CODE_MASK if self.protocol == ct.PROTOCOL_2 else error & ~_P1_ALARM_BITS
-        if refused:
-            return False, f"joint '{joint.name}': writing {name} refused ({self._ph.getRxPacketError(error)})"
-        return True, ""
-
     def _configure_servos(self) -> None:
         """Torque state, Max Torque, angle-limit sanity and the optional Return Delay Time."""
         delay = self.arm.bus.return_delay_us
         for index, joint in enumerate(self.arm.joints):
-            enabled = self._read_register(index, "torque_enable")
+            enabled = self.link.read_register(index, "torque_enable")
             self.servos[index].torque_enabled = bool(enabled)
             if self.protocol == ct.PROTOCOL_1:
-                max_torque = self._read_register(index, "max_torque")
+                max_torque = self.link.read_register(index, "max_torque")
                 if max_torque:
                     self._max_torque[index] = max_torque
-            low = self._read_register(index, "min_position_limit")
-            high = self._read_register(index, "max_position_limit")
+            low = self.link.read_register(index, "min_position_limit")
+            high = self.link.read_register(index, "max_position_limit")
             if low is not None and high is not None and (joint.min < low or joint.max > high):
                 LOG.warning("joint '%s' (id %d): configured limits %d-%d exceed the servo's own %d-%d; "
                             "goals outside them raise the angle-limit alarm", joint.name, joint.id,
@@ -555,14 +446,14 @@ class ServoBus:
             if delay is None:
                 continue
             units = int(delay / (ct.RETURN_DELAY_UNIT_S * 1e6))
-            current = self._read_register(index, "return_delay_time")
+            current = self.link.read_register(index, "return_delay_time")
             if current == units:
                 continue
             if self.protocol == ct.PROTOCOL_2 and enabled:
                 LOG.warning("joint '%s': Return Delay Time left at %s units (an EEPROM write on "
                             "Protocol 2.0 needs torque off)", joint.name, current)
                 continue
-            ok, message = self._write_register(index, "return_delay_time", units)
+            ok, message = self.link.write_register(index, "return_delay_time", units)
             if ok:
                 LOG.info("joint '%s': Return Delay Time %s -> %d us", joint.name,
                          "?" if current is None else int(current * ct.RETURN_DELAY_UNIT_S * 1e6), delay)
@@ -585,7 +476,7 @@ class ServoBus:
         if self.protocol == ct.PROTOCOL_1:
             for index, servo in enumerate(self.servos):
                 if servo.torque_limit == 0:
-                    ok, message = self._write_register(index, "torque_limit", self._max_torque[index])
+                    ok, message = self.link.write_register(index, "torque_limit", self._max_torque[index])
                     if ok:
                         LOG.info("joint '%s': Torque Limit restored after an alarm shutdown", servo.name)
                     else:
@@ -598,12 +489,10 @@ class ServoBus:
         for index, servo in enumerate(self.servos):
             if not servo.alert:
                 continue
-            result, _ = self._transact(lambda s=servo: self._ph.reboot(self._port, s.id))
-            LOG.info("joint '%s': reboot after an alarm shutdown (%s)", servo.name,
-                     self._ph.getTxRxResult(result))
+            LOG.info("joint '%s': reboot after an alarm shutdown (%s)", servo.name, self.link.reboot(index))
             deadline = self._clock() + _REBOOT_TIMEOUT_S
             while self._clock() < deadline:
-                if self._read_register(index, "model_number") is not None:
+                if self.link.read_register(index, "model_number") is not None:
                     break
 
     def _torque_off(self) -> tuple[bool, str]:
@@ -614,7 +503,7 @@ class ServoBus:
         """Torque Enable on every servo; every refusal is reported, not just the first."""
         problems = []
         for index, servo in enumerate(self.servos):
-            ok, message = self._write_register(index, "torque_enable", int(enable))
+            ok, message = self.link.write_register(index, "torque_enable", int(enable))
             if ok:
                 servo.torque_enabled = enable
             else:
@@ -626,75 +515,15 @@ class ServoBus:
         return [s.position for s in self.servos]
 
     def _read_state(self) -> None:
-        """One BULK READ (P1) or SYNC READ (P2) for every servo, replies collected by ID."""
-        port, ph = self._port, self._ph
-        ids = [j.id for j in self.arm.joints]
-        port.ser.reset_input_buffer()
-        if self.protocol == ct.PROTOCOL_1:
-            param = []
-            for servo_id in ids:
-                param += [self._state_len, servo_id, self._state_addr]
-            result = ph.bulkReadTx(port, param, len(param))
-        else:
-            result = ph.syncReadTx(port, self._state_addr, self._state_len, ids, len(ids),
-                                   *self._sync_read_extra)
-        self._read_stamp = time.time()
-        if result != sdk.COMM_SUCCESS:
-            port.is_using = False
-            raise SerialException(f"sending the state read failed ({ph.getTxRxResult(result)})")
-        error_at, data_at, overhead = _STATUS_LAYOUT[self.protocol]
-        reply_len = overhead + self._state_len
-        deadline = self._clock() + self._reply_timeout(reply_len * len(ids))
-        pending = {servo_id: k for k, servo_id in enumerate(ids)}
-        order = list(ids)
-        received = 0
-        while pending:
-            remaining = deadline - self._clock()
-            self._await_bytes(reply_len * (len(ids) - received), remaining)
-            port.setPacketTimeoutMillis(max(remaining, 0.0) * 1000.0)
-            packet, result = ph.rxPacket(port)
-            received += 1
-            if result == sdk.COMM_SUCCESS and packet[sdk_p1.PKT_ID if self.protocol == ct.PROTOCOL_1
-                                                       else sdk_p2.PKT_ID] in pending:
-                servo_id = packet[sdk_p1.PKT_ID if self.protocol == ct.PROTOCOL_1 else sdk_p2.PKT_ID]
-                index = pending.pop(servo_id)
-                order.remove(servo_id)
-                data = packet[data_at:data_at + self._state_len]
-                if len(data) != self._state_len:
-                    self._mark_failed(index, corrupt=True)
-                else:
-                    self._decode(index, bytes(data), packet[error_at])
-            elif result == sdk.COMM_SUCCESS:
-                continue  # a stray reply (an ID we did not ask): skip it
-            elif result == sdk.COMM_RX_CORRUPT:
-                servo_id = order.pop(0)  # replies come in request order: the next one was garbled
-                self._mark_failed(pending.pop(servo_id), corrupt=True)
+        """One state read for every servo; each reply is decoded, each missing one counted."""
+        replies: list[StateReply] = self.link.read_state()
+        for index, reply in enumerate(replies):
+            if reply.block is None:
+                self._mark_failed(index, corrupt=reply.corrupt)
             else:
-                for servo_id in order:
-                    self._mark_failed(pending.pop(servo_id), corrupt=False)
-                order.clear()
-        port.is_using = False
+                self._decode(index, reply.block, reply.error)
         if self.protocol == ct.PROTOCOL_2:
             self._read_hardware_errors()
-
-    def _reply_timeout(self, reply_bytes: int) -> float:
-        if self.arm.bus.comm_timeout is not None:
-            return self.arm.bus.comm_timeout
-        return reply_bytes * self._byte_time + _SDK_TIMEOUT_MARGIN_S
-
-    def _await_bytes(self, count: int, timeout: float) -> None:
-        """Block (not spin) until ``count`` bytes are buffered or ``timeout`` passes."""
-        ser = self._port.ser
-        deadline = self._clock() + timeout
-        while True:
-            waiting = ser.in_waiting
-            remaining = deadline - self._clock()
-            if waiting >= count or remaining <= 0:
-                return
-            if waiting == 0:
-                select.select([ser.fileno()], [], [], remaining)
-            else:
-                time.sleep(min(remaining, (count - waiting) * self._byte_time))
 
     def _mark_failed(self, index: int, corrupt: bool) -> None:
         servo = self.servos[index]
@@ -731,10 +560,10 @@ class ServoBus:
         """Protocol 2.0 alert: the reason, and whether the alarm shutdown switched torque off."""
         for index, servo in enumerate(self.servos):
             if servo.alert and not servo.stale:
-                status = self._read_register(index, "hardware_error_status")
+                status = self.link.read_register(index, "hardware_error_status")
                 if status is not None:
                     servo.error = status
-                enabled = self._read_register(index, "torque_enable")
+                enabled = self.link.read_register(index, "torque_enable")
                 if enabled is not None:
                     servo.torque_enabled = bool(enabled)
 
@@ -743,7 +572,7 @@ class ServoBus:
             if servo.stale:
                 continue
             if self.protocol == ct.PROTOCOL_1:
-                reasons = ct.describe_p1_error(servo.error & _P1_ALARM_BITS)
+                reasons = ct.describe_p1_error(servo.error & P1_ALARM_BITS)
                 if servo.torque_limit == 0:
                     reasons.append("alarm shutdown (Torque Limit 0)")
             else:
@@ -766,43 +595,16 @@ class ServoBus:
         """One SYNC WRITE of goal position + goal speed for every torque-enabled servo."""
         pending = self._pending_since
         targets = self.commands.targets(self._clock(), self._present())
-        param = []
-        for servo, table, target in zip(self.servos, self.tables, targets):
+        goals = []
+        for index, (servo, target) in enumerate(zip(self.servos, targets)):
             if target is None or not (servo.torque_enabled or force):
                 continue
             goal, speed = target
-            param.append(servo.id)
-            param += list(table.encode_command(goal, speed))
+            goals.append((index, goal, speed))
             servo.goal_position, servo.goal_speed = goal, speed
-        if param:
-            result = self._ph.syncWriteTxOnly(self._port, self._command_addr, self._command_len, param,
-                                              len(param))
-            self._port.is_using = False
-            if result != sdk.COMM_SUCCESS:
-                raise SerialException(f"sync write failed ({self._ph.getTxRxResult(result)})")
+        if goals:
+            self.link.sync_write(goals)
         if pending is not None:
             self.latencies.append(self._clock() - pending)
             self._pending_since = None
-
-
-def wire_limit(arm: ArmConfig, return_delay_us: float) -> float:
-    """Full cycles per second the wire allows: the state read, every reply and the sync write.
-
-    Counts 10 bits per byte at the configured baud plus one Return Delay Time per reply; USB and
-    host latency come on top on real hardware.
-    """
-    table = ct.get_table(arm.joints[0].model, arm.bus.protocol)
-    n = len(arm.joints)
-    _, state_len = table.state_block
-    _, command_len = table.command_block
-    if arm.bus.protocol == ct.PROTOCOL_1:
-        request = 7 + 3 * n
-        replies = n * (6 + state_len)
-        write = 8 + n * (1 + command_len)
-    else:
-        request = 14 + n
-        replies = n * (11 + state_len)
-        write = 14 + n * (1 + command_len)
-    seconds = (request + replies + write) * 10.0 / arm.bus.baud + n * return_delay_us * 1e-6
-    return 1.0 / seconds
 

@@ -12,10 +12,11 @@ import pytest
 import yaml
 
 from bento_controller import control_table as ct
-from bento_controller.bus import ServoBus, StartupError, wire_limit
+from bento_controller.bus import ServoBus, StartupError
 from bento_controller.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
 from bento_controller.config import load_arm_config
 from bento_controller.dynamixel_sim import DynamixelSim
+from bento_controller.servo_link import wire_limit
 from bento_controller.units import rad_to_ticks
 
 CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
