@@ -18,6 +18,10 @@ from delsys_trigno.protocol import BYTES_PER_VALUE
 # Smallest non-zero magnitude a real sample can have; float32 read at the wrong byte offset gives
 # values spread over the whole exponent range, mostly far below this or far above the range.
 TINY_MAGNITUDE = 1e-30
+# Late reads arriving this many times faster than the sample rate are a backlog catching up.
+CATCH_UP_FACTOR = 1.5
+# Longest a catching-up backlog is held [s]; a real one catches up in a fraction of this.
+MAX_HOLD = 5.0
 
 
 class SampleFramer:
@@ -137,11 +141,12 @@ class SampleClock:
 class StreamTracker:
     """Global sample index, loss accounting and stamps for one data stream across reconnections.
 
-    Reads that arrive later than predicted by more than `gap_threshold` are held back. If the stream
-    catches up within `gap_confirm` seconds, the late reads were a backlog (a network stall delivered
-    in bursts) and are released without a gap; if it stays late, the server never sent those frames,
-    and the held reads are released after a gap of that many whole frames (how the server loses data).
-    Holding first means no sample is ever published with an index it has to give up later.
+    Reads that arrive later than predicted by more than `gap_threshold` are held back. While they
+    arrive faster than real time, they are a backlog being delivered (after a network stall, or from
+    a sender that fell behind) and are released without a gap once the stream has caught up. If the
+    stream stays late at its nominal pace for `gap_confirm` seconds, the server never sent those
+    frames, and the held reads are released after a gap of that many whole frames (how the server
+    loses data). Holding first means no sample is published with an index it has to give up later.
     """
 
     def __init__(
@@ -202,9 +207,19 @@ class StreamTracker:
         self._late = late
         if late <= self.gap_threshold:
             return self._release(0)
-        if arrival - self._held[0][1] < self.gap_confirm:
+        span = arrival - self._held[0][1]
+        if span < self.gap_confirm or (span < MAX_HOLD and self._catching_up(span)):
             return []
         return self._release(self._missing(late))
+
+    def _catching_up(self, span: float) -> bool:
+        """Late reads arriving faster than real time are a backlog being delivered, not a gap.
+
+        Lost frames leave the stream late but at its nominal pace; a backlog (from a network, or a
+        sender that fell behind) arrives faster until it has caught up.
+        """
+        after_first = self.held - self._held[0][0]
+        return after_first > CATCH_UP_FACTOR * span * self.clock.rate + self.samples_per_frame
 
     def flush(self) -> list[tuple[int, int]]:
         """Release held reads (the session ends): still late means frames were lost."""

@@ -145,6 +145,23 @@ def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
     assert tracker.stamp(215 * FRAME) == pytest.approx(t + 215 * frame, abs=1e-3)
 
 
+def test_a_backlog_trickling_in_faster_than_real_time_is_not_a_gap() -> None:
+    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
+    frame = FRAME / RATE
+    for k in range(100):
+        tracker.push(FRAME, (k + 1) * frame)
+    # The sender stalled for 1.1 s, then sends its 82 waiting frames one by one, 2.5 ms apart.
+    released = []
+    t = 100 * frame + 1.1
+    for k in range(100, 182):
+        released += tracker.push(FRAME, t + (k - 100) * 0.0025)
+    # ... and is back on its pace.
+    for k in range(182, 190):
+        released += tracker.push(FRAME, (k + 1) * frame + 0.001)
+    assert [first for first, _ in released] == [k * FRAME for k in range(100, 190)]
+    assert tracker.dropped == 0 and tracker.gaps == 0
+
+
 def test_tracker_flush_releases_held_reads_at_session_end() -> None:
     tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
     frame = FRAME / RATE
