@@ -39,6 +39,28 @@ _LATENCY_SAMPLES = 2000
 __all__ = ["BusSnapshot", "ServoBus", "ServoState", "StartupError"]
 
 
+class PublishSchedule:
+    """Which bus cycles publish: those that start once a publish period has passed.
+
+    Kept on the cycle start times, so an on-time loop publishes every loop_rate/publish_rate-th
+    cycle, and a loop slowed down by reply timeouts still publishes at the publish rate as far as
+    its cycles allow (counting cycles would divide the rate too).
+    """
+
+    def __init__(self, period: float, loop_period: float):
+        self.period = period
+        self._early = 0.5 * loop_period  # a cycle that wakes a little early still counts
+        self._next = float("-inf")
+
+    def due(self, start: float) -> bool:
+        if start + self._early < self._next:
+            return False
+        self._next += self.period
+        if self._next <= start:  # fell behind (a stall): restart the schedule, no burst
+            self._next = start + self.period
+        return True
+
+
 @dataclass
 class ServoState:
     """One servo as last read, in raw and joint units."""
@@ -137,8 +159,8 @@ class ServoBus:
         self.commands = CommandState(arm, self.speed_unit, max_units, arm.bus.watchdog_timeout)
         self.servos = [ServoState(name=j.name, id=j.id) for j in arm.joints]
         self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
-        self._publish_every = max(1, round(arm.bus.loop_rate / arm.bus.publish_rate))
         self._period = 1.0 / arm.bus.loop_rate
+        self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
         self._torque_wanted = False
 
     def can_reconfigure(self, arm: ArmConfig) -> bool:
@@ -157,8 +179,8 @@ class ServoBus:
         def action() -> tuple[bool, str]:
             self.arm = arm
             self.commands.reconfigure(arm, self._present())
-            self._publish_every = max(1, round(arm.bus.loop_rate / arm.bus.publish_rate))
             self._period = 1.0 / arm.bus.loop_rate
+            self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
             return True, "configuration reloaded; every joint holds"
 
         return self._call(action)
@@ -329,7 +351,7 @@ class ServoBus:
         self._rate_window.append(now)
         while self._rate_window and now - self._rate_window[0] > 1.0:
             self._rate_window.popleft()
-        if self._on_publish is not None and self.cycles % self._publish_every == 0:
+        if self._on_publish is not None and self._publishing.due(start):
             self._on_publish(self._snapshot(time.time()))
 
     @property

@@ -11,8 +11,8 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
       baud: 1000000               # [bit/s], one the servos and the SDK both support
       protocol: 1.0               # 1.0 (MX firmware 1.x) or 2.0 (MX(2.0) firmware)
       loop_rate: 200              # bus cycles per second (one state read + one sync write each) [Hz]
-      publish_rate: 50            # joint_states / motor_states rate [Hz], <= loop_rate; published every
-                                  #   round(loop_rate / publish_rate) cycles, so pick a divisor
+      publish_rate: 50            # joint_states / motor_states rate [Hz], <= loop_rate; published from
+                                  #   the first cycle of each period, so a divisor gives even spacing
       diagnostics_rate: 1.0       # * /diagnostics rate [Hz]
       return_delay_us: 0          # * write Return Delay Time [us, 0-508, even] at start-up; leave out
                                   #   (or null in a file) to keep the servos' own

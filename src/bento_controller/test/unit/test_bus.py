@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from bento_controller import control_table as ct
-from bento_controller.bus import ServoBus, StartupError
+from bento_controller.bus import PublishSchedule, ServoBus, StartupError
 from bento_controller.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
 from bento_controller.config import load_arm_config
 from bento_controller.dynamixel_sim import DynamixelSim
@@ -278,3 +278,19 @@ def test_p2_sync_read_with_the_sdk_4_signature(rig, monkeypatch) -> None:
     _, bus = rig(MX2)
     assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos))
     assert options and not any(options)
+
+
+def test_publish_schedule_keeps_the_publish_rate_when_cycles_run_late() -> None:
+    loop, publish = 1.0 / 200, 1.0 / 50
+
+    def published(cycle_starts) -> list:
+        schedule = PublishSchedule(publish, loop)
+        return [round(t, 4) for t in cycle_starts if schedule.due(t)]
+
+    on_time = [k * loop + 0.0003 for k in range(41)]  # small wake-up delays
+    assert published(on_time) == [round(k * publish + 0.0003, 4) for k in range(11)]
+    # Cycles stretched to 11 ms by reply timeouts: every second cycle publishes (22 ms apart),
+    # not every fourth (44 ms apart), as counting cycles would.
+    assert published([k * 0.011 for k in range(9)]) == [0.0, 0.022, 0.044, 0.066, 0.088]
+    # After a 1 s stall the schedule restarts instead of publishing a burst.
+    assert published([0.0, 0.02, 1.02, 1.025, 1.03, 1.035, 1.04]) == [0.0, 0.02, 1.02, 1.04]
