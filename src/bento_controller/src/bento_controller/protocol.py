@@ -227,6 +227,15 @@ class PacketParser:
             self._skip(idx)
         return True
 
+    def _consume(self, total: int, valid: bool) -> None:
+        """A valid frame leaves the buffer whole; after a corrupt one the scan resumes one byte on,
+        since its length byte may be the corrupted one and the next header may lie inside it."""
+        if valid:
+            del self._buf[:total]
+        else:
+            self.corrupt += 1
+            self._skip(1)
+
     def _next_p1(self) -> Packet | None:
         buf = self._buf
         while True:
@@ -246,11 +255,7 @@ class PacketParser:
             if self.status and code > 0x7F:
                 self._skip(1)
                 continue
-            if valid:
-                del buf[:total]
-            else:
-                self.corrupt += 1
-                self._skip(1)
+            self._consume(total, valid)
             if self.status:
                 return Packet(PROTOCOL_1, packet_id, params, error=code, valid=valid, size=total)
             return Packet(PROTOCOL_1, packet_id, params, instruction=code, valid=valid, size=total)
@@ -278,11 +283,7 @@ class PacketParser:
                 continue
             valid = crc16(frame[:-2]) == (frame[-2] | (frame[-1] << 8))
             payload = _unstuff(frame[5:7], frame[7:-2])
-            if valid:
-                del buf[:total]
-            else:
-                self.corrupt += 1
-                self._skip(1)
+            self._consume(total, valid)
             if self.status:
                 return Packet(PROTOCOL_2, packet_id, payload[2:], error=payload[1], valid=valid, size=total)
             return Packet(PROTOCOL_2, packet_id, payload[1:], instruction=payload[0], valid=valid, size=total)
