@@ -85,6 +85,7 @@ class _Group:
         self._traces = ActiveTraces(
             self.ROWS, self.learners, self.num_features, self.trace_cutoff, self.cull_interval, self.repeats
         )
+        self._column_offsets = self._traces.offsets[:, None]
         self._g: np.ndarray | None = None
         self._p = np.zeros(0, dtype=np.intp)
         self._m = 0
@@ -99,9 +100,11 @@ class _Group:
             raise ValueError(
                 f"features must be a non-empty integer array of active indices, shape ({self.learners}, m)"
             )
-        if ids.min() < 0 or ids.max() >= self.num_features:
+        # one reduction checks both ends: as unsigned integers, negative indices are huge
+        unsigned = ids.view(np.uint64) if ids.dtype == np.int64 else ids.astype(np.int64).view(np.uint64)
+        if np.maximum.reduce(unsigned, axis=None) >= self.num_features:
             raise ValueError(f"feature index out of range [0, {self.num_features})")
-        return (ids + self._traces.offsets[:, None]).reshape(-1), int(ids.shape[1])
+        return (ids + self._column_offsets).reshape(-1), int(ids.shape[1])
 
     def _begin(self, x: Any) -> None:
         s = self._traces
