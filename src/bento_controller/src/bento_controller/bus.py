@@ -193,6 +193,7 @@ class ServoBus:
         """
         deadline = self._clock() + timeout
         backoff = self.arm.bus.reconnect_backoff[0]
+        waited = False
         while True:
             try:
                 self.link.open()
@@ -201,7 +202,10 @@ class ServoBus:
                 if self._clock() + backoff > deadline:
                     raise StartupError(f"cannot open {self.arm.bus.port}: {exc} (is the adapter plugged in "
                                        "and its udev rule installed? another device: port:=...)") from exc
-                LOG.warning("waiting for %s: %s", self.arm.bus.port, exc)
+                # Normal while an emulator or a freshly plugged adapter comes up: say it once.
+                (LOG.debug if waited else LOG.info)("waiting up to %.0f s for %s: %s", timeout,
+                                                    self.arm.bus.port, exc)
+                waited = True
                 time.sleep(backoff)
                 backoff = min(2 * backoff, self.arm.bus.reconnect_backoff[1])
         try:
