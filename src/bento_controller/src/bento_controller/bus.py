@@ -36,7 +36,7 @@ _REQUEST_TIMEOUT_S = 5.0
 _REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
 # StartupError is part of this module's interface: the node catches it from here.
-__all__ = ["BusSnapshot", "ServoBus", "ServoState", "StartupError"]
+__all__ = ["BusSnapshot", "PublishSchedule", "ServoBus", "ServoState", "StartupError"]
 
 
 class PublishSchedule:
@@ -143,7 +143,6 @@ class ServoBus:
         self._pending_since: float | None = None
         # Command-to-bus latency samples [s]: from submit() to the sync write carrying it.
         self.latencies: collections.deque[float] = collections.deque(maxlen=_LATENCY_SAMPLES)
-        self.cycle_times: collections.deque[float] = collections.deque(maxlen=_LATENCY_SAMPLES)
         self._setup(arm)
 
     # -- configuration -------------------------------------------------------------------------
@@ -351,7 +350,6 @@ class ServoBus:
         self._write_goals()
         self.cycles += 1
         now = self._clock()
-        self.cycle_times.append(now - start)
         self._rate_window.append(now)
         while self._rate_window and now - self._rate_window[0] > 1.0:
             self._rate_window.popleft()

@@ -188,9 +188,6 @@ class CommandState:
         with self._lock:
             self.goals[index].latched = False
 
-    def is_latched(self, index: int) -> bool:
-        return self.goals[index].latched
-
     def targets(self, now: float, present: Sequence[int | None]) -> list[tuple[int, int] | None]:
         """(goal ticks, speed units) per joint for this cycle's sync write; None = nothing to send yet."""
         with self._lock:
