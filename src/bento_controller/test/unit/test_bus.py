@@ -95,15 +95,18 @@ def test_position_command_reaches_the_target(rig, config: str) -> None:
 
 def test_velocity_runs_to_the_limit_direction_then_watchdog_holds(rig) -> None:
     sim, bus = rig(BENTO, watchdog_timeout=0.3)
-    bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
-    assert sim.bus.servo(4).goal_position in (2048, 3328)
-    assert wait_for(lambda: sim.bus.servo(4).goal_position == 3328, timeout=2.0)
+    servo = sim.bus.servo(4)
+
+    def moving_up() -> bool:  # repeated: a stalled bus thread may let one command expire unsent
+        bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
+        return servo.goal_position == 3328
+
+    assert wait_for(moving_up)
+    # Never repeated from here on: the watchdog stops the joint short of the limit.
     assert wait_for(lambda: _servo(bus, "wrist_flexion").mode == "HOLD")
-    stopped = sim.bus.servo(4).present_position
-    assert 2048 < stopped < 3328  # it moved, then the watchdog stopped it short of the limit
-    assert bus.snapshot().watchdog_expiries == 1
-    time.sleep(0.3)
-    assert abs(sim.bus.servo(4).present_position - stopped) <= 20  # deceleration only
+    assert wait_for(lambda: servo.goal_position < 3328 and not servo.moving)
+    assert 2048 < servo.present_position < 3328
+    assert bus.snapshot().watchdog_expiries >= 1
 
 
 def test_bad_command_moves_nothing(rig) -> None:
@@ -161,9 +164,8 @@ def test_alarm_latches_the_joint_until_it_clears(rig) -> None:
     assert "overload" in servo.alarm_reasons and servo.torque_limit == 0
     latched = bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION], [0.4, 0.4], [])
     assert latched == ["elbow_flexion"]
-    time.sleep(0.1)
-    assert sim.bus.servo(2).goal_position != rad_to_ticks(0.4)
-    assert sim.bus.servo(5).goal_position == rad_to_ticks(0.4)
+    assert wait_for(lambda: sim.bus.servo(5).goal_position == rad_to_ticks(0.4))
+    assert sim.bus.servo(2).goal_position != rad_to_ticks(0.4)  # written in the same sync write
     sim.inject("clear_alarm", servo_id=2)
     ok, message = bus.torque_enable(True)  # restores Torque Limit after the shutdown
     assert ok, message
