@@ -32,7 +32,6 @@ import contextlib
 import ctypes
 import errno
 import logging
-import multiprocessing
 import os
 import select
 import signal
@@ -59,10 +58,10 @@ TIMER_SLACK_NS = 1000
 FAULTS = ("missing", "restore", "alarm", "clear_alarm", "drop", "corrupt", "latency", "vanish", "clear")
 
 
-_Port = TypeVar("_Port", bound="_EmulatedPort")
+_Port = TypeVar("_Port", bound="EmulatedPort")
 
 
-class _EmulatedPort:
+class EmulatedPort:
     """What the thread and the process forms of the emulator share: the path a client opens, and
     ``with`` use. Subclasses set ``link`` and ``slave_path`` and define ``start``/``stop``."""
 
@@ -86,7 +85,7 @@ class _EmulatedPort:
         self.stop()  # type: ignore[attr-defined]
 
 
-class DynamixelSim(_EmulatedPort):
+class DynamixelSim(EmulatedPort):
     """A :class:`ServoBus` on a pseudo-terminal, served by one background thread.
 
     ``link``: a path to symlink to the pty (an existing symlink there is replaced; any other file
@@ -502,155 +501,6 @@ class DynamixelSim(_EmulatedPort):
                 self._outbox.append((t, b"".join(r.data for r in replies)))
             self._bus_free_at = t
         self._flush_due(time.monotonic())
-
-
-class DynamixelSimProcess(_EmulatedPort):
-    """A :class:`DynamixelSim` in a child process, driven through a pipe.
-
-    ``dynamixel_sdk`` busy-waits for replies, and a thread that keeps dropping and retaking the GIL
-    in short system calls can starve every other thread of the same process for a whole reply
-    timeout. A client in this process therefore cannot talk reliably to an emulator thread next to
-    it. This class moves the emulator out of the way while keeping the Python API: ``start``,
-    ``stop``, ``port``, ``inject``, ``snapshot``, ``register``, ``set_external_load``,
-    ``vanish``/``reappear`` (through ``inject``). The arguments are those of
-    :meth:`DynamixelSim.from_arm_config`; ``config`` must be a path or a plain mapping.
-    """
-
-    _CALLS = ("inject", "snapshot", "register", "set_external_load", "timing_report")
-
-    def __init__(
-        self,
-        config: Any,
-        link: str | None = None,
-        protocol: object | None = None,
-        return_delay_us: int | None = None,
-        wire_time: bool = True,
-        start_timeout: float = 30.0,
-    ):
-        self.link = link
-        self._kwargs = {
-            "config": config if isinstance(config, (str, dict)) else str(config),
-            "link": link,
-            "protocol": protocol,
-            "return_delay_us": return_delay_us,
-            "wire_time": wire_time,
-        }
-        self._start_timeout = start_timeout
-        self._conn: Any = None
-        self._process: Any = None
-        self._call_lock = threading.Lock()
-        self.slave_path: str | None = None
-
-    def start(self) -> str:
-        if self._process is not None:
-            return self.port
-        methods = multiprocessing.get_all_start_methods()
-        ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-        parent, child = ctx.Pipe()
-        self._process = ctx.Process(target=_run_child, args=(child, self._kwargs), daemon=True)
-        self._process.start()
-        child.close()
-        self._conn = parent
-        if not parent.poll(self._start_timeout):
-            self.stop()
-            raise TimeoutError(f"the emulator process did not start within {self._start_timeout} s")
-        reply = parent.recv()
-        if reply[0] != "ok":
-            self.stop()
-            _raise(reply)
-        self.slave_path = reply[1]
-        return self.port
-
-    def _call(self, name: str, *args: Any, **kwargs: Any) -> Any:
-        if self._conn is None:
-            raise RuntimeError("the emulator is not started")
-        with self._call_lock:
-            self._conn.send((name, args, kwargs))
-            reply = self._conn.recv()
-        if reply[0] != "ok":
-            _raise(reply)
-        return reply[1]
-
-    def inject(
-        self, fault: str, servo_id: int = 0, alarm: str = "", count: int = 1, value: float = 0.0
-    ) -> str:
-        return self._call("inject", fault, servo_id, alarm, count, value)
-
-    def snapshot(self) -> dict[str, Any]:
-        snap = self._call("snapshot")
-        self.slave_path = snap["port"] or None
-        return snap
-
-    def register(self, servo_id: int, name: str) -> int:
-        return self._call("register", servo_id, name)
-
-    def set_external_load(self, servo_id: int, fraction: float) -> None:
-        self._call("set_external_load", servo_id, fraction)
-
-    def timing_report(self) -> str:
-        return self._call("timing_report")
-
-    def stop(self) -> None:
-        if self._conn is not None:
-            try:
-                with self._call_lock:
-                    self._conn.send(("stop", (), {}))
-                    if self._conn.poll(5.0):
-                        self._conn.recv()
-            except (OSError, EOFError):
-                pass
-            self._conn.close()
-            self._conn = None
-        if self._process is not None:
-            self._process.join(timeout=5.0)
-            if self._process.is_alive():
-                self._process.terminate()
-                self._process.join(timeout=5.0)
-            self._process = None
-
-
-_CHILD_ERRORS: dict[str, type] = {
-    "ValueError": ValueError,
-    "KeyError": KeyError,
-    "FileExistsError": FileExistsError,
-    "ConfigError": ValueError,
-    "RuntimeError": RuntimeError,
-}
-
-
-def _raise(reply: tuple) -> None:
-    _, kind, message = reply
-    raise _CHILD_ERRORS.get(kind, RuntimeError)(message)
-
-
-def _run_child(conn: Any, kwargs: dict[str, Any]) -> None:
-    """Body of the :class:`DynamixelSimProcess` child: serve the bus, answer calls until "stop"."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when we stop
-    try:
-        sim = DynamixelSim.from_arm_config(**kwargs)
-        sim.start()
-    except Exception as exc:  # report any start-up failure to the parent, whatever it is
-        conn.send(("error", type(exc).__name__, str(exc)))
-        return
-    conn.send(("ok", sim.slave_path))
-    try:
-        while True:
-            try:
-                name, args, call_kwargs = conn.recv()
-            except (EOFError, OSError):
-                return
-            if name == "stop":
-                conn.send(("ok", None))
-                return
-            if name not in DynamixelSimProcess._CALLS:
-                conn.send(("error", "RuntimeError", f"unknown call {name!r}"))
-                continue
-            try:
-                conn.send(("ok", getattr(sim, name)(*args, **call_kwargs)))
-            except (ValueError, KeyError) as exc:
-                conn.send(("error", type(exc).__name__, exc.args[0] if exc.args else repr(exc)))
-    finally:
-        sim.stop()
 
 
 def _tighten_timer_slack() -> None:

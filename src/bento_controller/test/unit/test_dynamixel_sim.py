@@ -23,7 +23,8 @@ dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
 from bento_controller import protocol as pr  # noqa: E402
-from bento_controller.dynamixel_sim import DynamixelSim, DynamixelSimProcess, main, parse_fault  # noqa: E402
+from bento_controller.dynamixel_sim import DynamixelSim, main, parse_fault  # noqa: E402
+from bento_controller.sim_process import DynamixelSimProcess  # noqa: E402
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
 BENTO = str(CONFIG_DIR / "bento_arm.yaml")
