@@ -21,9 +21,8 @@ from typing import Any
 from acrl_lfd.bags import BagError, write_session
 from acrl_lfd.config import ConfigError, load_config
 from acrl_lfd.evaluate import evaluate
-from acrl_lfd.evaluate import table as transfer_table
 from acrl_lfd.policy import PolicyError
-from acrl_lfd.reporting import table
+from acrl_lfd.reporting import table, transfer_table
 from acrl_lfd.subject import VirtualSubject
 from acrl_lfd.train import train_and_report
 

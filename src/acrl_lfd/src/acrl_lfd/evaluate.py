@@ -11,8 +11,6 @@ on the same data. Writes ``evaluation.json``, ``evaluation.csv``, ``transfer.png
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import os
 import sys
 from typing import Any
@@ -25,6 +23,7 @@ from acrl_lfd.config import ConfigError, merge
 from acrl_lfd.dataset import load_dataset
 from acrl_lfd.features import Normalizer
 from acrl_lfd.policy import Policy, PolicyError
+from acrl_lfd.reporting import print_outputs, transfer_errors, transfer_table, write_transfer
 from acrl_lfd.training import build_problem, play_policy, reactive_baseline
 
 
@@ -61,30 +60,15 @@ def evaluate(
     reactive_error = reactive["test_error"].mean(axis=0)
     reference = [p.metadata.get("final_test_error") for p in policies]
     reference_arr = np.array(reference) if all(r is not None for r in reference) else None
-    q = np.percentile(errors_arr, [25, 50, 75], axis=0)
     summary: dict[str, Any] = {
         "policies": list(policy_paths),
         "bags": list(bags),
         "action": action,
         "seconds": data.duration,
         "notes": data.notes,
-        "joints": {},
+        "joints": transfer_errors(joints, errors_arr, reactive_error, reference_arr),
     }
-    for j, joint in enumerate(joints):
-        summary["joints"][joint] = {
-            "q25": float(q[0, j]),
-            "median": float(q[1, j]),
-            "q75": float(q[2, j]),
-            "per_policy": errors_arr[:, j].tolist(),
-            "reactive": float(reactive_error[j]),
-            "ratio_to_reactive": float(q[1, j] / reactive_error[j]) if reactive_error[j] > 0 else None,
-            "training_day_test_median": None
-            if reference_arr is None
-            else float(np.median(reference_arr[:, j])),
-        }
     os.makedirs(out_dir, exist_ok=True)
-    json_path = os.path.join(out_dir, "evaluation.json")
-    csv_path = os.path.join(out_dir, "evaluation.csv")
     pick = int(np.argsort(errors_arr.mean(axis=1))[len(policies) // 2])
     steps = min(problem.trajectory_steps, len(data))
     summary["plots"] = [
@@ -106,39 +90,8 @@ def evaluate(
             title=f"{os.path.basename(policy_paths[pick])}: target, ACRL and reactive",
         ),
     ]
-    summary["files"] = [json_path, csv_path]
-    with open(json_path, "w") as stream:
-        json.dump(summary, stream, indent=2, sort_keys=True)
-        stream.write("\n")
-    with open(csv_path, "w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(["joint", "q25", "median", "q75", "reactive", "ratio_to_reactive"])
-        for joint, row in summary["joints"].items():
-            ratio = row["ratio_to_reactive"]
-            writer.writerow(
-                [
-                    joint,
-                    f"{row['q25']:.6f}",
-                    f"{row['median']:.6f}",
-                    f"{row['q75']:.6f}",
-                    f"{row['reactive']:.6f}",
-                    "" if ratio is None else f"{ratio:.4f}",
-                ]
-            )
+    summary["files"] = write_transfer(summary, out_dir)
     return summary
-
-
-def table(summary: dict[str, Any]) -> str:
-    lines = [f"{'joint':<16} {'ACRL [rad]':>11} {'reactive [rad]':>14} {'ratio':>7} {'training day':>13}"]
-    for joint, row in summary["joints"].items():
-        ratio = row["ratio_to_reactive"]
-        ref = row["training_day_test_median"]
-        lines.append(
-            f"{joint:<16} {row['median']:11.4f} {row['reactive']:14.4f} "
-            f"{'-' if ratio is None else format(ratio, '.2f'):>7} "
-            f"{'-' if ref is None else format(ref, '.4f'):>13}"
-        )
-    return "\n".join(lines)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -163,9 +116,8 @@ def main(argv: list[str] | None = None) -> int:
     except (BagError, ConfigError, PolicyError, ValueError, OSError, KeyError) as error:
         print(f"evaluate: {error}", file=sys.stderr)
         return 2
-    print(table(summary))
-    for path in summary["files"] + summary["plots"]:
-        print(path)
+    print(transfer_table(summary))
+    print_outputs(summary)
     return 0
 
 

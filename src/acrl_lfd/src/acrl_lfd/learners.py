@@ -596,11 +596,51 @@ class ACRLGroup(_Group):
         return group
 
 
-class TDLambda:
+class _Single:
+    """A group of one learner behind a scalar interface: what :class:`TDLambda` and :class:`ACRL` share."""
+
+    group: Any
+    _FORWARDED: tuple = ()
+
+    def __getattr__(self, name: str) -> Any:
+        if name in self._FORWARDED:
+            return getattr(self.group, name)
+        raise AttributeError(name)
+
+    def config(self) -> dict:
+        """Hyperparameters (step sizes as used) as a JSON-compatible mapping, for ``from_arrays``."""
+        return self.group.config()
+
+    def start(self, x: Any) -> None:
+        """Begin a new episode in the state with features ``x`` (1-D active indices)."""
+        self.group.start(x)
+
+    def predict(self, x: Any) -> float:
+        """The (critic's) value estimate w . x of any features, no learning."""
+        return float(self.group.predict(x)[0])
+
+    @property
+    def value(self) -> float:
+        """The value estimate w . x of the current state, after the last update."""
+        return float(self.group._value[0])
+
+    @property
+    def td_error(self) -> float:
+        """The TD error of the last update."""
+        return float(self.group._delta[0])
+
+    def state_dict(self) -> dict:
+        """The learned weights of the group's :meth:`state_dict`, each (num_features,)."""
+        return {k: v[0] for k, v in self.group.state_dict().items()}
+
+
+class TDLambda(_Single):
     """One linear TD(lambda) learner (a :class:`TDLambdaGroup` of one) with a scalar interface.
 
     Args are those of :class:`TDLambdaGroup` without ``learners``.
     """
+
+    _FORWARDED = ("num_features", "alpha", "gamma", "lambda_", "trace_cutoff", "true_online", "num_traced")
 
     def __init__(self, num_features: int, alpha: float, gamma: float, lambda_: float, **kwargs: Any) -> None:
         self.group = TDLambdaGroup(1, num_features, alpha, gamma, lambda_, **kwargs)
@@ -610,50 +650,13 @@ class TDLambda:
         cls, config: Mapping[str, Any], num_features: int, num_active: int, repeats: bool = True
     ) -> TDLambda:
         """Build from a preset's ``td`` mapping: ``alpha`` there is the numerator of ``alpha / m``."""
-        kwargs = _td_kwargs(config, num_active)
-        return cls(
-            num_features,
-            kwargs.pop("alpha"),
-            kwargs.pop("gamma"),
-            kwargs.pop("lambda_"),
-            repeats=repeats,
-            **kwargs,
-        )
-
-    def __getattr__(self, name: str) -> Any:
-        if name in ("num_features", "alpha", "gamma", "lambda_", "trace_cutoff", "true_online", "num_traced"):
-            return getattr(self.group, name)
-        raise AttributeError(name)
-
-    def config(self) -> dict:
-        """Hyperparameters as a JSON-compatible mapping (for :meth:`from_arrays`)."""
-        return self.group.config()
-
-    def start(self, x: Any) -> None:
-        """Begin a new episode in the state with features ``x`` (1-D active indices)."""
-        self.group.start(x)
+        learner = cls.__new__(cls)
+        learner.group = TDLambdaGroup.from_config(config, 1, num_features, num_active, repeats)
+        return learner
 
     def update(self, cumulant: float, x_next: Any) -> float:
         """One TD(lambda) step to ``x_next``; returns the TD error."""
         return float(self.group.update((cumulant,), x_next)[0])
-
-    def predict(self, x: Any) -> float:
-        """The value estimate w . x of any features, no learning."""
-        return float(self.group.predict(x)[0])
-
-    @property
-    def value(self) -> float:
-        """The value estimate of the current state, after the last update."""
-        return float(self.group._value[0])
-
-    @property
-    def td_error(self) -> float:
-        """The TD error of the last update."""
-        return float(self.group._delta[0])
-
-    def state_dict(self) -> dict:
-        """The learned weights: ``{"w": (num_features,)}``."""
-        return {"w": self.group.state_dict()["w"][0]}
 
     @classmethod
     def from_arrays(cls, config: Mapping[str, Any], arrays: Mapping[str, np.ndarray]) -> TDLambda:
@@ -663,11 +666,16 @@ class TDLambda:
         return td
 
 
-class ACRL:
+class ACRL(_Single):
     """One continuous actor-critic learner (an :class:`ACRLGroup` of one) with a scalar interface.
 
     Args are those of :class:`ACRLGroup` without ``learners``.
     """
+
+    _FORWARDED = (
+        "num_features", "alpha_v", "alpha_mu", "alpha_sigma", "gamma", "lambda_", "sigma_c", "sigma_min",
+        "sigma_max", "trace_cutoff", "seed", "num_traced",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -699,22 +707,6 @@ class ACRL:
     def for_coder(cls, config: Mapping[str, Any], coder: Any, seed: int | None = None) -> ACRL:
         """Build for a :class:`~acrl_lfd.tiles.TileCoder` (its size, m, and whether it hashes)."""
         return cls.from_config(config, coder.size, coder.num_active, seed, coder.memory_size is not None)
-
-    def __getattr__(self, name: str) -> Any:
-        if name in (
-            "num_features", "alpha_v", "alpha_mu", "alpha_sigma", "gamma", "lambda_", "sigma_c", "sigma_min",
-            "sigma_max", "trace_cutoff", "seed", "num_traced",
-        ):  # fmt: skip
-            return getattr(self.group, name)
-        raise AttributeError(name)
-
-    def config(self) -> dict:
-        """Hyperparameters (step sizes as used) as a JSON-compatible mapping, for :meth:`from_arrays`."""
-        return self.group.config()
-
-    def start(self, x: Any) -> None:
-        """Begin a new episode in the state with features ``x`` (1-D active indices)."""
-        self.group.start(x)
 
     def act(self) -> float:
         """Sample a ~ N(mu, sigma^2) in the current state and hold it (unbounded; see ACRLGroup.act)."""
@@ -751,10 +743,6 @@ class ACRL:
         g_mu, g_sigma = self.group.grad_log_pi((action,), x)
         return g_mu[0], g_sigma[0]
 
-    def predict(self, x: Any) -> float:
-        """The critic's value estimate of any features, no learning."""
-        return float(self.group.predict(x)[0])
-
     @property
     def mu(self) -> float:
         """Policy mean in the current state."""
@@ -770,20 +758,6 @@ class ACRL:
         """The held action, or None before the first :meth:`act` of an episode."""
         a = self.group._action
         return None if a is None else float(a[0])
-
-    @property
-    def value(self) -> float:
-        """The critic's estimate w . x of the current state."""
-        return float(self.group._value[0])
-
-    @property
-    def td_error(self) -> float:
-        """The TD error of the last update."""
-        return float(self.group._delta[0])
-
-    def state_dict(self) -> dict:
-        """The learned weights ``w``, ``u_mu``, ``u_sigma``, each (num_features,)."""
-        return {k: v[0] for k, v in self.group.state_dict().items()}
 
     @classmethod
     def from_arrays(

@@ -21,6 +21,8 @@ def learning_curves(summary: Mapping[str, Any], path: str, title: str = "") -> s
     """Fig. 3.6: training error per window (median and quartiles over runs), held-out test error at
     checkpoints, and reactive control on both, one panel per joint."""
     plt = _pyplot()
+    from matplotlib import ticker
+
     joints = summary["joints"]
     fig, axes = plt.subplots(
         len(joints), 1, figsize=(7.5, 2.4 * len(joints) + 0.6), sharex=True, squeeze=False
@@ -48,12 +50,17 @@ def learning_curves(summary: Mapping[str, Any], path: str, title: str = "") -> s
                 label="ACRL, held-out test",
             )
             ax.axhline(test["reactive"], color="tab:red", linestyle="--", alpha=0.6, label="reactive, test")
-        ax.set_ylabel(f"{joint}\n|error| [rad]")
-        ax.set_ylim(bottom=0.0)
-        ax.grid(True, alpha=0.3)
+        ax.set_ylabel(f"{joint}\nmean |error| [rad]")
+        # logarithmic, so that the untrained error and the gap to reactive control are both readable
+        ax.set_yscale("log")
+        ax.yaxis.set_major_locator(ticker.LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+        ax.yaxis.set_major_formatter(ticker.FormatStrFormatter("%g"))
+        ax.yaxis.set_minor_formatter(ticker.NullFormatter())
+        ax.grid(True, which="both", alpha=0.3)
     axes[0, 0].legend(loc="upper right", fontsize=8, ncol=2)
     axes[-1, 0].set_xlabel("simulated learning time [min]")
-    fig.suptitle(title or f"Mean absolute angular error (median and quartiles over {summary['runs']} runs)")
+    runs = f"median and quartiles over {summary['runs']} runs"
+    fig.suptitle(f"{title} ({runs})" if title else f"Mean absolute angular error ({runs})")
     fig.tight_layout()
     return _save(fig, plt, path)
 
@@ -83,14 +90,15 @@ def trajectories(
         t = np.arange(n) * period
         for r, _joint in enumerate(joints):
             ax = axes[r, c]
-            ax.plot(t, np.asarray(panel["target"])[:, r], color="black", linewidth=1.2, label="target")
+            # reactive control lies almost on the target: dashed and in colour on top of it, so it shows
+            ax.plot(t, np.asarray(panel["target"])[:, r], color="black", linewidth=1.6, label="target")
             ax.plot(t, np.asarray(panel["achieved"])[:, r], color="tab:blue", linewidth=1.0, label="ACRL")
             ax.plot(
                 t,
                 np.asarray(panel["reactive"])[:, r],
-                color="tab:gray",
+                color="tab:orange",
                 linestyle="--",
-                linewidth=0.9,
+                linewidth=1.0,
                 label="reactive",
             )
             ax.grid(True, alpha=0.3)
@@ -100,10 +108,12 @@ def trajectories(
                 ax.set_ylabel(f"{joints[r]} [rad]")
             if r == len(joints) - 1:
                 ax.set_xlabel("time [s]")
-    axes[0, 0].legend(loc="best", fontsize=8)
+    # one legend for the figure, above the panels, where it hides no data
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper right", ncol=3, fontsize=8, frameon=False)
     if title:
-        fig.suptitle(title)
-    fig.tight_layout()
+        fig.suptitle(title, x=0.02, ha="left")
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return _save(fig, plt, path)
 
 
@@ -122,27 +132,10 @@ def transfer(
     x = np.arange(len(joints))
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     width = 0.27
-    q = np.percentile(acrl, [25, 50, 75], axis=0)
-    ax.bar(
-        x - width,
-        q[1],
-        width,
-        yerr=[q[1] - q[0], q[2] - q[1]],
-        capsize=3,
-        color="tab:blue",
-        label="ACRL, new session",
-    )
+    _quartile_bars(ax, x - width, acrl, width, "tab:blue", "ACRL, new session")
     if reference is not None:
-        ref = np.atleast_2d(np.asarray(reference))
-        r = np.percentile(ref, [25, 50, 75], axis=0)
-        ax.bar(
-            x,
-            r[1],
-            width,
-            yerr=[r[1] - r[0], r[2] - r[1]],
-            capsize=3,
-            color="tab:cyan",
-            label="ACRL, training-day test",
+        _quartile_bars(
+            ax, x, np.atleast_2d(np.asarray(reference)), width, "tab:cyan", "ACRL, training-day test"
         )
     ax.bar(x + width, reactive, width, color="tab:gray", label="reactive, new session")
     ax.set_xticks(x)
@@ -153,6 +146,12 @@ def transfer(
     ax.set_title(title or "Transfer of learned policies to another session")
     fig.tight_layout()
     return _save(fig, plt, path)
+
+
+def _quartile_bars(ax: Any, x: np.ndarray, values: np.ndarray, width: float, color: str, label: str) -> None:
+    """Bars at the medians over rows (policies) of ``values``, with the quartiles as error bars."""
+    q = np.percentile(values, [25, 50, 75], axis=0)
+    ax.bar(x, q[1], width, yerr=[q[1] - q[0], q[2] - q[1]], capsize=3, color=color, label=label)
 
 
 def _save(fig: Any, plt: Any, path: str) -> str:

@@ -25,6 +25,11 @@ def _list(array: Any) -> Any:
     return np.asarray(array).tolist()
 
 
+def _ratio(acrl: float, reactive: float) -> float | None:
+    """ACRL error over reactive error (None when reactive control is exact)."""
+    return float(acrl / reactive) if reactive > 0 else None
+
+
 def summarize(
     joints: Sequence[str],
     period: float,
@@ -68,9 +73,7 @@ def summarize(
                 "final": {k: float(v) for k, v in final.items()},
                 "untrained_median": float(np.median(test_error[:, 0, j])),
                 "reactive": float(reactive_test[j]),
-                "ratio_to_reactive": float(final["median"] / reactive_test[j])
-                if reactive_test[j] > 0
-                else None,
+                "ratio_to_reactive": _ratio(final["median"], reactive_test[j]),
             }
     train_wall = np.array([r["wall_seconds"] - r.get("test_wall_seconds", 0.0) for r in results])
     minutes = total * period / 60.0
@@ -91,44 +94,77 @@ def representative_run(results: Sequence[Mapping[str, Any]]) -> int:
     return int(np.argsort(scores)[len(scores) // 2])
 
 
+def _csv_row(phase: str, minutes: float, joint: str, row: Mapping[str, Any], m: int, reactive: float) -> list:
+    """One metrics.csv row: the quartiles over runs at entry ``m`` of a joint's series, and reactive."""
+    values = [row["q25"][m], row["median"][m], row["q75"][m], reactive]
+    return [phase, f"{minutes:.3f}", joint, *(f"{v:.6f}" for v in values)]
+
+
+def write_json(summary: Mapping[str, Any], path: str) -> str:
+    """The whole summary as indented, key-sorted JSON."""
+    with open(path, "w") as stream:
+        json.dump(summary, stream, indent=2, sort_keys=True)
+        stream.write("\n")
+    return path
+
+
 def write_summary(summary: Mapping[str, Any], directory: str, stem: str = "metrics") -> list[str]:
     """``<stem>.json`` (the whole summary) and ``<stem>.csv`` (one row per phase, time, joint)."""
     os.makedirs(directory, exist_ok=True)
-    json_path = os.path.join(directory, stem + ".json")
-    with open(json_path, "w") as stream:
-        json.dump(summary, stream, indent=2, sort_keys=True)
-        stream.write("\n")
+    json_path = write_json(summary, os.path.join(directory, stem + ".json"))
     csv_path = os.path.join(directory, stem + ".csv")
     with open(csv_path, "w", newline="") as stream:
         writer = csv.writer(stream)
         writer.writerow(["phase", "minutes", "joint", "q25", "median", "q75", "reactive"])
         for joint, row in summary.get("train", {}).items():
             for m, minutes in enumerate(summary["window_end_minutes"]):
-                writer.writerow(
-                    [
-                        "train",
-                        f"{minutes:.3f}",
-                        joint,
-                        "{:.6f}".format(row["q25"][m]),
-                        "{:.6f}".format(row["median"][m]),
-                        "{:.6f}".format(row["q75"][m]),
-                        "{:.6f}".format(row["reactive"][m]),
-                    ]
-                )
+                writer.writerow(_csv_row("train", minutes, joint, row, m, row["reactive"][m]))
         for joint, row in summary.get("test", {}).items():
             for m, minutes in enumerate(summary.get("test_checkpoint_minutes", [])):
-                writer.writerow(
-                    [
-                        "test",
-                        f"{minutes:.3f}",
-                        joint,
-                        "{:.6f}".format(row["q25"][m]),
-                        "{:.6f}".format(row["median"][m]),
-                        "{:.6f}".format(row["q75"][m]),
-                        "{:.6f}".format(row["reactive"]),
-                    ]
-                )
+                writer.writerow(_csv_row("test", minutes, joint, row, m, row["reactive"]))
     return [json_path, csv_path]
+
+
+def transfer_errors(
+    joints: Sequence[str], errors: np.ndarray, reactive: np.ndarray, reference: np.ndarray | None
+) -> dict[str, Any]:
+    """Per joint: quartiles over policies of their error on a new session (``errors``: policies x J),
+    reactive control's error there, the ratio, and the policies' median training-day test error."""
+    q = quartiles(errors)
+    return {
+        joint: {
+            "q25": float(q["q25"][j]),
+            "median": float(q["median"][j]),
+            "q75": float(q["q75"][j]),
+            "per_policy": errors[:, j].tolist(),
+            "reactive": float(reactive[j]),
+            "ratio_to_reactive": _ratio(q["median"][j], reactive[j]),
+            "training_day_test_median": None if reference is None else float(np.median(reference[:, j])),
+        }
+        for j, joint in enumerate(joints)
+    }
+
+
+def write_transfer(summary: Mapping[str, Any], directory: str) -> list[str]:
+    """``evaluation.json`` (the whole summary) and ``evaluation.csv`` (one row per joint)."""
+    os.makedirs(directory, exist_ok=True)
+    json_path = os.path.join(directory, "evaluation.json")
+    csv_path = os.path.join(directory, "evaluation.csv")
+    with open(csv_path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["joint", "q25", "median", "q75", "reactive", "ratio_to_reactive"])
+        for joint, row in summary["joints"].items():
+            ratio = row["ratio_to_reactive"]
+            values = [row["q25"], row["median"], row["q75"], row["reactive"]]
+            writer.writerow([joint, *(f"{v:.6f}" for v in values), "" if ratio is None else f"{ratio:.4f}"])
+    write_json(dict(summary, files=[json_path, csv_path]), json_path)
+    return [json_path, csv_path]
+
+
+def print_outputs(summary: Mapping[str, Any]) -> None:
+    """The written files and plots, one path a line (what the command line tools end with)."""
+    for path in summary["files"] + summary["plots"]:
+        print(path)
 
 
 def table(summary: Mapping[str, Any]) -> str:
@@ -139,5 +175,19 @@ def table(summary: Mapping[str, Any]) -> str:
         lines.append(
             f"{joint:<16} {row['final']['median']:14.4f} {row['reactive']:14.4f} "
             f"{'-' if ratio is None else format(ratio, '.2f'):>8}"
+        )
+    return "\n".join(lines)
+
+
+def transfer_table(summary: Mapping[str, Any]) -> str:
+    """Per joint: the policies' median error on the new session, reactive, ratio, and the training day."""
+    lines = [f"{'joint':<16} {'ACRL [rad]':>11} {'reactive [rad]':>14} {'ratio':>7} {'training day':>13}"]
+    for joint, row in summary["joints"].items():
+        ratio = row["ratio_to_reactive"]
+        ref = row["training_day_test_median"]
+        lines.append(
+            f"{joint:<16} {row['median']:11.4f} {row['reactive']:14.4f} "
+            f"{'-' if ratio is None else format(ratio, '.2f'):>7} "
+            f"{'-' if ref is None else format(ref, '.4f'):>13}"
         )
     return "\n".join(lines)

@@ -26,7 +26,7 @@ from acrl_lfd.dataset import Dataset, load_dataset
 from acrl_lfd.features import Normalizer, arm_joint_limits
 from acrl_lfd.presets import load_preset
 from acrl_lfd.progress import ProgressBar
-from acrl_lfd.reporting import representative_run, summarize, table, write_summary
+from acrl_lfd.reporting import print_outputs, representative_run, summarize, table, write_summary
 from acrl_lfd.training import build_problem, reactive_baseline, run_all
 
 
@@ -128,7 +128,7 @@ def train_and_report(
         plots.learning_curves(
             summary,
             os.path.join(out_dir, "learning.png"),
-            title=f"{preset_name}: error over learning ({runs} runs)",
+            title=f"{preset_name}: mean absolute angular error over learning",
         ),
         plots.trajectories(
             joints,
@@ -190,8 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     if summary["test"]:
         print(table(summary))
-    for path in summary["files"] + summary["plots"]:
-        print(path)
+    print_outputs(summary)
     return 0
 
 
