@@ -99,11 +99,13 @@ class ServoLink:
             port.packet_timeout = max(port.packet_timeout, _TRANSACTION_TIMEOUT_MS)
 
         def read_without_spinning(length: int):
-            if port.ser.in_waiting == 0:
+            data = sdk_read(length)
+            if not data:  # nothing yet: sleep until a byte comes or the packet times out
                 remaining_ms = port.packet_timeout - port.getTimeSinceStart()
                 if remaining_ms > 0:
                     select.select([port.ser.fileno()], [], [], remaining_ms / 1000.0)
-            return sdk_read(length)
+                    data = sdk_read(length)
+            return data
 
         port.setPacketTimeout = patient_timeout
         port.readPort = read_without_spinning
