@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Offline training throughput: simulated minutes of learning per wall second, on the fixture bags.
+"""Offline training throughput on the fixture bags, and the trained policy's error against reactive control.
 
-One run (in this process, no held-out scoring) of each preset on ``tests/bags/demo_train.bag`` for the
-simulated duration, timed end to end (tile coding, the three learners, the plant and the loop), plus the
-same loop with the learners replaced by a fixed action to show the pipeline's own per-step overhead.
-Prints wall and CPU seconds, simulated minutes per wall second, microseconds per 3-joint step and the
-load average (other work on the machine inflates the numbers).
+One run (in this process) of each preset on ``tests/bags/demo_train.bag`` for the simulated duration, timed
+end to end (tile coding, the three learners, the plant and the loop) in wall and CPU seconds, plus the same
+loop with the learners replaced by a fixed action to show the pipeline's own per-step overhead. The policy
+of the run is then scored on the held-out ``tests/bags/demo_test.bag`` (deterministic actions, as deployed)
+beside reactive control. The load average is printed before and after: other work on the machine inflates
+wall times, and on a shared 2-core machine CPU times too, though less.
 
 Usage: bench_lfd_training.py [--minutes 45] [--preset study1 ...]
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -21,34 +23,42 @@ import numpy as np
 
 from acrl_lfd.config import load_config
 from acrl_lfd.dataset import load_dataset
-from acrl_lfd.features import Normalizer, arm_joint_limits
+from acrl_lfd.features import Normalizer, arm_joint_limits, reward
+from acrl_lfd.plant import JointPlant
+from acrl_lfd.policy import Policy
 from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import TileCoder
-from acrl_lfd.training import _Observer, build_problem, make_plant, run_training
+from acrl_lfd.training import Problem, build_problem, make_plant, play_policy, reactive_baseline, run_training
 
-BAG = Path(__file__).resolve().parents[1] / "bags" / "demo_train.bag"
+BAGS = Path(__file__).resolve().parents[1] / "bags"
 
 
-def overhead_per_step(problem, steps: int) -> float:
-    """Seconds per step of the loop without learning: state building, tile coding input, plant, errors."""
-    coder = TileCoder.from_config(problem.preset["tiles"])
-    observer = _Observer(problem, coder)
-    observer._code = lambda obs: obs  # no tile coding: the learners' side is measured by the full run
-    plant = make_plant(problem, problem.train_targets)
+def overhead_per_step(problem: Problem, steps: int) -> float:
+    """Seconds per step of the loop without learning or tile coding: reward, errors, state rows, plant."""
+    plant: JointPlant = make_plant(problem, problem.train_targets)
     data, targets = problem.train_signals, problem.train_targets
     n = targets.shape[0]
-    rewards = np.empty(len(problem.joints))
-    actions = np.zeros(len(problem.joints))
+    joints = len(problem.joints)
+    rewards, err_sum, obs = np.empty(joints), np.zeros(joints), np.empty((joints, 4))
+    actions = np.zeros(joints)
     positions = plant.positions
     began = time.perf_counter()
     i = 0
     for _ in range(steps):
-        np.subtract(positions, targets[i], out=rewards)
-        np.abs(rewards, out=rewards)
-        observer.features(data[i], positions)
+        reward(targets[i], positions, out=rewards)
+        err_sum -= rewards
+        obs[:, :3] = data[i]
+        obs[:, 3] = positions
         plant.advance(actions)
         i = i + 1 if i + 1 < n else 0
     return (time.perf_counter() - began) / steps
+
+
+def held_out_error(problem: Problem, policy_path: str) -> tuple[np.ndarray, np.ndarray]:
+    """Mean absolute error per joint of the stored policy's mean actions and of reactive control."""
+    policy = Policy.load(policy_path)
+    angles = play_policy(problem, policy.coder, policy.learners, problem.test_signals, problem.test_targets)
+    reactive = reactive_baseline(problem)["test_error"].mean(axis=0)
+    return np.abs(problem.test_targets - angles).mean(axis=0), reactive
 
 
 def main() -> None:
@@ -60,23 +70,31 @@ def main() -> None:
     config = load_config(
         "lfd.yaml", None, {"training": {"duration_minutes": args.minutes, "test_checkpoints": 0}}
     )
-    data = load_dataset([str(BAG)], config)
+    train = load_dataset([str(BAGS / "demo_train.bag")], config)
+    test = load_dataset([str(BAGS / "demo_test.bag")], config)
     limits = arm_joint_limits(config["arm_config"], [config["elbow_joint"], *config["learned_joints"]])
     normalizer = Normalizer.from_config(config, limits)
-    print(f"{BAG.name}: {data.duration:.0f} s of demonstration; load average {os.getloadavg()}")
+    print(f"demo_train.bag: {train.duration:.0f} s of demonstration; load average {os.getloadavg()}")
     for name in presets:
-        problem = build_problem(config, name, load_preset(name), data, None, normalizer, limits)
-        wall, cpu = time.perf_counter(), time.process_time()
-        result = run_training(problem, run=0, seed=0)
-        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        preset = load_preset(name)
+        problem = build_problem(config, name, preset, train, None, normalizer, limits)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "policy.npz")
+            wall, cpu = time.perf_counter(), time.process_time()
+            result = run_training(problem, run=0, seed=0, policy_path=path)
+            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+            scoring = build_problem(config, name, preset, train, test, normalizer, limits)
+            acrl, reactive = held_out_error(scoring, path)
         steps = result["steps"]
         overhead = overhead_per_step(problem, min(steps, 20000))
         print(
             f"{name}: {args.minutes:.0f} simulated min ({steps} 3-joint steps) in {wall:.1f} s wall, "
-            f"{cpu:.1f} s CPU: "
-            f"{args.minutes / wall:.1f} simulated min per wall second, {wall / steps * 1e6:.0f} us per step "
-            f"(loop, state and plant without learning: {overhead * 1e6:.1f} us per step)"
+            f"{cpu:.1f} s CPU: {args.minutes / wall:.1f} simulated min per wall second "
+            f"({args.minutes / cpu:.1f} per CPU second), {wall / steps * 1e6:.0f} us per step "
+            f"(loop, reward and plant without learning or coding: {overhead * 1e6:.1f} us per step)"
         )
+        for joint, a, r in zip(problem.joints, acrl, reactive):
+            print(f"  held-out {joint:<15} ACRL {a:.4f} rad, reactive {r:.4f} rad, ratio {a / r:.2f}")
     print(f"load average after: {os.getloadavg()}")
 
 

@@ -130,9 +130,11 @@ class Normalizer:
         return {name: [float(lo), float(hi)] for name, (lo, hi) in self.ranges.items()}
 
 
-def reward(target: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    """The thesis's reward r_j = -|theta*_j - theta_j| [rad]."""
-    return -np.abs(np.asarray(target) - np.asarray(angle))
+def reward(target: Any, angle: Any, out: np.ndarray | None = None) -> np.ndarray:
+    """The thesis's reward r_j = -|theta*_j - theta_j| [rad] (into ``out``: the training loop's buffer)."""
+    out = np.subtract(target, angle, out=out)
+    np.abs(out, out=out)
+    return np.negative(out, out=out)
 
 
 def reactive_command(target: np.ndarray, angle: np.ndarray, period: float, bound: float) -> np.ndarray:

@@ -111,20 +111,22 @@ class _Group:
         g, m = self._global(x)
         s.clear()
         self._g, self._m = g, m
-        self._p = s.insert(g)
-        self._chain = s.chain(self._p)
+        self._chain = s.chain(g)
+        self._p = s.insert(g, self._chain)
         self._layout = s.layout
 
-    def _advance(self, g_next: np.ndarray) -> np.ndarray:
-        """Cull if due, bring the next state's ids in; returns their positions (and refreshes x's)."""
+    def _advance(self, g_next: np.ndarray) -> tuple[np.ndarray, list]:
+        """Cull if due, bring the next state's ids in; returns their positions and repeat chain (and
+        refreshes the current state's positions)."""
         s = self._traces
         if s.due():
             s.cull()
-        p_next = s.insert(g_next)
+        chain = s.chain(g_next)
+        p_next = s.insert(g_next, chain)
         if s.layout != self._layout:
             self._p = s.pos[self._g]
             self._layout = s.layout
-        return p_next
+        return p_next, chain
 
     def _read(self, x: Any) -> np.ndarray:
         g, m = self._global(x)
@@ -238,7 +240,7 @@ class TDLambdaGroup(_Group):
         else:
             s.decay(beta)
             s.add_traces(self._p, self._ones, m, self._chain)
-        p_next = self._advance(g_next)
+        p_next, chain_next = self._advance(g_next)
         v_next = s.sums(p_next, m_next, row=0)
         delta = c + self.gamma * v_next - v
         if self.true_online:
@@ -250,7 +252,7 @@ class TDLambdaGroup(_Group):
             self._coef[0] = self.alpha * delta
             s.step_weights(self._coef)
         self._g, self._m, self._p = g_next, m_next, p_next
-        self._chain = s.chain(p_next)
+        self._chain = chain_next
         self._value = s.sums(p_next, m_next, row=0)
         self._delta = delta
         return delta.copy()
@@ -520,7 +522,7 @@ class ACRLGroup(_Group):
         # e_v, e_mu, e_sigma <- gamma lambda e + (1, a - mu, (a - mu)^2 - sigma^2) x
         s.decay(self.gamma * self.lambda_)
         s.add_traces(self._p, g, self._m, self._chain)
-        p_next = self._advance(g_next)
+        p_next, chain_next = self._advance(g_next)
         # weights (rows 0-2) and new traces (rows 3-5) summed over x': w . x' before the step, and what the
         # step adds to each weight sum, so the next state's mu and sigma need no second gather
         sums = s.both_sums(p_next, m_next)
@@ -530,7 +532,7 @@ class ACRLGroup(_Group):
         np.multiply(self._alphas, delta, out=self._coef)
         scaled = s.step_weights(self._coef)
         self._g, self._m, self._p = g_next, m_next, p_next
-        self._chain = s.chain(p_next)
+        self._chain = chain_next
         scaled *= sums[3:]
         scaled += sums[:3]
         self._set_current(scaled)

@@ -100,6 +100,8 @@ class ActiveTraces:
         self.steps = 0
         self.layout = 0  # changes whenever entries move: positions handed out before are then stale
         self.offsets = (np.arange(self.learners) * self.num_features).astype(np.intp)
+        # scratch for repeat_chain over global ids; it holds element indices of one feature vector
+        self._marks = np.zeros(total if self.repeats else 0, dtype=np.int32)
         self._allocate(max(int(capacity), 16))
 
     def _allocate(self, capacity: int) -> None:
@@ -113,7 +115,6 @@ class ActiveTraces:
         self.e = self.both[r:]
         self._all = self.both.reshape(-1)
         self._e_rows = ((np.arange(r) + r) * capacity).astype(np.intp)[:, None]
-        self._marks = np.zeros(capacity, dtype=np.intp)
         self._slots = np.arange(capacity, dtype=np.intp)
         self._step = np.empty((r, capacity))
 
@@ -129,36 +130,36 @@ class ActiveTraces:
 
     # -- membership ---------------------------------------------------------------------------------------
 
-    def insert(self, ids: np.ndarray) -> np.ndarray:
+    def insert(self, ids: np.ndarray, chain: list) -> np.ndarray:
         """Make sure the global ``ids`` are in the set; return their positions.
 
-        New entries get zero traces and their weights from the full arrays.
+        ``chain`` is :meth:`chain` of ``ids``: its first level lists every repeat of an id but one, which
+        must not enter twice. New entries get zero traces and their weights from the full arrays.
         """
         p = self.pos[ids]
         missing = p < 0
         if not missing.any():
             return p
+        if chain:
+            missing[chain[0]] = False
         new = ids[missing]
-        if self.repeats:  # keep one of each repeated id (pos is overwritten below anyway)
-            order = np.arange(new.size)
-            self.pos[new] = order
-            new = new[self.pos[new] == order]
         start, end = self.size, self.size + new.size
         if end > self.capacity:
             self._grow(end)
         self.ids[start:end] = new
         np.floor_divide(new, self.num_features, out=self.owner[start:end])
         self.w[:, start:end] = self.full[new].T
-        self.pos[new] = self._slots[start:end]
+        slots = self._slots[start:end]
+        self.pos[new] = slots
         self.size = end
-        if self.repeats:
+        if chain:  # the repeats left out above have positions now too
             return self.pos[ids]
-        p[missing] = self._slots[start:end]
+        p[missing] = slots
         return p
 
-    def chain(self, positions: np.ndarray) -> list:
-        """The :func:`repeat_chain` of positions (empty unless an index repeats)."""
-        return repeat_chain(positions, self._marks) if self.repeats else []
+    def chain(self, ids: np.ndarray) -> list:
+        """The :func:`repeat_chain` of global ids (empty unless an index repeats)."""
+        return repeat_chain(ids, self._marks) if self.repeats else []
 
     def read(self, ids: np.ndarray) -> np.ndarray:
         """Current weights (rows, len(ids)) of any global ids, in the set or not (no learning)."""

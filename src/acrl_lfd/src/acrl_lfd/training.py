@@ -27,7 +27,7 @@ import numpy as np
 
 from acrl_lfd.config import ConfigError, number
 from acrl_lfd.dataset import Dataset
-from acrl_lfd.features import Normalizer, reactive_trajectory
+from acrl_lfd.features import Normalizer, reactive_trajectory, reward
 from acrl_lfd.learners import ACRLGroup
 from acrl_lfd.plant import JointPlant
 from acrl_lfd.policy import Policy, code_version
@@ -281,10 +281,8 @@ def run_training(
     w_end = window_steps
     count = 0
     for k in range(total):
-        np.subtract(positions, targets[i], out=rewards)
-        np.abs(rewards, out=rewards)
-        err_sum += rewards
-        np.negative(rewards, out=rewards)
+        reward(targets[i], positions, out=rewards)
+        err_sum -= rewards  # the error is -reward
         count += 1
         x = features(data[i], positions)
         if k:
