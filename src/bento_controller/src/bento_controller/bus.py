@@ -40,24 +40,25 @@ __all__ = ["BusSnapshot", "PublishSchedule", "ServoBus", "ServoState", "StartupE
 
 
 class PublishSchedule:
-    """Which bus cycles publish: those that start once a publish period has passed.
+    """Which bus cycles publish: those scheduled once a publish period has passed.
 
-    Kept on the cycle start times, so an on-time loop publishes every loop_rate/publish_rate-th
-    cycle, and a loop slowed down by reply timeouts still publishes at the publish rate as far as
-    its cycles allow (counting cycles would divide the rate too).
+    Kept on the times the loop scheduled its cycles for (not when they actually woke up), so an
+    on-time loop publishes exactly every loop_rate/publish_rate-th cycle however late one of them
+    wakes, and a loop slowed down by reply timeouts (which reschedules from "now") still publishes
+    at the publish rate as far as its cycles allow; counting cycles would divide the rate too.
     """
 
     def __init__(self, period: float, loop_period: float):
         self.period = period
-        self._early = 0.5 * loop_period  # a cycle that wakes a little early still counts
+        self._early = 0.5 * loop_period  # rounding of the scheduled times: never a whole cycle early
         self._next = float("-inf")
 
-    def due(self, start: float) -> bool:
-        if start + self._early < self._next:
+    def due(self, scheduled: float) -> bool:
+        if scheduled + self._early < self._next:
             return False
         self._next += self.period
-        if self._next <= start:  # fell behind (a stall): restart the schedule, no burst
-            self._next = start + self.period
+        if self._next <= scheduled:  # fell behind (a stall): restart the schedule, no burst
+            self._next = scheduled + self.period
         return True
 
 
@@ -311,7 +312,7 @@ class ServoBus:
             with self.lock:
                 self._run_requests()
                 try:
-                    self._cycle()
+                    self._cycle(next_cycle)
                 except PORT_ERRORS as exc:
                     self._lost(exc)
                     continue
@@ -343,8 +344,8 @@ class ServoBus:
             request.result = self._guarded(request.action)
             request.done.set()
 
-    def _cycle(self) -> None:
-        start = self._clock()
+    def _cycle(self, scheduled: float) -> None:
+        """One state read + sync write; ``scheduled`` is when the loop meant it to start."""
         self._read_state()
         self._update_alarms()
         self._write_goals()
@@ -353,7 +354,7 @@ class ServoBus:
         self._rate_window.append(now)
         while self._rate_window and now - self._rate_window[0] > 1.0:
             self._rate_window.popleft()
-        if self._on_publish is not None and self._publishing.due(start):
+        if self._on_publish is not None and self._publishing.due(scheduled):
             self._on_publish(self._snapshot(time.time()))
 
     @property

@@ -289,8 +289,8 @@ def test_publish_schedule_keeps_the_publish_rate_when_cycles_run_late() -> None:
         schedule = PublishSchedule(publish, loop)
         return [round(t, 4) for t in cycle_starts if schedule.due(t)]
 
-    on_time = [k * loop + 0.0003 for k in range(41)]  # small wake-up delays
-    assert published(on_time) == [round(k * publish + 0.0003, 4) for k in range(11)]
+    on_time = [k * loop for k in range(41)]  # the times an on-time loop schedules
+    assert published(on_time) == [round(k * publish, 4) for k in range(11)]
     # Cycles stretched to 11 ms by reply timeouts: every second cycle publishes (22 ms apart),
     # not every fourth (44 ms apart), as counting cycles would.
     assert published([k * 0.011 for k in range(9)]) == [0.0, 0.022, 0.044, 0.066, 0.088]
