@@ -73,42 +73,36 @@ def write_session(
     aux_batch = message_class("delsys_trigno/AuxBatch")
     joint_state = message_class("sensor_msgs/JointState")
     t0 = session.start_time
-    records = []  # (receive time, order, topic, message)
 
-    frame = session.emg_frame_samples
-    n_frames = session.emg.shape[0] // frame
-    ids = bytes(session.emg_sensor_ids)
-    for k in range(n_frames):
-        msg = emg_batch()
-        first = k * frame
-        msg.header.seq = k
-        msg.header.stamp = _stamp(t0 + first / session.emg_rate)
-        msg.header.frame_id = "trigno"
-        msg.rate = session.emg_rate
-        msg.first_sample = first
-        msg.sensor_ids = ids
-        msg.units = "V"
-        msg.samples = frame
-        msg.data = session.emg[first : first + frame].ravel()
-        records.append((t0 + (first + frame) / session.emg_rate, 0, topics["emg"], msg))
+    # records: (receive time, order, topic, message)
+    def batches(cls: Any, samples: np.ndarray, frame: int, rate: float, ids: bytes, **fields: Any) -> list:
+        """Trigno batches of ``frame`` samples: (time their last sample arrived, message), in order."""
+        out = []
+        for k in range(samples.shape[0] // frame):
+            msg = cls()
+            first = k * frame
+            msg.header.seq = k
+            msg.header.stamp = _stamp(t0 + first / rate)
+            msg.header.frame_id = "trigno"
+            msg.rate = rate
+            msg.first_sample = first
+            msg.sensor_ids = ids
+            msg.samples = frame
+            msg.data = samples[first : first + frame].ravel()
+            for name, value in fields.items():
+                setattr(msg, name, value)
+            out.append((t0 + (first + frame) / rate, msg))
+        return out
 
-    aux_frame = session.aux_frame_samples
-    aux_ids = bytes(session.aux_sensor_ids)
-    units = ["1"] * len(session.aux_channel_names)
-    for k in range(session.aux.shape[0] // aux_frame):
-        msg = aux_batch()
-        first = k * aux_frame
-        msg.header.seq = k
-        msg.header.stamp = _stamp(t0 + first / session.aux_rate)
-        msg.header.frame_id = "trigno"
-        msg.rate = session.aux_rate
-        msg.first_sample = first
-        msg.sensor_ids = aux_ids
-        msg.channel_names = list(session.aux_channel_names)
-        msg.units = units
-        msg.samples = aux_frame
-        msg.data = session.aux[first : first + aux_frame].ravel()
-        records.append((t0 + (first + aux_frame) / session.aux_rate, 1, topics["imu"], msg))
+    emg = batches(
+        emg_batch, session.emg, session.emg_frame_samples, session.emg_rate, bytes(session.emg_sensor_ids),
+        units="V",
+    )  # fmt: skip
+    aux = batches(
+        aux_batch, session.aux, session.aux_frame_samples, session.aux_rate, bytes(session.aux_sensor_ids),
+        channel_names=list(session.aux_channel_names), units=["1"] * len(session.aux_channel_names),
+    )  # fmt: skip
+    records = [(t, 0, topics["emg"], msg) for t, msg in emg] + [(t, 1, topics["imu"], msg) for t, msg in aux]
 
     def joint_states(
         topic: str,
