@@ -2,9 +2,9 @@
 
 Start it with an arm configuration and point the driver (or any Dynamixel tool) at ``sim.port``::
 
-    sim = DynamixelSim.from_arm_config("config/bento_arm.yaml", link="/tmp/ttyBENTO")
+    sim = DynamixelSim.from_arm_config("config/bento_arm.yaml", link="ttyBENTO")
     sim.start()
-    ...                      # PortHandler("/tmp/ttyBENTO") talks to five servos
+    ...                      # PortHandler("ttyBENTO") talks to five servos
     sim.inject("alarm", servo_id=2, alarm="overload")
     sim.stop()
 
@@ -565,7 +565,7 @@ def build_arg_parser() -> argparse.ArgumentParser:
         description="Emulate the Dynamixel MX servos of an arm configuration on a pseudo-terminal.",
     )
     parser.add_argument("--config", required=True, help="arm configuration YAML (bus + joints)")
-    parser.add_argument("--link", default=None, help="symlink the pty to this path (e.g. /tmp/ttyBENTO)")
+    parser.add_argument("--link", default=None, help="symlink the pty to this path (e.g. ~/.ros/ttyBENTO)")
     parser.add_argument("--protocol", type=float, default=None, help="override the protocol (1.0 or 2.0)")
     parser.add_argument(
         "--return-delay-us",

@@ -71,7 +71,7 @@ class BentoControllerNodeTest(unittest.TestCase):
         self.sim.inject("clear")
         self.assertTrue(self.torque(True).success)
 
-    # -- helpers -------------------------------------------------------------------------------
+    # -- shared steps ----------------------------------------------------------------------------
     def send(self, *args) -> None:
         self.pub.publish(command(*args))
 
