@@ -108,12 +108,13 @@ def trajectories(
                 ax.set_ylabel(f"{joints[r]} [rad]")
             if r == len(joints) - 1:
                 ax.set_xlabel("time [s]")
-    # one legend for the figure, above the panels, where it hides no data
+    # one legend for the figure, between the title and the panels, where it hides no data
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper right", ncol=3, fontsize=8, frameon=False)
+    top = 1.0 - 0.7 / fig.get_figheight()  # room for two text lines [inch], whatever the figure's height
+    fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, top), ncol=3, fontsize=8)
     if title:
-        fig.suptitle(title, x=0.02, ha="left")
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+        fig.suptitle(title)
+    fig.tight_layout(rect=(0, 0, 1, top))
     return _save(fig, plt, path)
 
 
@@ -143,7 +144,10 @@ def transfer(
     ax.set_ylabel("mean |error| [rad]")
     ax.grid(True, axis="y", alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(title or "Transfer of learned policies to another session")
+    ax.set_title(
+        title or f"Transfer to another session (median and quartiles over {acrl.shape[0]} policies)",
+        fontsize=11,
+    )
     fig.tight_layout()
     return _save(fig, plt, path)
 
