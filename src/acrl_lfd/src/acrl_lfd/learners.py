@@ -91,6 +91,8 @@ class _Group:
         self._m = 0
         self._chain: list = []
         self._layout = -1
+        self._value = np.zeros(self.learners)  # w . x of the current state
+        self._delta = np.zeros(self.learners)  # the last update's TD errors
 
     def _global(self, x: Any) -> tuple[np.ndarray, int]:
         ids = np.asarray(x)
@@ -131,6 +133,20 @@ class _Group:
     def _read(self, x: Any) -> np.ndarray:
         g, m = self._global(x)
         return self._traces.read(g).reshape(self.ROWS, self.learners, m).sum(axis=2)
+
+    def predict(self, x: Any) -> np.ndarray:
+        """The (critics') value estimates w . x of any features (learners, m), no learning."""
+        return self._read(x)[0]
+
+    @property
+    def value(self) -> np.ndarray:
+        """The value estimates w . x of the current state, after the last update."""
+        return self._value.copy()
+
+    @property
+    def td_error(self) -> np.ndarray:
+        """The TD errors of the last update."""
+        return self._delta.copy()
 
     @property
     def num_traced(self) -> int:
@@ -186,9 +202,7 @@ class TDLambdaGroup(_Group):
         self.gamma = _unit("gamma", gamma)
         self.lambda_ = _unit("lambda", lambda_)
         self.true_online = bool(true_online)
-        self._value = np.zeros(self.learners)
         self._v_old = np.zeros(self.learners)
-        self._delta = np.zeros(self.learners)
         self._coef = np.zeros((1, self.learners))
         self._ones = np.ones((1, self.learners))
 
@@ -256,20 +270,6 @@ class TDLambdaGroup(_Group):
         self._value = s.sums(p_next, m_next, row=0)
         self._delta = delta
         return delta.copy()
-
-    def predict(self, x: Any) -> np.ndarray:
-        """Value estimates w . x of any features (learners, m), no learning."""
-        return self._read(x)[0]
-
-    @property
-    def value(self) -> np.ndarray:
-        """Value estimates of the current state, after the last update."""
-        return self._value.copy()
-
-    @property
-    def td_error(self) -> np.ndarray:
-        """TD errors of the last update."""
-        return self._delta.copy()
 
     def state_dict(self) -> dict:
         """The learned weights: ``{"w": (learners, num_features)}``; traces are not part of the state."""
@@ -386,10 +386,9 @@ class ACRLGroup(_Group):
         self._coef = np.zeros((3, self.learners))
         self._grad = np.ones((3, self.learners))
         n = self.learners
-        self._value, self._mu, self._sigma = np.zeros(n), np.zeros(n), np.full(n, self.sigma_c)
+        self._mu, self._sigma = np.zeros(n), np.full(n, self.sigma_c)
         self._sigma2 = self._sigma * self._sigma
         self._action: np.ndarray | None = None
-        self._delta = np.zeros(n)
 
     @classmethod
     def from_config(
@@ -560,20 +559,6 @@ class ACRLGroup(_Group):
     def action(self) -> np.ndarray | None:
         """The held actions, or None before the first :meth:`act` of an episode."""
         return None if self._action is None else self._action.copy()
-
-    @property
-    def value(self) -> np.ndarray:
-        """The critics' estimates w . x of the current state."""
-        return self._value.copy()
-
-    @property
-    def td_error(self) -> np.ndarray:
-        """The TD errors of the last update."""
-        return self._delta.copy()
-
-    def predict(self, x: Any) -> np.ndarray:
-        """The critics' value estimates of any features (learners, m), no learning."""
-        return self._read(x)[0]
 
     # -- persistence --------------------------------------------------------------------------------------
 
