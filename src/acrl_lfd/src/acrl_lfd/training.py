@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 import multiprocessing
-import os
 import time
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
@@ -374,10 +373,9 @@ _QUEUE: Any = None
 
 
 def _init_worker(queue: Any) -> None:
+    """Give a worker process the queue its runs report progress on."""
     global _QUEUE
     _QUEUE = queue
-    # One BLAS thread per worker: the runs are the parallelism.
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 def _worker(args: tuple) -> dict[str, Any]:
