@@ -55,6 +55,7 @@ class Checker:
         self.index_gaps = 0
         self.lost = 0
         self.next = None
+        self.start_index = None  # first_sample of the first batch seen
         self.stamp_errors: list = []
         self.lock = threading.Lock()
 
@@ -64,6 +65,8 @@ class Checker:
             expected = expected[:, self.column_map]
         bad = int(np.count_nonzero(np.any(np.abs(rows - expected) > self.step / 4, axis=1)))
         with self.lock:
+            if self.start_index is None:
+                self.start_index = first
             if self.next is not None and first != self.next:
                 self.index_gaps += 1
                 self.lost += first - self.next
@@ -89,10 +92,12 @@ def process_cpu_seconds(pid: int) -> float:
 
 def report(path: str, name: str, checker: Checker, sent: int, duration: float, cpu: float) -> None:
     errors_ms = np.abs(np.asarray(checker.stamp_errors)) * 1000.0
-    print(f"[{path}] {name}: {checker.samples} samples received, {sent} sent")
+    before = checker.start_index or 0  # sent before the first batch was seen
+    unaccounted = sent - before - checker.samples - checker.lost
+    print(f"[{path}] {name}: {checker.samples} samples received, {sent - before} sent")
     print(
         f"[{path}] {name}: lost {checker.lost} (in {checker.index_gaps} gaps), "
-        f"misaligned or corrupt {checker.bad_samples}, unaccounted {sent - checker.samples - checker.lost}"
+        f"misaligned or corrupt {checker.bad_samples}, unaccounted {unaccounted}"
     )
     if errors_ms.size:
         p50, p99 = np.percentile(errors_ms, [50, 99])
