@@ -1,4 +1,4 @@
-"""Shared waiting and recording helpers of the trigno rostests."""
+"""Shared waiting and recording utilities of the trigno rostests."""
 
 from __future__ import annotations
 
