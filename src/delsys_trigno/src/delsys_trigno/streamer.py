@@ -268,10 +268,9 @@ class TrignoStreamer:
                 ready, _, _ = select.select(readers, [], [], 0.1)
             except (OSError, ValueError):
                 ready = []
-            arrival = time.time()
             for item in ready:
                 if isinstance(item, DataConnection):
-                    self._read(item, arrival)
+                    self._read(item)
             if not client.connected:
                 raise TrignoError(f"command port lost: {client.failure or 'closed'}")
             events = client.poll()
@@ -292,14 +291,21 @@ class TrignoStreamer:
             elif self.state == STATE_STALLED:
                 self._set_state(STATE_STREAMING, "data resumed after a stall")
 
-    def _read(self, conn: DataConnection, arrival: float) -> None:
+    def _read(self, conn: DataConnection) -> None:
+        """Read one port, with its arrival time taken once the socket is empty.
+
+        A read drains everything that is there when it runs, which on a busy computer can include a
+        frame that came in after select returned (while another stream was being handed out). Timed
+        at the wake-up, such a read would claim its last frame arrived before it was sent, and the
+        sample clock, which trusts early data, would move a whole frame early for several seconds.
+        """
         name = conn.spec.name
         try:
             rows, _ = conn.read_available()
         except DataPortClosedError as exc:
-            self._deliver(name, exc.rows, arrival)
+            self._deliver(name, exc.rows, time.time())
             raise
-        self._deliver(name, rows, arrival)
+        self._deliver(name, rows, time.time())
 
     def _deliver(self, name: str, rows: np.ndarray, arrival: float, final: bool = False) -> None:
         tracker = self.trackers[name]
@@ -331,7 +337,6 @@ class TrignoStreamer:
 
     def _drain(self) -> None:
         """A session ends: take the whole samples still buffered, and count a partial last one."""
-        arrival = time.time()
         for conn in self._connections:
             if not conn.connected:
                 continue
@@ -342,7 +347,8 @@ class TrignoStreamer:
             except TrignoError:
                 continue
             with contextlib.suppress(TrignoError):
-                self._deliver(conn.spec.name, rows, arrival)
+                self._deliver(conn.spec.name, rows, time.time())
+        arrival = time.time()
         for name in list(self._held):
             with contextlib.suppress(TrignoError):
                 self._deliver(name, np.empty((0, 0), dtype=np.float32), arrival, final=True)

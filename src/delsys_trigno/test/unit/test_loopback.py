@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import select
+import socket
 import threading
 import time
 
 import numpy as np
 import pytest
 
-from delsys_trigno.client import TrignoClient
+from delsys_trigno.client import DataConnection, TrignoClient
 from delsys_trigno.command import (
     CannotCompleteError,
     InvalidCommandError,
@@ -16,8 +18,10 @@ from delsys_trigno.command import (
     TrignoProtocolError,
     TrignoTimeoutError,
 )
+from delsys_trigno.protocol import AUX_SAMPLES_PER_FRAME, FRAME_INTERVAL, STREAMS
 from delsys_trigno.sim_signal import COUNTER_EMG_STEP, counter_index
-from delsys_trigno.streamer import StreamerConfig, TrignoStreamer
+from delsys_trigno.stream import StreamTracker
+from delsys_trigno.streamer import StreamerConfig, StreamStats, TrignoStreamer
 from delsys_trigno.trigno_sim import TrignoSim, sensors_from_config
 
 SENSORS = [{"sensor": n, "type": "D", "mode": 40} for n in range(1, 5)] + [
@@ -276,3 +280,46 @@ def test_clean_stop_sends_stop_and_closes(sim) -> None:
     assert sim.commands[-1] == "STOP"
     wait_for(lambda: sim.clients("command") == 0 and sim.clients("emg") == 0, what="sockets closed")
     assert streamer.state == "stopped"
+
+
+def test_a_read_is_timed_after_every_frame_it_takes() -> None:
+    """A frame that comes in between select's wake-up and the read must not be dated to the wake-up.
+
+    On a loaded computer the ACC port was once read more than a frame after select returned (the EMG
+    batch was being published first), the read took the next frame too, and the ACC stamps ran a
+    frame (13 ms) early for seconds. Here the second frame is sent, deterministically, after the
+    wake-up and before the read.
+    """
+    spec = STREAMS["acc"]
+    rate = AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL
+    frame = np.full((AUX_SAMPLES_PER_FRAME, spec.channels), 0.5, dtype="<f4").tobytes()
+    received: list = []
+    streamer = TrignoStreamer(StreamerConfig(), lambda *args: received.append(args))
+    streamer.trackers["acc"] = StreamTracker(rate, AUX_SAMPLES_PER_FRAME)
+    streamer.stats["acc"] = StreamStats()
+    streamer._bad_reads["acc"] = 0
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as server:
+        server.bind(("127.0.0.1", 0))
+        server.listen(1)
+        conn = DataConnection(spec, "127.0.0.1", server.getsockname()[1])
+        conn.connect(5.0)
+        peer, _ = server.accept()
+        try:
+            peer.sendall(frame)
+            assert select.select([conn], [], [], 10.0)[0], "the first frame never arrived"
+            woken = time.time()
+            time.sleep(3 * FRAME_INTERVAL)  # another stream is handed out meanwhile
+            second_sent = time.time()
+            peer.sendall(frame)
+            wait_for(
+                lambda: len(conn._sock.recv(2 * len(frame), socket.MSG_PEEK)) == 2 * len(frame),
+                what="both frames in the socket buffer",
+            )
+            streamer._read(conn)
+        finally:
+            peer.close()
+            conn.close()
+    assert [(first, len(rows)) for _, first, rows, _, _ in received] == [(0, 2 * AUX_SAMPLES_PER_FRAME)]
+    clock = streamer.trackers["acc"].clock
+    # The read says its last sample's frame ended no earlier than that frame was sent.
+    assert clock.time_of(2 * AUX_SAMPLES_PER_FRAME) >= second_sent > woken + 2 * FRAME_INTERVAL
