@@ -268,9 +268,7 @@ class TrignoStreamer:
                 ready, _, _ = select.select(readers, [], [], 0.1)
             except (OSError, ValueError):
                 ready = []
-            for item in ready:
-                if isinstance(item, DataConnection):
-                    self._read(item)
+            self._read_ready([item for item in ready if isinstance(item, DataConnection)])
             if not client.connected:
                 raise TrignoError(f"command port lost: {client.failure or 'closed'}")
             events = client.poll()
@@ -291,21 +289,29 @@ class TrignoStreamer:
             elif self.state == STATE_STALLED:
                 self._set_state(STATE_STREAMING, "data resumed after a stall")
 
-    def _read(self, conn: DataConnection) -> None:
-        """Read one port, with its arrival time taken once the socket is empty.
+    def _read_ready(self, conns: list[DataConnection]) -> None:
+        """Drain every ready port, each timed once its socket is empty, and only then hand data out.
 
-        A read drains everything that is there when it runs, which on a busy computer can include a
-        frame that came in after select returned (while another stream was being handed out). Timed
-        at the wake-up, such a read would claim its last frame arrived before it was sent, and the
-        sample clock, which trusts early data, would move a whole frame early for several seconds.
+        A read takes everything there when it runs, which can include a frame that came in after
+        select returned. Timed at the wake-up, such a read would claim its last frame arrived before
+        it was sent, and the sample clock, which trusts early data, would move a whole frame early
+        for seconds; timed after a callback that ran before it, every read of the port would be late.
         """
-        name = conn.spec.name
-        try:
-            rows, _ = conn.read_available()
-        except DataPortClosedError as exc:
-            self._deliver(name, exc.rows, time.time())
-            raise
-        self._deliver(name, rows, time.time())
+        taken: list[tuple[str, np.ndarray, float]] = []
+        failure: TrignoError | None = None
+        for conn in conns:
+            try:
+                rows, _ = conn.read_available()
+            except DataPortClosedError as exc:
+                rows, failure = exc.rows, failure or exc
+            except TrignoError as exc:
+                failure = failure or exc
+                continue
+            taken.append((conn.spec.name, rows, time.time()))
+        for name, rows, arrival in taken:
+            self._deliver(name, rows, arrival)
+        if failure is not None:
+            raise failure
 
     def _deliver(self, name: str, rows: np.ndarray, arrival: float, final: bool = False) -> None:
         tracker = self.trackers[name]

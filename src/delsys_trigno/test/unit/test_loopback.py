@@ -315,7 +315,7 @@ def test_a_read_is_timed_after_every_frame_it_takes() -> None:
                 lambda: len(conn._sock.recv(2 * len(frame), socket.MSG_PEEK)) == 2 * len(frame),
                 what="both frames in the socket buffer",
             )
-            streamer._read(conn)
+            streamer._read_ready([conn])
         finally:
             peer.close()
             conn.close()
