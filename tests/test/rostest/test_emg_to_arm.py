@@ -3,7 +3,8 @@
 
 from __future__ import annotations
 
-import threading
+import os
+import sys
 import time
 import unittest
 
@@ -11,46 +12,42 @@ import rospy
 import rostest
 from sensor_msgs.msg import JointState
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from emg_test_support import ACTIVE, BICEPS, TRICEPS, Latest, wait_for
+
 from delsys_trigno.srv import SetActivation
 
-TIMEOUT = 30.0
-ACTIVE = 0.2  # a mid-range proportional command with the shipped preset (see emg_to_joint_command)
-
-
-def wait_for(predicate, what: str, timeout: float = TIMEOUT):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+HOLD, HOLD_TIME = 0.02, 1.0  # at rest the elbow stays within HOLD [rad] for HOLD_TIME [s]
 
 
 class TestEmgToArm(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("test_emg_to_arm")
-        cls.lock = threading.Lock()
-        cls.state = None
-        rospy.Subscriber("/bento/joint_states", JointState, cls.on_state, queue_size=5)
+        cls.states = Latest("/bento/joint_states", JointState, keep=5)
+        cls.positions: list = []  # (monotonic time, elbow position) over the last HOLD_TIME
         rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
         cls.set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
 
-    @classmethod
-    def on_state(cls, msg: JointState) -> None:
-        with cls.lock:
-            cls.state = msg
-
     def elbow(self) -> float | None:
-        with self.lock:
-            state = self.state
+        state = self.states.newest()
         if state is None or "elbow_flexion" not in state.name:
             return None
         return state.position[state.name.index("elbow_flexion")]
 
+    def settled(self) -> tuple[float] | None:
+        """(the elbow's position,) once it has stayed within HOLD for HOLD_TIME, polled; else None."""
+        now = time.monotonic()
+        position = self.elbow()
+        self.positions = [(t, p) for t, p in self.positions if now - t <= HOLD_TIME] + [(now, position)]
+        values = [p for _, p in self.positions]
+        if now - self.positions[0][0] < 0.9 * HOLD_TIME or max(values) - min(values) > HOLD:
+            return None
+        return (position,)
+
     def activate(self, biceps: float, triceps: float) -> None:
-        reply = self.set_activation(sensors=[1, 2, 3, 4], levels=[biceps, biceps, triceps, triceps])
+        levels = [biceps] * len(BICEPS) + [triceps] * len(TRICEPS)
+        reply = self.set_activation(sensors=list(BICEPS + TRICEPS), levels=levels)
         self.assertTrue(reply.success, reply.message)
 
     def test_elbow_follows_the_muscles(self):
@@ -60,10 +57,7 @@ class TestEmgToArm(unittest.TestCase):
         self.activate(ACTIVE, 0.0)
         wait_for(lambda: self.elbow() > start + 0.2, "the elbow to flex with the biceps")
         self.activate(0.0, 0.0)
-        time.sleep(0.5)  # the command drops to zero within a frame or two; the servo settles
-        held = self.elbow()
-        time.sleep(1.0)
-        self.assertAlmostEqual(self.elbow(), held, delta=0.02, msg="the elbow must hold at rest")
+        (held,) = wait_for(self.settled, "the elbow to come to rest and hold with the muscles relaxed")
         self.activate(0.0, ACTIVE)
         wait_for(lambda: self.elbow() < held - 0.2, "the elbow to extend with the triceps")
         self.activate(0.0, 0.0)

@@ -7,8 +7,8 @@ trigno_sim (the base station's TCP protocol) -> trigno -> /trigno/emg -> bento_t
 
 from __future__ import annotations
 
-import threading
-import time
+import os
+import sys
 import unittest
 
 import rospy
@@ -16,43 +16,11 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from dynamic_reconfigure.client import Client
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from emg_test_support import ACTIVE, BICEPS, TIMEOUT, TRICEPS, Latest, wait_for
+
 from bento_controller.msg import JointCommand
 from delsys_trigno.srv import InjectFault, Query, SetActivation
-
-TIMEOUT = 30.0
-BICEPS = (1, 2)
-TRICEPS = (3, 4)
-# Emulated EMG RMS is 3 mV x activation; its mean absolute value ~0.8 RMS. At 0.2 the amplified
-# biceps signal is ~0.48 against the preset's threshold 0.05 and max 1.0: a mid-range output.
-ACTIVE = 0.2
-
-
-class Latest:
-    """The newest messages of a topic, thread-safe."""
-
-    def __init__(self, topic: str, msg_type) -> None:
-        self.lock = threading.Lock()
-        self.messages: list = []
-        rospy.Subscriber(topic, msg_type, self._keep, queue_size=100)
-
-    def _keep(self, msg) -> None:
-        with self.lock:
-            self.messages.append(msg)
-            del self.messages[:-400]
-
-    def snapshot(self) -> list:
-        with self.lock:
-            return list(self.messages)
-
-
-def wait_for(predicate, what: str, timeout: float = TIMEOUT):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
 
 
 class TestEmgToJointCommand(unittest.TestCase):

@@ -106,7 +106,8 @@ class TestTrignoFaults(unittest.TestCase):
         np.testing.assert_array_equal(np.diff(firsts), 27)
         self.assert_contiguous(msgs)
         stamps = np.array([m.header.stamp.to_sec() for m in msgs])
-        np.testing.assert_allclose(np.diff(stamps), 0.0135, atol=2e-4)
+        # One frame apart, up to the stamp filter's catch-up slew (0.02 s/s in config/trigno.yaml).
+        np.testing.assert_allclose(np.diff(stamps), 0.0135, atol=0.02 * 0.0135 + 1e-6)
 
     def test_3_lost_frames_are_counted(self) -> None:
         before = int(self.counts()["emg samples dropped"])

@@ -19,6 +19,8 @@ from delsys_trigno.msg import AuxBatch, EmgBatch
 from delsys_trigno.srv import Query, SetActivation
 
 FRAME = 0.0135
+MAX_SLEW, CATCH_UP_SLEW = 0.0005, 0.02  # the stamp filter's bounds [s/s] in config/trigno.yaml
+STAMP_RESOLUTION = 1e-6  # float seconds of a wall-clock stamp, rounded
 
 
 class TestTrignoNode(unittest.TestCase):
@@ -55,10 +57,13 @@ class TestTrignoNode(unittest.TestCase):
         stamps = np.array([m.header.stamp.to_sec() for m in msgs])
         firsts = np.array([m.first_sample for m in msgs], dtype=float)
         self.assertTrue(np.all(np.diff(stamps) > 0), "stamps must increase")
-        # Stamp = anchor + index / rate with a slowly moving anchor: batch spacing is one frame.
-        np.testing.assert_allclose(np.diff(stamps), FRAME, atol=2e-4)
+        # Stamp = anchor + index / rate, the anchor moving per frame by at most the stamp filter's
+        # slews (config/trigno.yaml): batch spacing is one frame, whatever the load did to arrivals.
         anchor = stamps - firsts / 2000.0
-        self.assertLess(np.ptp(anchor), 0.02, "the anchor may only move slowly")
+        step = np.diff(anchor)
+        self.assertGreaterEqual(step.min(), -CATCH_UP_SLEW * FRAME - STAMP_RESOLUTION)
+        self.assertLessEqual(step.max(), MAX_SLEW * FRAME + STAMP_RESOLUTION)
+        np.testing.assert_allclose(np.diff(stamps), FRAME, atol=CATCH_UP_SLEW * FRAME + STAMP_RESOLUTION)
         newest = msgs[-1].header.stamp.to_sec() + 26 / 2000.0
         self.assertLess(abs(rospy.get_time() - newest), 1.0, "stamps are wall-clock times")
 

@@ -1,0 +1,49 @@
+"""What the EMG control rostests share: the thesis's sensor placement, a working activation, waiting."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import rospy
+
+TIMEOUT = 30.0  # [s] for anything the loaded test machine must get done
+BICEPS = (1, 2)
+TRICEPS = (3, 4)
+# Emulated EMG RMS is 3 mV x activation; its mean absolute value ~0.8 RMS. At 0.2 the amplified
+# biceps signal is ~0.48 against the shipped preset's threshold 0.05 and max 1.0: a mid-range output.
+ACTIVE = 0.2
+
+
+class Latest:
+    """The newest messages of a topic, thread-safe."""
+
+    def __init__(self, topic: str, msg_type, keep: int = 400) -> None:
+        self.lock = threading.Lock()
+        self.keep = keep
+        self.messages: list = []
+        rospy.Subscriber(topic, msg_type, self._keep, queue_size=100)
+
+    def _keep(self, msg) -> None:
+        with self.lock:
+            self.messages.append(msg)
+            del self.messages[: -self.keep]
+
+    def snapshot(self) -> list:
+        with self.lock:
+            return list(self.messages)
+
+    def newest(self):
+        with self.lock:
+            return self.messages[-1] if self.messages else None
+
+
+def wait_for(predicate, what: str, timeout: float = TIMEOUT):
+    """The first truthy value of `predicate`, polled until `timeout`; a timeout fails the test."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not rospy.is_shutdown():
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.02)
+    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
