@@ -20,17 +20,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
-import signal
-import socket
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 import xmlrpc.client
 
 import numpy as np
+from private_roslaunch import PrivateLaunch, process_cpu_seconds
 from rospkg import RosPack
 
 from bento_controller.emg_config import load_mapping, save_mapping
@@ -58,12 +54,6 @@ LAUNCH = """<launch>
 """
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def summary(name: str, values_s) -> str:
     ms = np.asarray(values_s) * 1000.0
     if ms.size == 0:
@@ -75,12 +65,6 @@ def summary(name: str, values_s) -> str:
     )
 
 
-def process_cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as stat:
-        fields = stat.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=30.0, help="steady-state measurement [s]")
@@ -89,43 +73,24 @@ def main() -> int:
     parser.add_argument("--rate", type=float, default=None, help="command rate [Hz] (default: the preset's)")
     args = parser.parse_args()
 
-    port = free_port()
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
-    os.environ.setdefault("ROS_HOSTNAME", "127.0.0.1")
-    work = tempfile.mkdtemp(prefix="bench_bento_trigno.")
-    launch_file = os.path.join(work, "chain.launch")
+    launch = PrivateLaunch("bench_bento_trigno.")
     preset = os.path.join(RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
     mapping = load_mapping(preset)
     if args.rate is not None:
         mapping.rate = args.rate
     args.rate = mapping.rate
-    config_file = os.path.join(work, "bento_trigno.yaml")
+    config_file = os.path.join(launch.work, "bento_trigno.yaml")
     save_mapping(config_file, mapping)
-    with open(launch_file, "w") as out:
-        out.write(LAUNCH.replace("{config_file}", config_file))
-    log = open(os.path.join(work, "roslaunch.log"), "w")  # noqa: SIM115 (kept open for the child)
-    launch = subprocess.Popen(
-        ["roslaunch", "--port", str(port), launch_file],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        start_new_session=True,
-    )
     code = 1
     try:
-        code = run(args, work)
+        launch.start(LAUNCH.replace("{config_file}", config_file), "chain.launch")
+        code = run(args, launch)
     finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
-        log.close()
-        if code == 0:
-            shutil.rmtree(work, ignore_errors=True)  # kept on failure: roslaunch.log says why
+        launch.close(keep=code != 0)
     return code
 
 
-def run(args, work: str) -> int:
+def run(args, launch: PrivateLaunch) -> int:
     import rosgraph
     import rospy
 
@@ -133,12 +98,9 @@ def run(args, work: str) -> int:
     from delsys_trigno.msg import EmgBatch
     from delsys_trigno.srv import SetActivation
 
-    deadline = time.monotonic() + 60.0
-    while not rosgraph.is_master_online():
-        if time.monotonic() > deadline:
-            print(f"roscore did not come up; see {work}/roslaunch.log")
-            return 1
-        time.sleep(0.2)
+    if not launch.wait_for_master():
+        print(f"roscore did not come up; see {launch.log_path}")
+        return 1
     rospy.init_node("bench_bento_trigno", disable_signals=True)
     rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
     set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
@@ -193,7 +155,7 @@ def run(args, work: str) -> int:
 
     activate(args.activation)
     if wait_velocity(lambda v: v > 0.0, 60.0) is None:
-        print(f"no elbow command from the chain; see {work}/roslaunch.log")
+        print(f"no elbow command from the chain; see {launch.log_path}")
         return 1
     uri = rosgraph.Master("/bench_bento_trigno").lookupNode("/bento_trigno")
     bento_pid = int(xmlrpc.client.ServerProxy(uri).getPid("/bench")[2])

@@ -19,16 +19,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
-import signal
-import socket
-import subprocess
-import tempfile
 import threading
 import time
 import xmlrpc.client
 
 import numpy as np
+from private_roslaunch import PrivateLaunch, process_cpu_seconds, thread_cpu_seconds
 
 from delsys_trigno.sim_signal import COUNTER_AUX_STEP, COUNTER_EMG_STEP, counter_values
 from delsys_trigno.streamer import StreamerConfig, TrignoStreamer
@@ -76,18 +72,6 @@ class Checker:
             start = self.clock_start()
             if start:
                 self.stamp_errors.append(stamp - (start + first / self.rate))
-
-
-def thread_cpu_seconds(native_id: int) -> float:
-    with open(f"/proc/self/task/{native_id}/stat") as stat:
-        fields = stat.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
-def process_cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as stat:
-        fields = stat.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def report(path: str, name: str, checker: Checker, sent: int, duration: float, cpu: float) -> None:
@@ -159,54 +143,25 @@ LAUNCH = """<launch>
 """
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def bench_node(duration: float) -> int:
-    port = free_port()
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
-    os.environ.setdefault("ROS_HOSTNAME", "127.0.0.1")
-    work = tempfile.mkdtemp(prefix="bench_trigno.")
-    launch_file = os.path.join(work, "trigno.launch")
-    with open(launch_file, "w") as out:
-        out.write(LAUNCH.replace("{sensors}", str(ALL_SENSORS)))
-    log = open(os.path.join(work, "roslaunch.log"), "w")  # noqa: SIM115 (kept open for the child)
-    launch = subprocess.Popen(
-        ["roslaunch", "--port", str(port), launch_file],
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        start_new_session=True,
-    )
+    launch = PrivateLaunch("bench_trigno.")
     code = 1
     try:
-        code = run_node(duration, work)
+        launch.start(LAUNCH.replace("{sensors}", str(ALL_SENSORS)), "trigno.launch")
+        code = run_node(duration, launch)
     finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
-        log.close()
-        if code == 0:
-            shutil.rmtree(work, ignore_errors=True)
+        launch.close(keep=code != 0)
     return code
 
 
-def run_node(duration: float, work: str) -> int:
-    import rosgraph
+def run_node(duration: float, launch: PrivateLaunch) -> int:
     import rospy
 
     from delsys_trigno.msg import AuxBatch, EmgBatch
 
-    deadline = time.monotonic() + 60.0
-    while not rosgraph.is_master_online():
-        if time.monotonic() > deadline:
-            print(f"[node] roscore did not come up; see {work}/roslaunch.log")
-            return 1
-        time.sleep(0.2)
+    if not launch.wait_for_master():
+        print(f"[node] roscore did not come up; see {launch.log_path}")
+        return 1
     rospy.init_node("bench_trigno", disable_signals=True)
     start = {"t": 0.0}
 
@@ -231,7 +186,7 @@ def run_node(duration: float, work: str) -> int:
     deadline = time.monotonic() + 60.0
     while emg.samples == 0 or not rospy.has_param("/trigno_sim/session_start"):
         if time.monotonic() > deadline:
-            print(f"[node] no EMG from the trigno node; see {work}/roslaunch.log")
+            print(f"[node] no EMG from the trigno node; see {launch.log_path}")
             return 1
         time.sleep(0.05)
     start["t"] = float(rospy.get_param("/trigno_sim/session_start"))
