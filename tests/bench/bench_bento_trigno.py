@@ -26,7 +26,7 @@ import time
 import xmlrpc.client
 
 import numpy as np
-from private_roslaunch import PrivateLaunch, process_cpu_seconds
+from private_roslaunch import PrivateLaunch, emulated_trigno_nodes, process_cpu_seconds
 from rospkg import RosPack
 
 from bento_controller.emg_config import load_mapping, save_mapping
@@ -34,24 +34,15 @@ from bento_controller.emg_config import load_mapping, save_mapping
 FRAME_S = 27 / 2000.0
 BICEPS_AND_TRICEPS = [1, 2, 3, 4]
 
-LAUNCH = """<launch>
-  <node pkg="delsys_trigno" type="trigno_sim" name="trigno_sim">
-    <rosparam command="load" file="$(find delsys_trigno)/config/trigno_sim.yaml"/>
-    <param name="command_port" value="0"/>
-    <param name="emg_port" value="0"/>
-    <param name="acc_port" value="0"/>
-    <param name="im_emg_port" value="0"/>
-    <param name="im_aux_port" value="0"/>
-  </node>
-  <node pkg="delsys_trigno" type="trigno" name="trigno">
-    <rosparam command="load" file="$(find delsys_trigno)/config/trigno.yaml"/>
-    <param name="ports_param" value="/trigno_sim/bound_ports"/>
-  </node>
-  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno">
+LAUNCH = (
+    "<launch>\n"
+    + emulated_trigno_nodes()
+    + """  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno">
     <param name="config_file" value="{config_file}"/>
   </node>
 </launch>
 """
+)
 
 
 def summary(name: str, values_s) -> str:

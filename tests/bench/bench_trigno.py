@@ -24,7 +24,7 @@ import time
 import xmlrpc.client
 
 import numpy as np
-from private_roslaunch import PrivateLaunch, process_cpu_seconds, thread_cpu_seconds
+from private_roslaunch import PrivateLaunch, emulated_trigno_nodes, process_cpu_seconds, thread_cpu_seconds
 
 from delsys_trigno.sim_signal import COUNTER_AUX_STEP, COUNTER_EMG_STEP, counter_values
 from delsys_trigno.streamer import StreamerConfig, TrignoStreamer
@@ -124,23 +124,13 @@ def bench_client(duration: float) -> None:
     report("client", "ACC 48 ch", acc, sent["acc"] * 2, elapsed, -1)
 
 
-LAUNCH = """<launch>
-  <node pkg="delsys_trigno" type="trigno_sim" name="trigno_sim">
-    <rosparam command="load" file="$(find delsys_trigno)/config/trigno_sim.yaml"/>
-    <rosparam param="sensors">{sensors}</rosparam>
-    <param name="signal" value="counter"/>
-    <param name="command_port" value="0"/>
-    <param name="emg_port" value="0"/>
-    <param name="acc_port" value="0"/>
-    <param name="im_emg_port" value="0"/>
-    <param name="im_aux_port" value="0"/>
-  </node>
-  <node pkg="delsys_trigno" type="trigno" name="trigno">
-    <rosparam command="load" file="$(find delsys_trigno)/config/trigno.yaml"/>
-    <param name="ports_param" value="/trigno_sim/bound_ports"/>
-  </node>
-</launch>
-"""
+LAUNCH = (
+    "<launch>\n"
+    + emulated_trigno_nodes(
+        '\n    <rosparam param="sensors">{sensors}</rosparam>\n    <param name="signal" value="counter"/>'
+    )
+    + "</launch>\n"
+)
 
 
 def bench_node(duration: float) -> int:

@@ -15,6 +15,24 @@ import tempfile
 import time
 
 
+def emulated_trigno_nodes(sim_params: str = "") -> str:
+    """Launch XML for trigno_sim on free ports and the trigno node that finds them (no <launch> tag).
+
+    ``sim_params`` is extra XML inside the trigno_sim node, e.g. a signal or a sensor list.
+    """
+    ports = "".join(
+        f'\n    <param name="{name}" value="0"/>'
+        for name in ("command_port", "emg_port", "acc_port", "im_emg_port", "im_aux_port")
+    )
+    return f"""  <node pkg="delsys_trigno" type="trigno_sim" name="trigno_sim">
+    <rosparam command="load" file="$(find delsys_trigno)/config/trigno_sim.yaml"/>{sim_params}{ports}
+  </node>
+  <node pkg="delsys_trigno" type="trigno" name="trigno">
+    <rosparam command="load" file="$(find delsys_trigno)/config/trigno.yaml"/>
+    <param name="ports_param" value="/trigno_sim/bound_ports"/>
+  </node>
+"""
+
 def free_port() -> int:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
