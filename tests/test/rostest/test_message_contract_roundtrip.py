@@ -21,9 +21,10 @@ class MessageContractRoundTrip(unittest.TestCase):
 
     def test_relay_preserves_message_type_identity(self) -> None:
         # A subscriber with the wrong md5 never connects: the relay must republish the exact type.
+        topic_types = dict(rospy.get_published_topics())
         for type_name, node in RELAY_NODES.items():
-            topic_types = dict(rospy.get_published_topics())
-            self.assertEqual(topic_types.get(f"/{node}/output", type_name), type_name)
+            with self.subTest(type=type_name):
+                self.assertEqual(topic_types.get(f"/{node}/output"), type_name)
 
     @staticmethod
     def _send_through_relay(node: str, message: object, timeout: float = 20.0) -> object:
