@@ -45,7 +45,8 @@ apt_install() {
 }
 
 # Python libraries that must match the ROS Python's numpy ABI come from the distribution.
-common_packages=(python3-venv python3-pip python3-numpy python3-scipy python3-matplotlib python3-serial python3-yaml)
+common_packages=(python3-venv python3-pip python3-numpy python3-scipy python3-matplotlib python3-serial python3-yaml
+  python3-jsonschema)
 
 if [ -f /opt/ros/noetic/setup.bash ]; then
   log "ROS: using the existing ROS Noetic installation in /opt/ros/noetic"

@@ -1,0 +1,200 @@
+"""Configuration validation for every package of the stack: one way to say what a file must hold.
+
+A configuration is checked in two passes that report together: a JSON Schema (Draft 7) says the
+structure, the types and the ranges; small Python rules say what a schema cannot (``min`` below
+``max``, an id used twice). Every problem is reported at once, in the order of the file, each naming
+the file and the key, so a bad file is fixed in one pass.
+
+jsonschema is packaged by Debian bookworm (4.10) and by Ubuntu 20.04 for ROS Noetic (3.2). Only
+Draft 7 features that both versions share are used, and the messages are worded here rather than
+taken from the library, so they read the same on both. A subschema may carry its own wording in a
+``message`` keyword (``{value!r}`` is the offending value); jsonschema ignores unknown keywords.
+Non-finite numbers (``.nan``, ``.inf`` in YAML) are refused everywhere: no setting of this stack
+means "infinite".
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence, Tuple, Union
+
+import jsonschema
+import yaml
+
+Path = Tuple[Union[str, int], ...]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a configuration, at ``path`` (keys and list indices from the root)."""
+
+    path: Path
+    message: str
+
+
+Rule = Callable[[Any], Iterable[Problem]]
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot be used; ``problems`` lists every reason, in the order of the file."""
+
+    def __init__(self, problems: Sequence[str] | str, source: str | None = None,
+                 what: str = "configuration"):
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
+        self.source = source
+        head = f"invalid {what}" + (f" {source}" if source else "")
+        super().__init__(head + ":\n  " + "\n  ".join(self.problems))
+
+
+def read_yaml_mapping(path: str | os.PathLike, what: str = "configuration") -> dict:
+    """The mapping in a YAML file; a missing, unreadable or malformed file is a ConfigError naming it."""
+    try:
+        with open(path) as stream:
+            data = yaml.safe_load(stream)
+    except OSError as error:
+        raise ConfigError([f"cannot read it: {error.strerror}"], str(path), what) from error
+    except yaml.YAMLError as error:
+        raise ConfigError([f"not valid YAML: {error}"], str(path), what) from error
+    if not isinstance(data, dict):
+        raise ConfigError([f"must be a mapping, got {type(data).__name__}"], str(path), what)
+    return data
+
+
+def validate(data: Any, schema: Mapping[str, Any], rules: Sequence[Rule] = ()) -> list[str]:
+    """Every problem of ``data`` against ``schema`` and ``rules``, worded and in document order.
+
+    Rules run even where the schema found problems (a duplicate id is still reported when the other
+    joint with that id has an error of its own), so they must not assume the types the schema checks.
+    """
+    problems = list(schema_problems(data, schema))
+    for rule in rules:
+        problems.extend(rule(data))
+    problems.extend(_non_finite(data, ()))
+    unique: dict[tuple, Problem] = {}
+    for problem in problems:
+        unique.setdefault((problem.path, problem.message), problem)
+    ordered = sorted(unique.values(), key=lambda p: document_position(data, p.path))
+    return [format_problem(data, p) for p in ordered]
+
+
+def check(data: Any, schema: Mapping[str, Any], rules: Sequence[Rule] = (), source: str | None = None,
+          what: str = "configuration") -> None:
+    """Raise a ConfigError listing every problem of ``data``; return quietly when there is none."""
+    problems = validate(data, schema, rules)
+    if problems:
+        raise ConfigError(problems, source, what)
+
+
+def schema_problems(data: Any, schema: Mapping[str, Any]) -> Iterator[Problem]:
+    """The schema's findings as Problems, one per missing or unknown key."""
+    validator = jsonschema.Draft7Validator(schema)
+    for error in validator.iter_errors(data):
+        yield from _problems_of(error)
+
+
+def _problems_of(error: Any) -> Iterator[Problem]:
+    path: Path = tuple(error.absolute_path)
+    kind, expected, value = error.validator, error.validator_value, error.instance
+    own = error.schema.get("message") if isinstance(error.schema, Mapping) else None
+    if kind == "required":
+        for key in expected:
+            if isinstance(value, Mapping) and key not in value:
+                yield Problem((*path, key), "missing")
+        return
+    if kind == "additionalProperties" and isinstance(value, Mapping):
+        known = set(error.schema.get("properties", {}))
+        for key in value:
+            if key not in known:
+                yield Problem((*path, key), "unknown key")
+        return
+    if own:
+        yield Problem(path, own.format(value=value))
+        return
+    yield Problem(path, _wording(kind, expected, value) or error.message)
+
+
+_TYPE_NAMES = {"integer": "an integer", "number": "a number", "string": "a string",
+               "boolean": "true or false", "array": "a list", "object": "a mapping", "null": "null"}
+
+
+def _wording(kind: str, expected: Any, value: Any) -> str | None:
+    if kind == "type":
+        names = [expected] if isinstance(expected, str) else list(expected)
+        return f"must be {' or '.join(_TYPE_NAMES.get(n, n) for n in names)}, got {value!r}"
+    if kind == "enum":
+        return f"{value!r} is not one of {', '.join(repr(e) for e in expected)}"
+    if kind == "const":
+        return f"must be {expected!r}, got {value!r}"
+    if kind == "minimum":
+        return f"must be at least {expected}, got {value!r}"
+    if kind == "maximum":
+        return f"must be at most {expected}, got {value!r}"
+    if kind == "exclusiveMinimum":
+        return f"must be above {expected}, got {value!r}"
+    if kind == "exclusiveMaximum":
+        return f"must be below {expected}, got {value!r}"
+    if kind == "multipleOf":
+        return f"must be a multiple of {expected}, got {value!r}"
+    if kind == "minItems":
+        return f"must have at least {expected} entries, got {len(value)}"
+    if kind == "maxItems":
+        return f"must have at most {expected} entries, got {len(value)}"
+    if kind == "minLength":
+        return "must not be empty" if expected == 1 else f"must be at least {expected} characters long"
+    if kind == "pattern":
+        return f"{value!r} does not match {expected!r}"
+    if kind == "uniqueItems":
+        return "must not repeat an entry"
+    return None
+
+
+def _non_finite(data: Any, path: Path) -> Iterator[Problem]:
+    if isinstance(data, float) and not math.isfinite(data):
+        yield Problem(path, f"must be a finite number, got {data!r}")
+    elif isinstance(data, Mapping):
+        for key, value in data.items():
+            yield from _non_finite(value, (*path, key))
+    elif isinstance(data, (list, tuple)):
+        for index, value in enumerate(data):
+            yield from _non_finite(value, (*path, index))
+
+
+def document_position(data: Any, path: Path) -> tuple:
+    """A sort key that puts ``path`` where it stands in the file; a missing key sorts after its siblings."""
+    key: list[int] = []
+    node = data
+    for step in path:
+        if isinstance(node, Mapping):
+            keys = list(node)
+            key.append(keys.index(step) if step in node else len(keys))
+            node = node.get(step)
+        elif isinstance(node, (list, tuple)) and isinstance(step, int) and 0 <= step < len(node):
+            key.append(step)
+            node = node[step]
+        else:
+            key.append(1 << 30)
+            node = None
+    return tuple(key)
+
+
+def describe(data: Any, path: Path) -> str:
+    """``joints[2] (wrist_rotation).min``: list entries that have a name are shown with it."""
+    text = ""
+    node = data
+    for step in path:
+        if isinstance(step, int):
+            text += f"[{step}]"
+            node = node[step] if isinstance(node, (list, tuple)) and 0 <= step < len(node) else None
+            name = node.get("name") if isinstance(node, Mapping) else None
+            if isinstance(name, str) and name:
+                text += f" ({name})"
+        else:
+            text += ("." if text else "") + str(step)
+            node = node.get(step) if isinstance(node, Mapping) else None
+    return text or "(top level)"
+
+
+def format_problem(data: Any, problem: Problem) -> str:
+    return f"{describe(data, problem.path)}: {problem.message}"
