@@ -35,11 +35,11 @@ WORKSPACE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__fi
 CONFIG_DIR = os.path.join(WORKSPACE, "src", "bento_controller", "config")
 sys.path.insert(0, os.path.join(WORKSPACE, "src", "bento_controller", "src"))
 
-from bento_controller.bus import ServoBus  # noqa: E402
-from bento_controller.commands import POSITION, VELOCITY  # noqa: E402
 from bento_controller.config import load_arm_config  # noqa: E402
-from bento_controller.dynamixel_sim import DynamixelSim  # noqa: E402
-from bento_controller.servo_link import wire_limit  # noqa: E402
+from bento_controller.driver.bus import ServoBusDriver  # noqa: E402
+from bento_controller.driver.commands import POSITION, VELOCITY  # noqa: E402
+from bento_controller.driver.servo_link import wire_limit  # noqa: E402
+from bento_controller.emulator.dynamixel_sim import DynamixelSim  # noqa: E402
 
 
 def arm_data(name: str, **bus) -> dict:
@@ -63,7 +63,7 @@ def cycle_rate(tmp: str, config: str, delay_us: int, seconds: float) -> None:
     link = os.path.join(tmp, f"ttyRATE_{config}_{delay_us}")
     with DynamixelSim.from_arm_config(data, link=link, return_delay_us=delay_us):
         arm = load_arm_config(data).with_port(link)
-        bus = ServoBus(arm)
+        bus = ServoBusDriver(arm)
         bus.connect(timeout=5.0)
         bus.start()
         try:
@@ -83,7 +83,7 @@ def command_latency(tmp: str, config: str, seconds: float) -> None:
     link = os.path.join(tmp, f"ttyLAT_{config}")
     with DynamixelSim.from_arm_config(data, link=link, return_delay_us=0):
         arm = load_arm_config(data).with_port(link)
-        bus = ServoBus(arm)
+        bus = ServoBusDriver(arm)
         bus.connect(timeout=5.0)
         bus.start()
         try:
@@ -152,8 +152,9 @@ def node_checks(tmp: str, seconds: float) -> None:
                 yaml.safe_dump(data, stream)
             # The emulator in its own process, as the arm is: it must not share the listener's GIL.
             emulator = subprocess.Popen(
-                [sys.executable, "-m", "bento_controller.dynamixel_sim", "--config", config, "--link", link,
-                 "--return-delay-us", "0"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                [sys.executable, "-m", "bento_controller.emulator.dynamixel_sim", "--config", config,
+                 "--link", link, "--return-delay-us", "0"],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                 env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
             try:
                 rospy.set_param("/bento_controller/bus", data["bus"])

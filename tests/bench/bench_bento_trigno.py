@@ -29,7 +29,7 @@ import numpy as np
 from private_roslaunch import PrivateLaunch, emulated_trigno_nodes, process_cpu_seconds
 from rospkg import RosPack
 
-from bento_controller.emg_config import load_mapping, save_mapping
+from bento_controller.mapping.emg_config import load_mapping, save_mapping
 
 FRAME_S = 27 / 2000.0
 BICEPS_AND_TRICEPS = [1, 2, 3, 4]

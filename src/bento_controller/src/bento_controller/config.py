@@ -38,8 +38,9 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
         tolerance: 0.02           # |position - goal| that counts as reached [rad]
 
 The parameter server cannot hold null, so optional keys are left out there rather than set to null.
-Every problem found is reported at once, each naming the joint (or ``bus``) and what is wrong, so a
-bad file is fixed in one pass rather than one error per start-up.
+Validation is ``bento_common.validation``'s: :data:`ARM_SCHEMA` for structure, types and ranges,
+:data:`ARM_RULES` for what relates two keys (min below max, an id used twice). Every problem is
+listed at once, in the order of the file, so a bad file is fixed in one pass.
 """
 
 from __future__ import annotations
@@ -47,12 +48,15 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Iterator, Mapping
 
-import yaml
-
+from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping
 from bento_controller import control_table
 
+__all__ = ["ARM_RULES", "ARM_SCHEMA", "VELOCITY_BOUND", "ArmConfig", "BusConfig", "ConfigError",
+           "JointConfig", "load_arm_config", "read_arm_file", "validate_arm"]
+
+WHAT = "arm configuration"
 PROTOCOLS = control_table.PROTOCOLS
 SHUTDOWN_BEHAVIOURS = ("hold", "torque_off")
 # Rates the SDK's PortHandler accepts (anything else makes setBaudRate fail).
@@ -76,17 +80,153 @@ BUS_DEFAULTS: dict[str, Any] = {
     "comm_timeout": None,
     "reconnect_backoff": [0.1, 2.0],
 }
-BUS_REQUIRED = ("port", "baud", "protocol", "loop_rate", "publish_rate", "shutdown", "watchdog_timeout")
-JOINT_REQUIRED = ("name", "id", "model", "min", "max", "direction", "offset", "max_velocity",
-                  "default_speed", "tolerance")
+
+_NUMBER = {"type": "number"}
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_TICK = {"type": "integer", "minimum": TICKS_MIN, "maximum": TICKS_MAX,
+         "message": f"{{value!r}} is outside {TICKS_MIN}-{TICKS_MAX} ticks"}
+
+BUS_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["port", "baud", "protocol", "loop_rate", "publish_rate", "shutdown", "watchdog_timeout"],
+    "additionalProperties": False,
+    "properties": {
+        "port": {"type": "string", "minLength": 1, "message": "must be a device path, got {value!r}"},
+        "baud": {"type": "integer", "enum": list(BAUD_RATES),
+                 "message": "{value!r} is not one of " + ", ".join(str(b) for b in BAUD_RATES)},
+        # "2.0" as a string too: a launch-file <param> gives strings.
+        "protocol": {"enum": [*PROTOCOLS, *(f"{p:.1f}" for p in PROTOCOLS)],
+                     "message": "{value!r} is not 1.0 or 2.0"},
+        "loop_rate": _POSITIVE,
+        "publish_rate": _POSITIVE,
+        "diagnostics_rate": _POSITIVE,
+        "return_delay_us": {"type": ["integer", "null"], "minimum": 0, "maximum": RETURN_DELAY_MAX_US,
+                            "multipleOf": 2, "message": "{value!r} must be null or an even number of "
+                            f"microseconds in 0-{RETURN_DELAY_MAX_US}"},
+        "shutdown": {"enum": list(SHUTDOWN_BEHAVIOURS)},
+        "watchdog_timeout": _POSITIVE,
+        "torque_on_start": {"type": "boolean"},
+        "torque_on_speed": {"type": "number", "exclusiveMinimum": 0, "maximum": VELOCITY_BOUND},
+        "temperature_warn": _NUMBER,
+        "temperature_error": _NUMBER,
+        "comm_timeout": {"type": ["number", "null"], "exclusiveMinimum": 0,
+                         "message": "{value!r} must be null or a positive number of seconds"},
+        "reconnect_backoff": {"type": "array", "minItems": 2, "maxItems": 2, "items": _POSITIVE,
+                              "message": "{value!r} must be [first, longest] seconds, both positive"},
+    },
+}
+
+JOINT_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["name", "id", "model", "min", "max", "direction", "offset", "max_velocity",
+                 "default_speed", "tolerance"],
+    "additionalProperties": False,
+    "properties": {
+        "name": {"type": "string", "minLength": 1, "message": "must be a non-empty string, got {value!r}"},
+        "id": {"type": "integer", "minimum": ID_MIN, "maximum": ID_MAX,
+               "message": f"{{value!r}} is not an integer in {ID_MIN}-{ID_MAX}"},
+        "model": {"type": "string"},  # the known names and their spellings: _known_models
+        "min": _TICK,
+        "max": _TICK,
+        "direction": {"type": "integer", "enum": [1, -1], "message": "{value!r} is not 1 or -1"},
+        "offset": {"type": "number", "message": "{value!r} is not a number of radians"},
+        "max_velocity": {"type": "number", "exclusiveMinimum": 0, "maximum": VELOCITY_BOUND,
+                         "message": f"{{value!r}} must be above 0 and at most {VELOCITY_BOUND} rad/s"},
+        "default_speed": {"type": "number", "exclusiveMinimum": 0,
+                          "message": "{value!r} must be a positive number of rad/s"},
+        "tolerance": {"type": "number", "exclusiveMinimum": 0,
+                      "message": "{value!r} must be a positive number of radians"},
+    },
+}
+
+ARM_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["bus", "joints"],
+    "additionalProperties": False,
+    "properties": {
+        "bus": BUS_SCHEMA,
+        "joints": {"type": "array", "minItems": 1, "items": JOINT_SCHEMA,
+                   "message": "must be a non-empty list of joints"},
+    },
+}
 
 
-class ConfigError(ValueError):
-    """The arm configuration cannot be used; ``problems`` lists every reason."""
+def _real(value: Any) -> bool:
+    """A number the schema accepted (rules run on unchecked data too, so they test types themselves)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
-    def __init__(self, problems: Sequence[str]):
-        self.problems = list(problems)
-        super().__init__("invalid arm configuration:\n  " + "\n  ".join(self.problems))
+
+def _bus_rules(data: Any) -> Iterator[Problem]:
+    bus = data.get("bus") if isinstance(data, Mapping) else None
+    if not isinstance(bus, Mapping):
+        return
+    loop, publish = bus.get("loop_rate"), bus.get("publish_rate")
+    if _real(loop) and _real(publish) and publish > loop:
+        yield Problem(("bus", "publish_rate"), f"{publish} is above loop_rate {loop}")
+    warn = bus.get("temperature_warn", BUS_DEFAULTS["temperature_warn"])
+    error = bus.get("temperature_error", BUS_DEFAULTS["temperature_error"])
+    if _real(warn) and _real(error) and warn > error:
+        yield Problem(("bus", "temperature_warn"), f"{warn} is above temperature_error {error}")
+    backoff = bus.get("reconnect_backoff")
+    if isinstance(backoff, list) and len(backoff) == 2 and all(_real(b) for b in backoff) \
+            and backoff[0] > backoff[1]:
+        yield Problem(("bus", "reconnect_backoff"), f"first {backoff[0]} is above longest {backoff[1]}")
+
+
+def _joints(data: Any) -> list[tuple[int, Mapping[str, Any]]]:
+    joints = data.get("joints") if isinstance(data, Mapping) else None
+    if not isinstance(joints, list):
+        return []
+    return [(index, joint) for index, joint in enumerate(joints) if isinstance(joint, Mapping)]
+
+
+def _joint_rules(data: Any) -> Iterator[Problem]:
+    for index, joint in _joints(data):
+        low, high = joint.get("min"), joint.get("max")
+        if isinstance(low, int) and isinstance(high, int) and low >= high:
+            yield Problem(("joints", index, "min"), f"{low} is not below max {high}")
+        speed, cap = joint.get("default_speed"), joint.get("max_velocity")
+        if _real(speed) and _real(cap) and cap > 0 and speed > cap:
+            yield Problem(("joints", index, "default_speed"), f"{speed} is above max_velocity {cap}")
+        model = joint.get("model")
+        if isinstance(model, str):
+            try:
+                control_table.normalize_model(model)
+            except ValueError:
+                yield Problem(("joints", index, "model"),
+                              f"unknown model {model!r} (known: {', '.join(control_table.MODELS)})")
+
+
+def _label(index: int, joint: Mapping[str, Any]) -> str:
+    name = joint.get("name")
+    return f"joints[{index}]" + (f" ({name})" if isinstance(name, str) and name else "")
+
+
+def _unique_rules(data: Any) -> Iterator[Problem]:
+    """A second joint with the same name or id, whatever else is wrong with either of them."""
+    for key in ("name", "id"):
+        first: dict[Any, tuple[int, Mapping[str, Any]]] = {}
+        for index, joint in _joints(data):
+            value = joint.get(key)
+            if isinstance(value, bool) or not isinstance(value, (str, int)):
+                continue
+            if value in first:
+                other = _label(*first[value])
+                yield Problem(("joints", index, key), f"duplicate {key} {value!r} (also {other})")
+            else:
+                first[value] = (index, joint)
+
+
+ARM_RULES = (_bus_rules, _joint_rules, _unique_rules)
+
+
+def validate_arm(data: Any, source: str | None = None) -> None:
+    """Raise a ConfigError listing every problem of an arm configuration, in file order."""
+    check(data, ARM_SCHEMA, ARM_RULES, source=source, what=WHAT)
+
+
+def read_arm_file(path: str | os.PathLike) -> dict:
+    return read_yaml_mapping(path, WHAT)
 
 
 @dataclass(frozen=True)
@@ -144,7 +284,11 @@ class ArmConfig:
 
     def with_port(self, port: str) -> ArmConfig:
         """The same arm on another serial device (launch-file override, emulator pty)."""
-        bus = BusConfig(**{**self.bus.__dict__, "port": port})
+        return self.with_bus(port=port)
+
+    def with_bus(self, **changes: Any) -> ArmConfig:
+        """The same arm with some bus settings changed (launch-file overrides)."""
+        bus = BusConfig(**{**self.bus.__dict__, **changes})
         return ArmConfig(bus=bus, joints=self.joints)
 
 
@@ -152,183 +296,30 @@ def load_arm_config(source: str | os.PathLike | Mapping[str, Any]) -> ArmConfig:
     """Read and validate an arm configuration from a YAML path or an already-parsed mapping."""
     if isinstance(source, Mapping):
         data: Any = source
+        name = None
     else:
-        try:
-            with open(source) as stream:
-                data = yaml.safe_load(stream)
-        except OSError as exc:
-            raise ConfigError([f"cannot read {source}: {exc.strerror}"]) from exc
-        except yaml.YAMLError as exc:
-            raise ConfigError([f"{source} is not valid YAML: {exc}"]) from exc
-    if not isinstance(data, Mapping):
-        raise ConfigError(["the configuration must be a mapping with 'bus' and 'joints'"])
-    problems: list[str] = []
-    bus = _parse_bus(data.get("bus"), problems)
-    joints = _parse_joints(data.get("joints"), problems)
-    if problems:
-        raise ConfigError(problems)
-    assert bus is not None
-    return ArmConfig(bus=bus, joints=tuple(joints))
-
-
-def _number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _integer(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _check_keys(where: str, entry: Mapping[str, Any], required: Sequence[str],
-                optional: Sequence[str], problems: list[str]) -> bool:
-    missing = [k for k in required if k not in entry]
-    unknown = sorted(str(k) for k in entry if k not in required and k not in optional)
-    for key in missing:
-        problems.append(f"{where}: missing field '{key}'")
-    for key in unknown:
-        problems.append(f"{where}: unknown field '{key}'")
-    return not missing
-
-
-def _parse_bus(entry: Any, problems: list[str]) -> BusConfig | None:
-    if not isinstance(entry, Mapping):
-        problems.append("bus: missing or not a mapping")
-        return None
-    if not _check_keys("bus", entry, BUS_REQUIRED, tuple(BUS_DEFAULTS), problems):
-        return None
-    values = {**BUS_DEFAULTS, **entry}
-    start = len(problems)
-
-    def bad(message: str) -> None:
-        problems.append(f"bus: {message}")
-
-    if not isinstance(values["port"], str) or not values["port"]:
-        bad(f"port must be a device path, got {values['port']!r}")
-    if values["baud"] not in BAUD_RATES or not _integer(values["baud"]):
-        bad(f"baud {values['baud']!r} is not one of {', '.join(str(b) for b in BAUD_RATES)}")
-    protocol = values["protocol"]
-    if isinstance(protocol, str):
-        try:
-            protocol = float(protocol)
-        except ValueError:
-            protocol = None
-    if not _number(protocol) or float(protocol) not in PROTOCOLS:
-        bad(f"protocol {values['protocol']!r} is not 1.0 or 2.0")
-    for key in ("loop_rate", "publish_rate", "diagnostics_rate", "watchdog_timeout", "torque_on_speed"):
-        if not _number(values[key]) or values[key] <= 0:
-            bad(f"{key} must be a positive number, got {values[key]!r}")
-    if (_number(values["loop_rate"]) and _number(values["publish_rate"])
-            and values["publish_rate"] > values["loop_rate"]):
-        bad(f"publish_rate {values['publish_rate']} is above loop_rate {values['loop_rate']}")
-    if _number(values["torque_on_speed"]) and values["torque_on_speed"] > VELOCITY_BOUND:
-        bad(f"torque_on_speed {values['torque_on_speed']} rad/s is above {VELOCITY_BOUND} rad/s")
-    if values["shutdown"] not in SHUTDOWN_BEHAVIOURS:
-        bad(f"shutdown {values['shutdown']!r} is not one of {', '.join(SHUTDOWN_BEHAVIOURS)}")
-    delay = values["return_delay_us"]
-    if delay is not None and (not _integer(delay) or not 0 <= delay <= RETURN_DELAY_MAX_US or delay % 2):
-        bad(f"return_delay_us {delay!r} must be null or an even number of microseconds in "
-            f"0-{RETURN_DELAY_MAX_US}")
-    if not isinstance(values["torque_on_start"], bool):
-        bad(f"torque_on_start must be true or false, got {values['torque_on_start']!r}")
-    for key in ("temperature_warn", "temperature_error"):
-        if not _number(values[key]):
-            bad(f"{key} must be a number, got {values[key]!r}")
-    if (_number(values["temperature_warn"]) and _number(values["temperature_error"])
-            and values["temperature_warn"] > values["temperature_error"]):
-        bad("temperature_warn is above temperature_error")
-    timeout = values["comm_timeout"]
-    if timeout is not None and (not _number(timeout) or timeout <= 0):
-        bad(f"comm_timeout {timeout!r} must be null or a positive number of seconds")
-    backoff = values["reconnect_backoff"]
-    if (not isinstance(backoff, (list, tuple)) or len(backoff) != 2 or not all(_number(b) for b in backoff)
-            or not 0 < backoff[0] <= backoff[1]):
-        bad(f"reconnect_backoff {backoff!r} must be [first, longest] seconds with 0 < first <= longest")
-    if len(problems) > start:
-        return None
-    return BusConfig(
-        port=values["port"], baud=int(values["baud"]), protocol=float(protocol),
-        loop_rate=float(values["loop_rate"]), publish_rate=float(values["publish_rate"]),
-        shutdown=values["shutdown"], watchdog_timeout=float(values["watchdog_timeout"]),
-        diagnostics_rate=float(values["diagnostics_rate"]),
-        return_delay_us=None if delay is None else int(delay),
-        torque_on_start=values["torque_on_start"],
-        torque_on_speed=float(values["torque_on_speed"]),
-        temperature_warn=float(values["temperature_warn"]),
-        temperature_error=float(values["temperature_error"]),
-        comm_timeout=None if timeout is None else float(timeout),
-        reconnect_backoff=(float(backoff[0]), float(backoff[1])),
-    )
-
-
-def _parse_joints(entries: Any, problems: list[str]) -> list[JointConfig]:
-    if not isinstance(entries, (list, tuple)) or not entries:
-        problems.append("joints: missing, empty or not a list")
-        return []
-    joints: list[JointConfig] = []
-    names: dict[str, int] = {}
-    ids: dict[int, str] = {}
-    for index, entry in enumerate(entries):
-        label = f"joint #{index + 1}"
-        if not isinstance(entry, Mapping):
-            problems.append(f"{label}: not a mapping")
-            continue
-        if isinstance(entry.get("name"), str) and entry["name"]:
-            label = f"joint '{entry['name']}'"
-        joint = _parse_joint(label, entry, problems)
-        if joint is None:
-            continue
-        if joint.name in names:
-            problems.append(f"{label}: duplicate name (also joint #{names[joint.name] + 1})")
-        else:
-            names[joint.name] = index
-        if joint.id in ids:
-            problems.append(f"{label}: duplicate id {joint.id} (also joint '{ids[joint.id]}')")
-        else:
-            ids[joint.id] = joint.name
-        joints.append(joint)
-    return joints
-
-
-def _parse_joint(label: str, entry: Mapping[str, Any], problems: list[str]) -> JointConfig | None:
-    if not _check_keys(label, entry, JOINT_REQUIRED, (), problems):
-        return None
-    start = len(problems)
-
-    def bad(message: str) -> None:
-        problems.append(f"{label}: {message}")
-
-    if not isinstance(entry["name"], str) or not entry["name"]:
-        bad(f"name must be a non-empty string, got {entry['name']!r}")
-    if not _integer(entry["id"]) or not ID_MIN <= entry["id"] <= ID_MAX:
-        bad(f"id {entry['id']!r} is not an integer in {ID_MIN}-{ID_MAX}")
-    try:
-        model = control_table.normalize_model(entry["model"])
-    except ValueError:
-        model = None
-        bad(f"unknown model {entry['model']!r} (known: {', '.join(control_table.MODELS)})")
-    for key in ("min", "max"):
-        if not _integer(entry[key]) or not TICKS_MIN <= entry[key] <= TICKS_MAX:
-            bad(f"{key} {entry[key]!r} is outside {TICKS_MIN}-{TICKS_MAX} ticks")
-    if _integer(entry["min"]) and _integer(entry["max"]) and entry["min"] >= entry["max"]:
-        bad(f"min {entry['min']} is not below max {entry['max']}")
-    if entry["direction"] not in (1, -1) or isinstance(entry["direction"], bool):
-        bad(f"direction {entry['direction']!r} is not 1 or -1")
-    if not _number(entry["offset"]):
-        bad(f"offset {entry['offset']!r} is not a finite number of radians")
-    max_velocity = entry["max_velocity"]
-    if not _number(max_velocity) or not 0 < max_velocity <= VELOCITY_BOUND:
-        bad(f"max_velocity {max_velocity!r} must be above 0 and at most {VELOCITY_BOUND} rad/s")
-    speed = entry["default_speed"]
-    if not _number(speed) or speed <= 0:
-        bad(f"default_speed {speed!r} must be a positive number of rad/s")
-    elif _number(max_velocity) and speed > max_velocity:
-        bad(f"default_speed {speed} is above max_velocity {max_velocity}")
-    if not _number(entry["tolerance"]) or entry["tolerance"] <= 0:
-        bad(f"tolerance {entry['tolerance']!r} must be a positive number of radians")
-    if len(problems) > start:
-        return None
-    return JointConfig(
-        name=entry["name"], id=int(entry["id"]), model=model, min=int(entry["min"]), max=int(entry["max"]),
-        direction=int(entry["direction"]), offset=float(entry["offset"]),
-        max_velocity=float(max_velocity), default_speed=float(speed), tolerance=float(entry["tolerance"]),
+        data = read_arm_file(source)
+        name = str(source)
+    validate_arm(data, name)
+    bus = {**BUS_DEFAULTS, **data["bus"]}
+    delay, timeout, backoff = bus["return_delay_us"], bus["comm_timeout"], bus["reconnect_backoff"]
+    return ArmConfig(
+        bus=BusConfig(
+            port=bus["port"], baud=int(bus["baud"]), protocol=float(bus["protocol"]),
+            loop_rate=float(bus["loop_rate"]), publish_rate=float(bus["publish_rate"]),
+            shutdown=bus["shutdown"], watchdog_timeout=float(bus["watchdog_timeout"]),
+            diagnostics_rate=float(bus["diagnostics_rate"]),
+            return_delay_us=None if delay is None else int(delay),
+            torque_on_start=bus["torque_on_start"], torque_on_speed=float(bus["torque_on_speed"]),
+            temperature_warn=float(bus["temperature_warn"]),
+            temperature_error=float(bus["temperature_error"]),
+            comm_timeout=None if timeout is None else float(timeout),
+            reconnect_backoff=(float(backoff[0]), float(backoff[1]))),
+        joints=tuple(
+            JointConfig(
+                name=j["name"], id=int(j["id"]), model=control_table.normalize_model(j["model"]),
+                min=int(j["min"]), max=int(j["max"]), direction=int(j["direction"]),
+                offset=float(j["offset"]), max_velocity=float(j["max_velocity"]),
+                default_speed=float(j["default_speed"]), tolerance=float(j["tolerance"]))
+            for j in data["joints"]),
     )

@@ -25,7 +25,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
 from bento_controller.config import load_arm_config
-from bento_controller.dynamixel_sim import DynamixelSim
+from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.msg import JointCommand, MotorStateArray
 from bento_controller.units import rad_to_ticks
 

@@ -7,13 +7,13 @@ import os
 import numpy as np
 import pytest
 
-from bento_controller.bento_trigno import (
+from bento_controller.mapping.emg_config import load_mapping
+from bento_controller.mapping.trigno_loop import (
     TrignoCommandLoop,
     apply_reconfigure,
     channel_slots,
     reconfigure_values,
 )
-from bento_controller.emg_config import load_mapping
 
 PRESET = os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_trigno.yaml")
 RATE = 2000.0

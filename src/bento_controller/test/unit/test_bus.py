@@ -12,11 +12,11 @@ import pytest
 import yaml
 
 from bento_controller import control_table as ct
-from bento_controller.bus import PublishSchedule, ServoBus, StartupError
-from bento_controller.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
 from bento_controller.config import load_arm_config
-from bento_controller.dynamixel_sim import DynamixelSim
-from bento_controller.servo_link import wire_limit
+from bento_controller.driver.bus import PublishSchedule, ServoBusDriver, StartupError
+from bento_controller.driver.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
+from bento_controller.driver.servo_link import wire_limit
+from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.units import rad_to_ticks
 
 CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
@@ -41,7 +41,7 @@ def _data(path: str) -> dict:
 
 @pytest.fixture
 def rig(tmp_path):
-    """rig(config) -> (sim, bus): an emulator on a pty link and a connected, running ServoBus."""
+    """rig(config) -> (sim, bus): an emulator on a pty link and a connected, running ServoBusDriver."""
     made = []
 
     def make(config=BENTO, sim_config=None, return_delay_us=0, start=True, **bus_overrides):
@@ -51,7 +51,7 @@ def rig(tmp_path):
         sim = DynamixelSim.from_arm_config(sim_config or data, link=link, return_delay_us=return_delay_us)
         sim.start()
         arm = load_arm_config(data).with_port(link)
-        bus = ServoBus(arm)
+        bus = ServoBusDriver(arm)
         made.append((sim, bus))
         if start:
             bus.connect(timeout=5.0)
@@ -64,7 +64,7 @@ def rig(tmp_path):
         sim.stop()
 
 
-def _servo(bus: ServoBus, name: str):
+def _servo(bus: ServoBusDriver, name: str):
     return bus.snapshot().servos[bus.arm.names.index(name)]
 
 

@@ -5,20 +5,20 @@ from __future__ import annotations
 import pytest
 
 from bento_controller import control_table as ct
-from bento_controller import protocol as pr
-from bento_controller.bus_emulator import ServoBus
-from bento_controller.servo_model import SimulatedServo
+from bento_controller.emulator import protocol as pr
+from bento_controller.emulator.bus_emulator import EmulatedServoBus
+from bento_controller.emulator.servo_model import SimulatedServo
 
 
-def make_bus(protocol: float, ids=(1, 2, 3), delay_us: int = 0) -> ServoBus:
+def make_bus(protocol: float, ids=(1, 2, 3), delay_us: int = 0) -> EmulatedServoBus:
     servos = [
         SimulatedServo("MX-28", servo_id=i, protocol=protocol, return_delay_us=delay_us, baud=1000000)
         for i in ids
     ]
-    return ServoBus(servos, protocol, 1000000)
+    return EmulatedServoBus(servos, protocol, 1000000)
 
 
-def ask(bus: ServoBus, packet_id: int, instruction: int, params: bytes = b""):
+def ask(bus: EmulatedServoBus, packet_id: int, instruction: int, params: bytes = b""):
     raw = pr.encode_instruction(bus.protocol, packet_id, instruction, params)
     replies = bus.handle(pr.decode_packet(bus.protocol, raw))
     return [pr.decode_packet(bus.protocol, r.data, status=True) for r in replies], replies
@@ -123,6 +123,6 @@ def test_refused_read_answers_with_the_error_and_zeros(protocol):
 
 def test_bus_refuses_mixed_protocols_and_duplicate_ids():
     with pytest.raises(ValueError):
-        ServoBus([SimulatedServo("MX-28", protocol=2.0)], 1.0)
+        EmulatedServoBus([SimulatedServo("MX-28", protocol=2.0)], 1.0)
     with pytest.raises(ValueError):
-        ServoBus([SimulatedServo("MX-28", servo_id=1), SimulatedServo("MX-64", servo_id=1)], 1.0)
+        EmulatedServoBus([SimulatedServo("MX-28", servo_id=1), SimulatedServo("MX-64", servo_id=1)], 1.0)

@@ -6,7 +6,8 @@ import re
 import pytest
 
 from bento_controller import control_table
-from bento_controller.commands import (
+from bento_controller.config import load_arm_config
+from bento_controller.driver.commands import (
     HOLD,
     POSITION,
     POSITION_VELOCITY,
@@ -15,7 +16,6 @@ from bento_controller.commands import (
     CommandState,
     parse_command,
 )
-from bento_controller.config import load_arm_config
 from bento_controller.units import rad_s_per_unit, rad_to_ticks
 
 ARM = load_arm_config(os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_arm.yaml"))

@@ -56,31 +56,47 @@ def test_with_port_changes_only_the_port() -> None:
 
 
 @pytest.mark.parametrize("field, value, expected", [
-    ("model", "AX-12", "joint 'elbow_flexion': unknown model 'AX-12'"),
-    ("min", -1, "joint 'elbow_flexion': min -1 is outside 0-4095"),
-    ("max", 4096, "joint 'elbow_flexion': max 4096 is outside 0-4095"),
-    ("min", 2570, "joint 'elbow_flexion': min 2570 is not below max 2570"),
-    ("max_velocity", 2.5, "joint 'elbow_flexion': max_velocity 2.5"),
-    ("default_speed", 1.9, "joint 'elbow_flexion': default_speed 1.9 is above max_velocity"),
-    ("direction", 0, "joint 'elbow_flexion': direction 0"),
-    ("tolerance", 0, "joint 'elbow_flexion': tolerance 0"),
-    ("offset", float("nan"), "joint 'elbow_flexion': offset nan"),
-    ("id", 300, "joint 'elbow_flexion': id 300"),
+    ("model", "AX-12",
+     "joints[1] (elbow_flexion).model: unknown model 'AX-12' (known: MX-28, MX-64, MX-106)"),
+    ("min", -1, "joints[1] (elbow_flexion).min: -1 is outside 0-4095 ticks"),
+    ("max", 4096, "joints[1] (elbow_flexion).max: 4096 is outside 0-4095 ticks"),
+    ("min", 2570, "joints[1] (elbow_flexion).min: 2570 is not below max 2570"),
+    ("max_velocity", 2.5,
+     "joints[1] (elbow_flexion).max_velocity: 2.5 must be above 0 and at most 2.0 rad/s"),
+    ("default_speed", 1.9, "joints[1] (elbow_flexion).default_speed: 1.9 is above max_velocity 1.79"),
+    ("direction", 0, "joints[1] (elbow_flexion).direction: 0 is not 1 or -1"),
+    ("tolerance", 0, "joints[1] (elbow_flexion).tolerance: 0 must be a positive number of radians"),
+    ("offset", float("nan"), "joints[1] (elbow_flexion).offset: must be a finite number, got nan"),
+    ("id", 300, "joints[1] (elbow_flexion).id: 300 is not an integer in 1-252"),
+    ("id", True, "joints[1] (elbow_flexion).id: True is not an integer in 1-252"),
 ])
 def test_bad_joint_is_named(field: str, value, expected: str) -> None:
     data = _bento()
     data["joints"][1][field] = value
-    problems = _problems(data)
-    assert len(problems) == 1 and problems[0].startswith(expected), problems
+    assert _problems(data) == [expected]
 
 
 def test_duplicate_id_and_name() -> None:
     data = _bento()
     data["joints"][4]["id"] = 2
     data["joints"][3]["name"] = "wrist_rotation"
-    problems = _problems(data)
-    assert "joint 'hand': duplicate id 2 (also joint 'elbow_flexion')" in problems
-    assert any(p.startswith("joint 'wrist_rotation': duplicate name") for p in problems)
+    assert _problems(data) == [
+        "joints[3] (wrist_rotation).name: duplicate name 'wrist_rotation' (also joints[2] (wrist_rotation))",
+        "joints[4] (hand).id: duplicate id 2 (also joints[1] (elbow_flexion))",
+    ]
+
+
+def test_duplicate_id_is_listed_when_the_other_joint_has_its_own_error() -> None:
+    """Three problems, each reported, in the order of the file (the elbow also has id 2)."""
+    data = _bento()
+    data["joints"][1]["min"] = 2600
+    data["joints"][2]["model"] = "AX-12"
+    data["joints"][4]["id"] = 2
+    assert _problems(data) == [
+        "joints[1] (elbow_flexion).min: 2600 is not below max 2570",
+        "joints[2] (wrist_rotation).model: unknown model 'AX-12' (known: MX-28, MX-64, MX-106)",
+        "joints[4] (hand).id: duplicate id 2 (also joints[1] (elbow_flexion))",
+    ]
 
 
 def test_missing_and_unknown_fields() -> None:
@@ -88,19 +104,22 @@ def test_missing_and_unknown_fields() -> None:
     del data["joints"][0]["max"]
     data["joints"][2]["maxvelocity"] = 1.0
     del data["bus"]["port"]
-    problems = _problems(data)
-    assert "joint 'shoulder_rotation': missing field 'max'" in problems
-    assert "joint 'wrist_rotation': unknown field 'maxvelocity'" in problems
-    assert "bus: missing field 'port'" in problems
+    assert _problems(data) == [
+        "bus.port: missing",
+        "joints[0] (shoulder_rotation).max: missing",
+        "joints[2] (wrist_rotation).maxvelocity: unknown key",
+    ]
 
 
 @pytest.mark.parametrize("field, value, expected", [
-    ("protocol", 3.0, "bus: protocol 3.0"),
-    ("baud", 1234, "bus: baud 1234"),
-    ("shutdown", "drop", "bus: shutdown 'drop'"),
-    ("return_delay_us", 3, "bus: return_delay_us 3"),
-    ("publish_rate", 500, "bus: publish_rate 500 is above loop_rate"),
-    ("watchdog_timeout", 0, "bus: watchdog_timeout must be a positive"),
+    ("protocol", 3.0, "bus.protocol: 3.0 is not 1.0 or 2.0"),
+    ("baud", 1234, "bus.baud: 1234 is not one of 9600,"),
+    ("shutdown", "drop", "bus.shutdown: 'drop' is not one of 'hold', 'torque_off'"),
+    ("return_delay_us", 3, "bus.return_delay_us: 3 must be null or an even number of microseconds in 0-508"),
+    ("publish_rate", 500, "bus.publish_rate: 500 is above loop_rate 200"),
+    ("watchdog_timeout", 0, "bus.watchdog_timeout: must be above 0, got 0"),
+    ("temperature_warn", 90, "bus.temperature_warn: 90 is above temperature_error 80"),
+    ("reconnect_backoff", [2.0, 0.1], "bus.reconnect_backoff: first 2.0 is above longest 0.1"),
 ])
 def test_bad_bus_values(field: str, value, expected: str) -> None:
     data = _bento()
@@ -116,8 +135,21 @@ def test_every_problem_reported_at_once() -> None:
     assert len(_problems(data)) == 5
 
 
+def test_errors_name_the_file(tmp_path) -> None:
+    data = _bento()
+    data["joints"][1]["min"] = 2600
+    path = tmp_path / "arm.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as info:
+        load_arm_config(str(path))
+    assert str(info.value) == (f"invalid arm configuration {path}:\n"
+                               "  joints[1] (elbow_flexion).min: 2600 is not below max 2570")
+
+
 def test_not_a_mapping_and_unreadable(tmp_path) -> None:
-    assert _problems({"bus": copy.deepcopy(_bento()["bus"])}) == ["joints: missing, empty or not a list"]
+    assert _problems({"bus": copy.deepcopy(_bento()["bus"])}) == ["joints: missing"]
+    assert _problems({"bus": copy.deepcopy(_bento()["bus"]), "joints": []}) == [
+        "joints: must be a non-empty list of joints"]
     path = tmp_path / "broken.yaml"
     path.write_text("bus: [unclosed\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
@@ -130,3 +162,13 @@ def test_protocol_given_as_string() -> None:
     data = _bento()
     data["bus"]["protocol"] = "2.0"
     assert load_arm_config(data).bus.protocol == 2.0
+
+
+def test_optional_keys_fall_back_to_their_defaults() -> None:
+    data = _bento()
+    for key in ("diagnostics_rate", "return_delay_us", "torque_on_start", "torque_on_speed",
+                "temperature_warn", "temperature_error", "reconnect_backoff"):
+        data["bus"].pop(key, None)
+    bus = load_arm_config(data).bus
+    assert (bus.diagnostics_rate, bus.return_delay_us, bus.comm_timeout) == (1.0, None, None)
+    assert (bus.temperature_warn, bus.temperature_error, bus.reconnect_backoff) == (65.0, 80.0, (0.1, 2.0))

@@ -22,9 +22,9 @@ import serial
 dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
-from bento_controller import protocol as pr  # noqa: E402
-from bento_controller.dynamixel_sim import DynamixelSim, main, parse_fault  # noqa: E402
-from bento_controller.sim_process import DynamixelSimProcess  # noqa: E402
+from bento_controller.emulator import protocol as pr  # noqa: E402
+from bento_controller.emulator.dynamixel_sim import DynamixelSim, main, parse_fault  # noqa: E402
+from bento_controller.emulator.sim_process import DynamixelSimProcess  # noqa: E402
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
 BENTO = str(CONFIG_DIR / "bento_arm.yaml")
@@ -409,7 +409,7 @@ def test_cli_serves_until_interrupted(link, stop_signal):
         [
             sys.executable,
             "-m",
-            "bento_controller.dynamixel_sim",
+            "bento_controller.emulator.dynamixel_sim",
             "--config",
             MX2,
             "--link",

@@ -6,8 +6,9 @@ import os
 
 import pytest
 
-from bento_controller.emg_config import load_mapping, read_mapping_config, save_mapping
-from bento_controller.emg_mapping import DEFAULT_TAU, ConfigError
+from bento_common.validation import ConfigError
+from bento_controller.mapping.emg_config import load_mapping, read_mapping_config, save_mapping
+from bento_controller.mapping.emg_mapping import DEFAULT_TAU
 
 PRESET = os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_trigno.yaml")
 
@@ -52,8 +53,8 @@ def test_load_errors_name_the_file(tmp_path):
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_mapping(str(bad))
     bad.write_text("- 1\n- 2\n")
-    with pytest.raises(ConfigError, match="must be a YAML mapping"):
+    with pytest.raises(ConfigError, match="must be a mapping"):
         load_mapping(str(bad))
     bad.write_text("channels: []\ngroups: []\n")
-    with pytest.raises(ConfigError, match=r"bad\.yaml: channels: at least one"):
+    with pytest.raises(ConfigError, match=r"bad\.yaml:\n  channels: at least one"):
         load_mapping(str(bad))

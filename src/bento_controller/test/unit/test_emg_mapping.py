@@ -7,9 +7,9 @@ import copy
 import numpy as np
 import pytest
 
-from bento_controller.emg_mapping import (
+from bento_common.validation import ConfigError
+from bento_controller.mapping.emg_mapping import (
     DEFAULT_TAU,
-    ConfigError,
     EmgMapping,
     ExponentialMav,
     JointScale,
@@ -110,13 +110,13 @@ def test_reset_returns_to_rest():
 def test_make_filter_and_its_errors():
     assert isinstance(make_filter({"type": "window", "window": 200}, 2), WindowedMav)
     assert make_filter({}, 2).tau == DEFAULT_TAU
-    with pytest.raises(ConfigError, match=r"filter\.type"):
+    with pytest.raises(ConfigError, match=r"type: 'median' is not one of"):
         make_filter({"type": "median"}, 2)
-    with pytest.raises(ConfigError, match="tau"):
+    with pytest.raises(ConfigError, match=r"tau: must be in \(0, 1\], got 1.5"):
         make_filter({"type": "exponential", "tau": 1.5}, 2)
-    with pytest.raises(ConfigError, match="window"):
+    with pytest.raises(ConfigError, match="window: missing"):
         make_filter({"type": "window"}, 2)
-    with pytest.raises(ConfigError, match="unknown keys"):
+    with pytest.raises(ConfigError, match="size: unknown key"):
         make_filter({"type": "window", "window": 3, "size": 4}, 2)
 
 
@@ -222,30 +222,51 @@ def broken(path, value):
 
 
 @pytest.mark.parametrize(
-    "path, value, message",
+    "path, value, problem",
     [
-        (["channels"], KeyError, "missing 'channels'"),
-        (["channels"], [], "at least one"),
-        (["channels", 0, "gain"], KeyError, r"channels\[0\] is missing 'gain'"),
-        (["channels", 0, "gain"], -1.0, "gain must be > 0"),
-        (["channels", 0, "gain"], "high", r"channels\[0\].gain must be a number"),
-        (["channels", 0, "max"], 0.05, "must be greater than threshold"),
-        (["channels", 0, "threshold"], float("nan"), "must be finite"),
-        (["channels", 0, "sensor"], 17, "sensor must be a Trigno sensor number"),
-        (["channels", 0, "sensor"], 1.5, "must be an integer"),
-        (["channels", 1, "name"], "biceps_1", "duplicate channel names"),
-        (["channels", 0, "offset"], 0.0, "unknown keys"),
-        (["groups", 0, "positive"], ["biceps_3"], r"groups\[0\].positive names unknown channels"),
-        (["groups", 0, "joints", 0, "bound"], 0.0, "bound must be > 0"),
-        (["groups", 0, "joints"], [], "needs at least one joint"),
-        (["rate"], 0.0, "rate must be > 0"),
-        (["watchdog_timeout"], -1.0, "watchdog_timeout"),
-        (["filter"], {"type": "kalman"}, "filter.type"),
+        (["channels"], KeyError, "channels: missing"),
+        (["channels"], [], "channels: at least one EMG channel is needed"),
+        (["channels", 0, "gain"], KeyError, "channels[0] (biceps_1).gain: missing"),
+        (["channels", 0, "gain"], -1.0, "channels[0] (biceps_1).gain: must be above 0, got -1.0"),
+        (["channels", 0, "gain"], "high", "channels[0] (biceps_1).gain: must be a number, got 'high'"),
+        (["channels", 0, "max"], 0.05, "channels[0] (biceps_1).max: 0.05 must be greater than threshold 0.1"),
+        (["channels", 0, "threshold"], float("nan"),
+         "channels[0] (biceps_1).threshold: must be a finite number, got nan"),
+        (["channels", 0, "sensor"], 17,
+         "channels[0] (biceps_1).sensor: must be a Trigno sensor number 1-16, got 17"),
+        (["channels", 0, "sensor"], 1.5,
+         "channels[0] (biceps_1).sensor: must be a Trigno sensor number 1-16, got 1.5"),
+        (["channels", 1, "name"], "biceps_1",
+         "channels[1] (biceps_1).name: duplicate channel name 'biceps_1' (also channels[0])"),
+        (["channels", 0, "offset"], 0.0, "channels[0] (biceps_1).offset: unknown key"),
+        (["groups", 0, "positive"], ["biceps_3"], "groups[0] (elbow).positive: names unknown channels "
+         "['biceps_3'] (known: ['biceps_1', 'biceps_2', 'triceps_1', 'triceps_2'])"),
+        (["groups", 0, "joints", 0, "bound"], 0.0,
+         "groups[0] (elbow).joints[0] (elbow_flexion).bound: must be > 0 rad/s, got 0.0"),
+        (["groups", 0, "joints"], [], "groups[0] (elbow).joints: needs at least one joint"),
+        (["rate"], 0.0, "rate: must be > 0 Hz, got 0.0"),
+        (["watchdog_timeout"], -1.0, "watchdog_timeout: must be > 0 s, got -1.0"),
+        (["filter"], {"type": "kalman"}, "filter.type: 'kalman' is not one of 'exponential', 'window'"),
     ],
 )
-def test_config_validation_errors_are_clear(path, value, message):
-    with pytest.raises(ConfigError, match=message):
+def test_config_validation_errors_are_clear(path, value, problem):
+    with pytest.raises(ConfigError) as info:
         EmgMapping.from_config(broken(path, value))
+    assert info.value.problems[0] == problem, info.value.problems
+
+
+def test_every_mapping_problem_is_listed_in_file_order():
+    config = broken(["channels", 0, "gain"], -1.0)
+    config["channels"][2]["sensor"] = 17
+    config["groups"][0]["joints"][0]["bound"] = 0.0
+    with pytest.raises(ConfigError) as info:
+        EmgMapping.from_config(config, source="preset.yaml")
+    assert info.value.problems == [
+        "channels[0] (biceps_1).gain: must be above 0, got -1.0",
+        "channels[2] (triceps_1).sensor: must be a Trigno sensor number 1-16, got 17",
+        "groups[0] (elbow).joints[0] (elbow_flexion).bound: must be > 0 rad/s, got 0.0",
+    ]
+    assert str(info.value).startswith("invalid bento_trigno configuration preset.yaml:")
 
 
 def test_joint_in_two_groups_is_rejected():

@@ -6,7 +6,7 @@ import random
 
 import pytest
 
-from bento_controller import protocol as pr
+from bento_controller.emulator import protocol as pr
 
 
 def h(text: str) -> bytes:

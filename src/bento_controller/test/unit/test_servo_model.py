@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from bento_controller import control_table as ct
-from bento_controller.servo_model import (
+from bento_controller.emulator.servo_model import (
     ACCESS_DENIED,
     ACCESS_LIMIT,
     ACCESS_RANGE,

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .control_table import PROTOCOL_1, PROTOCOL_2, normalize_protocol
+from bento_controller.control_table import PROTOCOL_1, PROTOCOL_2, normalize_protocol
 
 # Instructions (the same codes on both protocols where both have them).
 PING = 0x01

@@ -12,7 +12,9 @@ from typing import Any
 
 import yaml
 
-from bento_controller.emg_mapping import ConfigError, EmgMapping
+from bento_common.validation import read_yaml_mapping
+from bento_controller.mapping.emg_mapping import EmgMapping
+from bento_controller.mapping.emg_schema import WHAT
 
 SAVED_HEADER = (
     "# bento_trigno mapping, saved by bento_trigno's ~save_config service (schema: docs/bento_trigno.md).\n"
@@ -21,25 +23,12 @@ SAVED_HEADER = (
 
 def read_mapping_config(path: str) -> dict[str, Any]:
     """The configuration dict in a YAML file; a missing, unreadable or malformed file is a ConfigError."""
-    try:
-        with open(path) as stream:
-            config = yaml.safe_load(stream)
-    except OSError as error:
-        raise ConfigError(f"cannot read bento_trigno configuration {path!r}: {error.strerror}") from error
-    except yaml.YAMLError as error:
-        raise ConfigError(f"bento_trigno configuration {path!r} is not valid YAML: {error}") from error
-    if not isinstance(config, dict):
-        raise ConfigError(f"bento_trigno configuration {path!r} must be a YAML mapping, got {config!r}")
-    return config
+    return read_yaml_mapping(path, WHAT)
 
 
 def load_mapping(path: str) -> EmgMapping:
-    """Read and validate a preset; the error names the file and the offending key."""
-    config = read_mapping_config(path)
-    try:
-        return EmgMapping.from_config(config)
-    except ConfigError as error:
-        raise ConfigError(f"{path}: {error}") from error
+    """Read and validate a preset; every problem is listed, each naming the file and the key."""
+    return EmgMapping.from_config(read_mapping_config(path), source=path)
 
 
 def save_mapping(path: str, mapping: EmgMapping) -> None:

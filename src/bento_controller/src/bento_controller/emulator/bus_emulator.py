@@ -1,11 +1,11 @@
 """The servo bus as a packet-in, replies-out machine: what a chain of MX servos answers, and when.
 
-It holds one :class:`~bento_controller.servo_model.SimulatedServo` per configured joint and answers
+It holds one :class:`~bento_controller.emulator.servo_model.SimulatedServo` per configured joint and answers
 decoded instruction packets the way the servos would on a shared half-duplex bus: broadcasts get
 no reply, BULK READ / SYNC READ replies come one status packet per listed ID in the listed order,
 an ID that is not on the bus never answers, and each reply carries the servo's Return Delay Time.
 Faults (a missing servo, dropped or corrupted replies, added latency, alarms) are injected here.
-There is no I/O and no clock in this module; :mod:`bento_controller.dynamixel_sim` puts it on a
+There is no I/O and no clock in this module; :mod:`bento_controller.emulator.dynamixel_sim` puts it on a
 pseudo-terminal and turns ``Reply.delay_s`` and the packet sizes into wire time.
 """
 
@@ -14,9 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
-from . import protocol as pr
-from .config import load_arm_config
-from .control_table import (
+from bento_controller.config import load_arm_config
+from bento_controller.control_table import (
     BROADCAST_ID,
     ERROR_CHECKSUM,
     ERROR_INSTRUCTION,
@@ -30,7 +29,8 @@ from .control_table import (
     PROTOCOL_1,
     normalize_protocol,
 )
-from .servo_model import ACCESS_DENIED, ACCESS_LIMIT, AccessError, SimulatedServo
+from bento_controller.emulator import protocol as pr
+from bento_controller.emulator.servo_model import ACCESS_DENIED, ACCESS_LIMIT, AccessError, SimulatedServo
 
 MAX_READ_REPLY = 240  # longest data a refused read is padded to (fits both protocols' status packets)
 STATUS_RETURN_PING_ONLY = 0
@@ -48,7 +48,7 @@ class Reply:
     delay_s: float
 
 
-class ServoBus:
+class EmulatedServoBus:
     """The servos on one bus plus its fault state; call :meth:`handle` for every instruction packet."""
 
     def __init__(self, servos: Sequence[SimulatedServo], protocol: object = PROTOCOL_1, baud: int = 1000000):
@@ -79,7 +79,7 @@ class ServoBus:
         config: Any,
         protocol: object | None = None,
         return_delay_us: int | None = None,
-    ) -> ServoBus:
+    ) -> EmulatedServoBus:
         """Servos for every joint of an arm configuration (a path, a mapping or an ``ArmConfig``).
 
         The joint limits become the EEPROM angle limits. ``return_delay_us`` sets every servo's

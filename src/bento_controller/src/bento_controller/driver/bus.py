@@ -3,7 +3,7 @@
 Each cycle reads every servo's state with one BULK READ (Protocol 1.0, Torque Limit..Temperature)
 or SYNC READ (2.0), then sends goal position and goal speed of every torque-enabled servo in one
 SYNC WRITE. A new command is also written as soon as it arrives, so it reaches the bus without
-waiting a whole cycle. The packets themselves are :mod:`bento_controller.servo_link`'s.
+waiting a whole cycle. The packets themselves are :mod:`bento_controller.driver.servo_link`'s.
 
 Faults: a servo that does not answer or answers garbage is counted and marked stale; an alarm
 (status error bits, or Torque Limit 0 after an alarm shutdown) latches its joint out of command
@@ -23,12 +23,12 @@ from typing import Callable, Sequence
 import dynamixel_sdk as sdk
 
 from bento_controller import control_table as ct
-from bento_controller.commands import CommandState
 from bento_controller.config import ArmConfig
-from bento_controller.servo_link import P1_ALARM_BITS, PORT_ERRORS, ServoLink, StartupError, StateReply
+from bento_controller.driver.commands import CommandState
+from bento_controller.driver.servo_link import P1_ALARM_BITS, PORT_ERRORS, ServoLink, StartupError, StateReply
 from bento_controller.units import load_fraction, rad_s_per_unit, ticks_to_rad, units_to_speed
 
-LOG = logging.getLogger("bento_controller.bus")
+LOG = logging.getLogger("bento_controller.driver.bus")
 
 # A servo is declared missing only after it has not answered for this long [s].
 _PING_WINDOW_S = 1.0
@@ -36,7 +36,7 @@ _REQUEST_TIMEOUT_S = 5.0
 _REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
 # StartupError is part of this module's interface: the node catches it from here.
-__all__ = ["BusSnapshot", "PublishSchedule", "ServoBus", "ServoState", "StartupError"]
+__all__ = ["BusSnapshot", "PublishSchedule", "ServoBusDriver", "ServoState", "StartupError"]
 
 
 class PublishSchedule:
@@ -122,7 +122,7 @@ class _Request:
     result: tuple[bool, str] = (False, "not run")
 
 
-class ServoBus:
+class ServoBusDriver:
     """Owns the serial port; every transaction happens on its thread, under ``lock``."""
 
     def __init__(self, arm: ArmConfig, on_publish: Callable[[BusSnapshot], None] | None = None,
@@ -521,7 +521,15 @@ class ServoBus:
                     break
 
     def _torque_off(self) -> tuple[bool, str]:
+        """Goal = present position on every servo, then Torque Enable 0.
+
+        A goal left where a command was heading (a limit, in VELOCITY mode) would drive the joint
+        there as soon as anything turns its torque back on.
+        """
         self._torque_wanted = False
+        self._read_state()
+        self.commands.hold(self._present())
+        self._write_goals(force=False)
         return self._write_torque_enable(False, f"torque off on {len(self.servos)} servos")
 
     def _write_torque_enable(self, enable: bool, done: str) -> tuple[bool, str]:

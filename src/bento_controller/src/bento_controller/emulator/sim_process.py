@@ -13,7 +13,7 @@ import signal
 import threading
 from typing import Any
 
-from .dynamixel_sim import DynamixelSim, EmulatedPort
+from bento_controller.emulator.dynamixel_sim import DynamixelSim, EmulatedPort
 
 
 class DynamixelSimProcess(EmulatedPort):

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from typing import Iterable
 
-from .control_table import (
+from bento_controller.control_table import (
     ALARMS,
     CENTER_TICK,
     ERROR_ANGLE_LIMIT,

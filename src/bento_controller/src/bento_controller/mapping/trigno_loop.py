@@ -14,7 +14,9 @@ from typing import Any, Mapping, MutableMapping, Sequence
 
 import numpy as np
 
-from bento_controller.emg_mapping import ConfigError, EmgMapping
+from bento_common.diagnostics import OK, WARN, Status
+from bento_common.validation import ConfigError
+from bento_controller.mapping.emg_mapping import EmgMapping
 
 _SLOT_PARAM = re.compile(r"^ch(\d+)_(gain|threshold|max)$")
 
@@ -45,6 +47,7 @@ class TrignoCommandLoop:
         self.live = False
         self.last_command: Command | None = None
         self._next_sample: int | None = None
+        self._rejected_at_last_status = 0
 
     def on_batch(
         self,
@@ -104,6 +107,35 @@ class TrignoCommandLoop:
         else:
             self.last_command = Command(names, np.zeros(len(names)), False, None)
         return self.last_command
+
+
+    def status(self, now: float) -> Status:
+        """The diagnostics entry at ``now``: WARN while EMG is missing or since batches were rejected."""
+        age = self.emg_age(now)
+        if self.live:
+            status = Status("bento_trigno: EMG mapping", OK, "proportional control active", "trigno")
+        elif age is None:
+            status = Status("bento_trigno: EMG mapping", WARN, "waiting for EMG on /trigno/emg", "trigno")
+        else:
+            status = Status("bento_trigno: EMG mapping", WARN, f"no EMG for {age:.1f} s: zero velocity",
+                            "trigno")
+        rejected = self.rejected - self._rejected_at_last_status
+        if rejected:
+            status.level = max(status.level, WARN)
+            status.message += f"; {rejected} EMG batches rejected"
+        self._rejected_at_last_status = self.rejected
+        for key, value in (("batches", self.batches), ("samples", self.samples),
+                           ("rejected batches", self.rejected), ("last rejection", self.last_error),
+                           ("sample counter discontinuities", self.discontinuities),
+                           ("watchdog trips", self.stalls),
+                           ("EMG age [s]", "none yet" if age is None else f"{age:.3f}")):
+            status.add(key, value)
+        for name, output in zip(self.mapping.channel_names, self.mapping.outputs()):
+            status.add(f"output {name}", f"{output:.3f}")
+        if self.last_command is not None:
+            for name, velocity in zip(self.last_command.names, self.last_command.velocities):
+                status.add(f"command {name} [rad/s]", f"{velocity:.3f}")
+        return status
 
 
 def channel_slots(config_defaults: Mapping[str, Any]) -> int:

@@ -10,7 +10,7 @@ The SDK polls its non-blocking port in a loop while it waits for a reply. Here e
 ``select`` instead, which keeps the driver's CPU use low and leaves the GIL to other threads of the
 process. Single-servo transactions are retried, flushing a late reply first, so a reply that missed
 its timeout is never taken for the answer to the next request. This module holds no policy (what
-to command, when to retry the port): :class:`bento_controller.bus.ServoBus` does.
+to command, when to retry the port): :class:`bento_controller.driver.bus.ServoBusDriver` does.
 """
 
 from __future__ import annotations

@@ -20,12 +20,19 @@ size gives the same result as processing it in one piece.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 from scipy.signal import lfilter
+
+from bento_common.validation import ConfigError
+from bento_controller.mapping.emg_schema import (
+    COMBINE_MODES,
+    channel_names,
+    validate_filter,
+    validate_mapping,
+)
 
 #: The thesis's exponential-average weight per EMG sample (2 kHz): a time constant of ~27 samples.
 DEFAULT_TAU = 0.037
@@ -34,12 +41,6 @@ DEFAULT_TAU = 0.037
 DEFAULT_RATE = 50.0
 DEFAULT_WATCHDOG_TIMEOUT = 0.1
 
-FILTER_TYPES = ("exponential", "window")
-COMBINE_MODES = ("mean", "max")
-
-
-class ConfigError(ValueError):
-    """A mapping configuration that cannot drive the arm safely; the message names the offending key."""
 
 
 def rectify(batch: np.ndarray) -> np.ndarray:
@@ -159,19 +160,10 @@ def make_filter(spec: Mapping[str, Any], n_channels: int) -> ExponentialMav | Wi
     ``{"type": "exponential", "tau": 0.037}`` (the thesis's default) or ``{"type": "window", "window": N}``
     (N samples; 200 samples is 100 ms at 2 kHz).
     """
-    if not isinstance(spec, Mapping):
-        raise ConfigError(f"filter must be a mapping with a 'type', got {spec!r}")
-    kind = spec.get("type", "exponential")
-    unknown = set(spec) - {"type", "tau", "window"}
-    if unknown:
-        raise ConfigError(f"filter has unknown keys {sorted(unknown)}")
-    if kind == "exponential":
-        return ExponentialMav(n_channels, _number(spec.get("tau", DEFAULT_TAU), "filter.tau"))
-    if kind == "window":
-        if "window" not in spec:
-            raise ConfigError("filter type 'window' needs 'window' (samples)")
-        return WindowedMav(n_channels, _number(spec["window"], "filter.window"))
-    raise ConfigError(f"filter.type must be one of {list(FILTER_TYPES)}, got {kind!r}")
+    validate_filter(spec)
+    if spec.get("type", "exponential") == "window":
+        return WindowedMav(n_channels, spec["window"])
+    return ExponentialMav(n_channels, float(spec.get("tau", DEFAULT_TAU)))
 
 
 def scale_to_unit(x: np.ndarray, threshold: np.ndarray, maximum: np.ndarray) -> np.ndarray:
@@ -186,15 +178,6 @@ def scale_to_unit(x: np.ndarray, threshold: np.ndarray, maximum: np.ndarray) -> 
     if np.any(maximum <= threshold):
         raise ValueError("scale_to_unit needs maximum > threshold")
     return np.clip((x - threshold) / (maximum - threshold), 0.0, 1.0)
-
-
-def _number(value: Any, key: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{key} must be a number, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number):
-        raise ConfigError(f"{key} must be finite, got {value!r}")
-    return number
 
 
 @dataclass
@@ -289,26 +272,6 @@ class ProportionalGroup:
         return np.clip(self._scales * self.drive(outputs), -self._bounds, self._bounds)
 
 
-_TOP_KEYS = {"rate", "watchdog_timeout", "filter", "channels", "groups"}
-_CHANNEL_KEYS = {"name", "sensor", "gain", "threshold", "max"}
-_GROUP_KEYS = {"name", "positive", "negative", "joints", "combine"}
-_JOINT_KEYS = {"name", "scale", "bound"}
-
-
-def _require(mapping: Any, keys: Sequence[str], where: str) -> None:
-    if not isinstance(mapping, Mapping):
-        raise ConfigError(f"{where} must be a mapping, got {mapping!r}")
-    missing = [k for k in keys if k not in mapping]
-    if missing:
-        raise ConfigError(f"{where} is missing {', '.join(repr(k) for k in missing)}")
-
-
-def _reject_unknown(mapping: Mapping[str, Any], allowed: set, where: str) -> None:
-    unknown = set(mapping) - allowed
-    if unknown:
-        raise ConfigError(f"{where} has unknown keys {sorted(unknown)} (allowed: {sorted(allowed)})")
-
-
 def _check_channels(channels: Sequence[ChannelSettings]) -> None:
     if not channels:
         raise ConfigError("channels: at least one EMG channel is needed")
@@ -318,16 +281,6 @@ def _check_channels(channels: Sequence[ChannelSettings]) -> None:
         raise ConfigError(f"channels: duplicate channel names {duplicates}")
     for channel in channels:
         channel.validate()
-
-
-def _name_list(value: Any, where: str) -> list[str]:
-    if isinstance(value, str):
-        return [value]
-    if value is None:
-        return []
-    if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
-        raise ConfigError(f"{where} must be a channel name or a list of channel names, got {value!r}")
-    return list(value)
 
 
 class EmgMapping:
@@ -372,80 +325,26 @@ class EmgMapping:
     # --- configuration -------------------------------------------------------------------------------
 
     @classmethod
-    def from_config(cls, config: Mapping[str, Any]) -> EmgMapping:
-        """Build and validate a mapping from a configuration dict; errors name the offending key."""
-        _require(config, ["channels", "groups"], "bento_trigno configuration")
-        _reject_unknown(config, _TOP_KEYS, "bento_trigno configuration")
-        if not isinstance(config["channels"], (list, tuple)):
-            raise ConfigError(f"channels must be a list, got {config['channels']!r}")
-        channels = []
-        for i, entry in enumerate(config["channels"]):
-            where = f"channels[{i}]"
-            _require(entry, sorted(_CHANNEL_KEYS), where)
-            _reject_unknown(entry, _CHANNEL_KEYS, where)
-            if not isinstance(entry["name"], str) or not entry["name"]:
-                raise ConfigError(f"{where}.name must be a non-empty string, got {entry['name']!r}")
-            sensor = entry["sensor"]
-            if isinstance(sensor, bool) or not isinstance(sensor, int):
-                raise ConfigError(f"{where}.sensor must be an integer 1-16, got {sensor!r}")
-            channels.append(
-                ChannelSettings(
-                    name=entry["name"],
-                    sensor=sensor,
-                    gain=_number(entry["gain"], where + ".gain"),
-                    threshold=_number(entry["threshold"], where + ".threshold"),
-                    maximum=_number(entry["max"], where + ".max"),
-                )
-            )
-        _check_channels(channels)
+    def from_config(cls, config: Mapping[str, Any], source: str | None = None) -> EmgMapping:
+        """Build a mapping from a configuration dict, after listing every problem of it at once."""
+        validate_mapping(config, source)
+        channels = [ChannelSettings(c["name"], c["sensor"], float(c["gain"]), float(c["threshold"]),
+                                    float(c["max"])) for c in config["channels"]]
         index = {c.name: i for i, c in enumerate(channels)}
-        if not isinstance(config["groups"], (list, tuple)):
-            raise ConfigError(f"groups must be a list, got {config['groups']!r}")
-        groups = []
-        for i, entry in enumerate(config["groups"]):
-            where = f"groups[{i}]"
-            _require(entry, ["name", "joints"], where)
-            _reject_unknown(entry, _GROUP_KEYS, where)
-            sides = {}
-            for side in ("positive", "negative"):
-                names = _name_list(entry.get(side), f"{where}.{side}")
-                unknown = [n for n in names if n not in index]
-                if unknown:
-                    raise ConfigError(
-                        f"{where}.{side} names unknown channels {unknown} (known: {sorted(index)})"
-                    )
-                sides[side] = [index[n] for n in names]
-            if not isinstance(entry["joints"], (list, tuple)):
-                raise ConfigError(f"{where}.joints must be a list, got {entry['joints']!r}")
-            joints = []
-            for k, joint in enumerate(entry["joints"]):
-                jwhere = f"{where}.joints[{k}]"
-                _require(joint, ["name", "scale", "bound"], jwhere)
-                _reject_unknown(joint, _JOINT_KEYS, jwhere)
-                bound = _number(joint["bound"], jwhere + ".bound")
-                if not bound > 0:
-                    raise ConfigError(f"{jwhere}.bound must be > 0 rad/s, got {joint['bound']!r}")
-                joints.append(
-                    JointScale(str(joint["name"]), _number(joint["scale"], jwhere + ".scale"), bound)
-                )
-            groups.append(
-                ProportionalGroup(
-                    name=str(entry["name"]),
-                    positive=sides["positive"],
-                    negative=sides["negative"],
-                    joints=joints,
-                    combine=entry.get("combine", "mean"),
-                )
+        groups = [
+            ProportionalGroup(
+                name=g["name"],
+                positive=[index[n] for n in channel_names(g.get("positive"))],
+                negative=[index[n] for n in channel_names(g.get("negative"))],
+                joints=[JointScale(j["name"], float(j["scale"]), float(j["bound"])) for j in g["joints"]],
+                combine=g.get("combine", "mean"),
             )
-        return cls(
-            channels,
-            groups,
-            filter_spec=config.get("filter", {"type": "exponential", "tau": DEFAULT_TAU}),
-            rate=_number(config.get("rate", DEFAULT_RATE), "rate"),
-            watchdog_timeout=_number(
-                config.get("watchdog_timeout", DEFAULT_WATCHDOG_TIMEOUT), "watchdog_timeout"
-            ),
-        )
+            for g in config["groups"]
+        ]
+        filter_spec = config.get("filter", {"type": "exponential", "tau": DEFAULT_TAU})
+        return cls(channels, groups, filter_spec=filter_spec,
+                   rate=float(config.get("rate", DEFAULT_RATE)),
+                   watchdog_timeout=float(config.get("watchdog_timeout", DEFAULT_WATCHDOG_TIMEOUT)))
 
     def to_config(self) -> dict[str, Any]:
         """The configuration dict of this mapping, with the current channel settings (for saving)."""
