@@ -12,16 +12,21 @@
   <arg name="shutdown" default="" doc="hold | torque_off at exit; empty: bus.shutdown of the configuration"/>
   <arg name="output" default="screen"/>
 
-  <node if="$(arg sim)" pkg="bento_controller" type="dynamixel_sim" name="dynamixel_sim" output="$(arg output)">
-    <rosparam command="load" file="$(arg config)"/>
+  <!-- clear_params: what an earlier launch on the same roscore left in a node's namespace (a key
+       since removed from the YAML, a typo since fixed) must not stay in force. Both nodes read the
+       YAML itself, whole, so ~reload_config after editing the file replaces the configuration. -->
+  <node if="$(arg sim)" pkg="bento_controller" type="dynamixel_sim" name="dynamixel_sim" output="$(arg output)"
+        clear_params="true">
+    <param name="config" value="$(arg config)"/>
     <param name="link" value="$(arg sim_link)"/>
   </node>
 
-  <node pkg="bento_controller" type="bento_controller" name="bento_controller" output="$(arg output)" required="true">
-    <rosparam command="load" file="$(arg config)"/>
+  <node pkg="bento_controller" type="bento_controller" name="bento_controller" output="$(arg output)" required="true"
+        clear_params="true">
+    <param name="config_file" value="$(arg config)"/>
     <param if="$(arg sim)" name="port" value="$(arg sim_link)"/>
     <param unless="$(arg sim)" name="port" value="$(arg port)"/>
     <param name="connect_timeout" value="$(arg connect_timeout)"/>
-    <param if="$(eval arg('shutdown') != '')" name="bus/shutdown" value="$(arg shutdown)"/>
+    <param name="shutdown" value="$(arg shutdown)"/>
   </node>
 </launch>

@@ -12,7 +12,10 @@
     <arg name="sim" value="true"/>
   </include>
 
-  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno" output="screen" required="false">
+  <!-- clear_params: gains and thresholds an earlier run left on the parameter server (and its
+       dynamic_reconfigure values) must not outlive it: the preset file is the truth at start-up. -->
+  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno" output="screen" required="false"
+        clear_params="true">
     <param name="config_file" value="$(arg config)"/>
     <param name="save_file" value="$(arg save_file)"/>
   </node>

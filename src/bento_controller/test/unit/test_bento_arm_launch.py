@@ -11,9 +11,9 @@ import os
 import signal
 import socket
 import subprocess
-import time
-
 import pytest
+import yaml
+from bento_common.waiting import wait_for
 
 roslaunch = pytest.importorskip("roslaunch.config")
 xmlloader = pytest.importorskip("roslaunch.xmlloader")
@@ -43,12 +43,27 @@ def load(*args: str):
 def test_arguments_pick_the_nodes_and_parameters():
     nodes, params = load()
     assert nodes == ["bento_controller"]
-    assert params["/bento_controller/bus/shutdown"] == "hold"
+    assert params["/bento_controller/config_file"].endswith("config/bento_arm.yaml")
+    assert params["/bento_controller/shutdown"] == ""
     assert params["/bento_controller/port"] == ""
     nodes, params = load("sim:=true", "sim_link:=/dev/null/tty", "shutdown:=torque_off")
     assert nodes == ["bento_controller", "dynamixel_sim"]
     assert params["/bento_controller/port"] == params["/dynamixel_sim/link"] == "/dev/null/tty"
-    assert params["/bento_controller/bus/shutdown"] == "torque_off"
+    assert params["/bento_controller/shutdown"] == "torque_off"
+    assert params["/dynamixel_sim/config"] == params["/bento_controller/config_file"]
+
+
+@pytest.mark.parametrize("launch", ["bento_arm.launch", "bento_trigno.launch", "emg_control.launch"])
+def test_every_node_that_reads_a_yaml_starts_from_a_clean_namespace(launch: str):
+    """clear_params on every node given a YAML: nothing of an earlier launch survives into this one."""
+    needs_workspace()
+    config = roslaunch.ROSLaunchConfig()
+    path = os.path.join(os.path.dirname(LAUNCH), launch)
+    xmlloader.XmlLoader().load(path, config, argv=["roslaunch", "sim:=true"], verbose=False)
+    ours = [n for n in config.nodes if n.package == "bento_controller"]
+    assert ours
+    cleared = {ns.strip("/") for ns in config.clear_params}
+    assert {n.name for n in ours} <= cleared, config.clear_params
 
 
 def free_port() -> int:
@@ -63,12 +78,7 @@ def read_text(path: str) -> str:
 
 
 def wait_for_text(path: str, text: str, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if text in read_text(path):
-            return True
-        time.sleep(0.2)
-    return False
+    return wait_for(lambda: text in read_text(path), f"{text!r} in {path}", timeout, interval=0.2)
 
 
 @pytest.mark.parametrize("behaviour, logged", [
@@ -98,3 +108,61 @@ def test_sim_launch_stops_cleanly(tmp_path, behaviour: str, logged: str):
     assert "dynamixel_sim: stopping after" in text, text
     problems = [line for line in text.splitlines() if "[ERROR]" in line or "[WARN]" in line]
     assert problems == [], text
+
+
+def start_roscore(tmp_path, env):
+    port = int(env["ROS_MASTER_URI"].rsplit(":", 1)[1])
+    core = subprocess.Popen(["roscore", "-p", str(port)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.STDOUT, env=env)
+    rosgraph = pytest.importorskip("rosgraph")
+    master = rosgraph.Master("/test", master_uri=env["ROS_MASTER_URI"])
+
+    def up() -> bool:
+        try:
+            master.getPid()
+            return True
+        except OSError:
+            return False
+
+    wait_for(up, "the roscore", START_TIMEOUT, interval=0.2)
+    return core
+
+
+def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path):
+    """A typo in the first launch's YAML, fixed before the second: the second must start."""
+    needs_workspace()
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with open(shipped) as stream:
+        data = yaml.safe_load(stream)
+    good, bad = tmp_path / "good.yaml", tmp_path / "typo.yaml"
+    good.write_text(yaml.safe_dump(data))
+    data["bus"]["comm_timout"] = 0.01
+    bad.write_text(yaml.safe_dump(data))
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=str(tmp_path))
+    core = start_roscore(tmp_path, env)
+    try:
+        def launch(config, output):
+            with open(output, "w") as out:
+                return subprocess.Popen(
+                    ["roslaunch", "bento_controller", "bento_arm.launch", "sim:=true", f"config:={config}",
+                     f"sim_link:={tmp_path / 'ttyBENTO'}"], stdout=out, stderr=subprocess.STDOUT, env=env)
+
+        first = launch(bad, tmp_path / "first.out")
+        first.wait(timeout=START_TIMEOUT)  # the required driver refuses the file, roslaunch ends
+        text = read_text(str(tmp_path / "first.out"))
+        assert "bus.comm_timout: unknown key" in text, text
+        assert "exit code 2" in text, text
+        second = launch(good, tmp_path / "second.out")
+        try:
+            assert wait_for_text(str(tmp_path / "second.out"), "shutdown behaviour: hold", START_TIMEOUT), \
+                read_text(str(tmp_path / "second.out"))
+            second.send_signal(signal.SIGINT)
+            assert second.wait(timeout=STOP_TIMEOUT) == 0
+        finally:
+            if second.poll() is None:
+                second.kill()
+                second.wait()
+        assert "comm_timout" not in read_text(str(tmp_path / "second.out"))
+    finally:
+        core.send_signal(signal.SIGINT)
+        core.wait(timeout=STOP_TIMEOUT)
