@@ -11,8 +11,10 @@ import os
 import signal
 import socket
 import subprocess
+
 import pytest
 import yaml
+
 from bento_common.waiting import wait_for
 
 roslaunch = pytest.importorskip("roslaunch.config")

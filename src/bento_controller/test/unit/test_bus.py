@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import inspect
 import os
-import time
-from typing import Callable
 
 import dynamixel_sdk
 import pytest
 import yaml
 
+from bento_common.waiting import wait_for
 from bento_controller import control_table as ct
 from bento_controller.config import load_arm_config
 from bento_controller.driver.bus import PublishSchedule, ServoBusDriver, StartupError
@@ -22,16 +21,6 @@ from bento_controller.units import rad_to_ticks
 CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
 BENTO = os.path.join(CONFIG_DIR, "bento_arm.yaml")
 MX2 = os.path.join(CONFIG_DIR, "mx2_arm.yaml")
-TIMEOUT = 10.0  # generous: the machine may be loaded
-
-
-def wait_for(condition: Callable[[], bool], timeout: float = TIMEOUT) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(0.01)
-    return condition()
 
 
 def _data(path: str) -> dict:
@@ -71,7 +60,7 @@ def _servo(bus: ServoBusDriver, name: str):
 @pytest.mark.parametrize("config", [BENTO, MX2])
 def test_reads_every_servo_with_its_model(rig, config: str) -> None:
     sim, bus = rig(config)
-    assert wait_for(lambda: bus.snapshot().cycles > 20)
+    assert wait_for(lambda: bus.snapshot().cycles > 20, "bus.snapshot().cycles > 20")
     snap = bus.snapshot()
     for servo, joint in zip(snap.servos, bus.arm.joints):
         assert not servo.stale and servo.comm_errors == 0
@@ -88,8 +77,10 @@ def test_position_command_reaches_the_target(rig, config: str) -> None:
     bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION_VELOCITY], [0.3, 0.5], [0.0, 1.5])
     goal_elbow, goal_hand = rad_to_ticks(0.3), rad_to_ticks(0.5)
     assert wait_for(lambda: abs(sim.bus.servo(2).present_position - goal_elbow) <= 2
-                    and abs(sim.bus.servo(5).present_position - goal_hand) <= 2)
-    assert wait_for(lambda: _servo(bus, "elbow_flexion").reached and _servo(bus, "hand").reached)
+                    and abs(sim.bus.servo(5).present_position - goal_hand) <= 2,
+                    "abs(sim.bus.servo(2).present_position - goal_elbow) <= 2 and abs(si...")
+    assert wait_for(lambda: _servo(bus, "elbow_flexion").reached and _servo(bus, "hand").reached,
+                    "_servo(bus, 'elbow_flexion').reached and _servo(bus, 'hand').reached")
     assert sim.bus.servo(2).goal_speed == round(0.54 / (bus.speed_unit))
 
 
@@ -101,10 +92,12 @@ def test_velocity_runs_to_the_limit_direction_then_watchdog_holds(rig) -> None:
         bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
         return servo.goal_position == 3328
 
-    assert wait_for(moving_up)
+    assert wait_for(moving_up, "moving_up")
     # Never repeated from here on: the watchdog stops the joint short of the limit.
-    assert wait_for(lambda: _servo(bus, "wrist_flexion").mode == "HOLD")
-    assert wait_for(lambda: servo.goal_position < 3328 and not servo.moving)
+    assert wait_for(lambda: _servo(bus, "wrist_flexion").mode == "HOLD",
+                    "_servo(bus, 'wrist_flexion').mode == 'HOLD'")
+    assert wait_for(lambda: servo.goal_position < 3328 and not servo.moving,
+                    "servo.goal_position < 3328 and not servo.moving")
     assert 2048 < servo.present_position < 3328
     assert bus.snapshot().watchdog_expiries >= 1
 
@@ -116,8 +109,10 @@ def test_bad_command_moves_nothing(rig) -> None:
         bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION], [0.2, float("nan")], [])
     with pytest.raises(CommandRejectedError):
         bus.submit(["elbow"], [POSITION], [0.2], [])
-    time.sleep(0.1)
-    assert [s.goal_position for s in sim.bus.servos] == before
+    # A good command after the bad ones: once it is on the bus, the bad ones would have been too.
+    bus.submit(["shoulder_rotation"], [POSITION], [0.2], [])
+    wait_for(lambda: sim.bus.servo(1).goal_position == rad_to_ticks(0.2), "the later good command")
+    assert [s.goal_position for s in sim.bus.servos][1:] == before[1:]
     assert bus.snapshot().rejected == 2
 
 
@@ -146,44 +141,50 @@ def test_return_delay_written_at_start_up(rig) -> None:
 def test_dropped_and_corrupt_replies_are_counted_and_marked_stale(rig) -> None:
     sim, bus = rig(BENTO)
     sim.inject("drop", servo_id=3, count=-1)
-    assert wait_for(lambda: _servo(bus, "wrist_rotation").timeouts >= 3)
+    assert wait_for(lambda: _servo(bus, "wrist_rotation").timeouts >= 3,
+                    "_servo(bus, 'wrist_rotation').timeouts >= 3")
     snap = bus.snapshot()
     assert snap.servos[2].stale
     assert not any(s.stale for i, s in enumerate(snap.servos) if i != 2)
     sim.inject("clear")
     sim.inject("corrupt", servo_id=5, count=3)
-    assert wait_for(lambda: _servo(bus, "hand").corrupt == 3)
-    assert wait_for(lambda: not _servo(bus, "hand").stale and not _servo(bus, "wrist_rotation").stale)
+    assert wait_for(lambda: _servo(bus, "hand").corrupt == 3, "_servo(bus, 'hand').corrupt == 3")
+    assert wait_for(lambda: not _servo(bus, "hand").stale and not _servo(bus, "wrist_rotation").stale,
+                    "not _servo(bus, 'hand').stale and not _servo(bus, 'wrist_rotation')...")
 
 
 def test_alarm_latches_the_joint_until_it_clears(rig) -> None:
     sim, bus = rig(BENTO)
     sim.inject("alarm", servo_id=2, alarm="overload")
-    assert wait_for(lambda: _servo(bus, "elbow_flexion").alarm)
+    assert wait_for(lambda: _servo(bus, "elbow_flexion").alarm, "_servo(bus, 'elbow_flexion').alarm")
     servo = _servo(bus, "elbow_flexion")
     assert "overload" in servo.alarm_reasons and servo.torque_limit == 0
     latched = bus.submit(["elbow_flexion", "hand"], [POSITION, POSITION], [0.4, 0.4], [])
     assert latched == ["elbow_flexion"]
-    assert wait_for(lambda: sim.bus.servo(5).goal_position == rad_to_ticks(0.4))
+    assert wait_for(lambda: sim.bus.servo(5).goal_position == rad_to_ticks(0.4),
+                    "sim.bus.servo(5).goal_position == rad_to_ticks(0.4)")
     assert sim.bus.servo(2).goal_position != rad_to_ticks(0.4)  # written in the same sync write
     sim.inject("clear_alarm", servo_id=2)
     ok, message = bus.torque_enable(True)  # restores Torque Limit after the shutdown
     assert ok, message
-    assert wait_for(lambda: not _servo(bus, "elbow_flexion").alarm)
+    assert wait_for(lambda: not _servo(bus, "elbow_flexion").alarm, "not _servo(bus, 'elbow_flexion').alarm")
     bus.submit(["elbow_flexion"], [POSITION], [0.4], [])
-    assert wait_for(lambda: sim.bus.servo(2).goal_position == rad_to_ticks(0.4))
+    assert wait_for(lambda: sim.bus.servo(2).goal_position == rad_to_ticks(0.4),
+                    "sim.bus.servo(2).goal_position == rad_to_ticks(0.4)")
 
 
 def test_p2_alarm_shutdown_and_reboot_on_torque_on(rig) -> None:
     sim, bus = rig(MX2)
     sim.inject("alarm", servo_id=3, alarm="overheat")
-    assert wait_for(lambda: _servo(bus, "wrist_rotation").alarm)
+    assert wait_for(lambda: _servo(bus, "wrist_rotation").alarm, "_servo(bus, 'wrist_rotation').alarm")
     assert "overheating" in _servo(bus, "wrist_rotation").alarm_reasons
-    assert wait_for(lambda: not _servo(bus, "wrist_rotation").torque_enabled)  # the shutdown cut torque
+    assert wait_for(lambda: not _servo(bus, "wrist_rotation").torque_enabled,
+                    "not _servo(bus, 'wrist_rotation').torque_enabled")  # the shutdown cut torque
     sim.inject("clear_alarm", servo_id=3)
     ok, message = bus.torque_enable(True)
     assert ok, message
-    assert wait_for(lambda: not _servo(bus, "wrist_rotation").alarm)
+    assert wait_for(lambda: not _servo(bus, "wrist_rotation").alarm,
+                    "not _servo(bus, 'wrist_rotation').alarm")
     assert sim.bus.servo(3).torque_enabled
 
 
@@ -192,7 +193,10 @@ def test_torque_off_stops_goal_writes_and_torque_on_holds(rig) -> None:
     ok, _ = bus.torque_enable(False)
     assert ok and not any(s.torque_enabled for s in sim.bus.servos)
     bus.submit(["shoulder_rotation"], [POSITION], [0.5], [])
-    time.sleep(0.1)
+    cycles = bus.snapshot().cycles
+    # Three full cycles (each ends with the sync write) after the command: none wrote it.
+    wait_for(lambda: bus.snapshot().cycles >= cycles + 3, "three bus cycles after the command")
+    assert _servo(bus, "shoulder_rotation").mode == "POSITION"  # taken, only not written
     assert sim.bus.servo(1).goal_position != rad_to_ticks(0.5)
     ok, _ = bus.torque_enable(True)
     assert ok and all(s.torque_enabled for s in sim.bus.servos)
@@ -204,35 +208,63 @@ def test_vanished_port_reconnects_and_resumes(rig) -> None:
     sim, bus = rig(BENTO, reconnect_backoff=[0.05, 0.2])
     bus.submit(["hand"], [VELOCITY], [], [0.5])
     sim.inject("vanish", value=0.5)
-    assert wait_for(lambda: not bus.snapshot().connected)
+    assert wait_for(lambda: not bus.snapshot().connected, "not bus.snapshot().connected")
     assert bus.snapshot().servos[4].stale
-    assert wait_for(lambda: bus.snapshot().connected and bus.snapshot().reconnects == 1)
-    assert wait_for(lambda: not any(s.stale for s in bus.snapshot().servos))
+    assert wait_for(lambda: bus.snapshot().connected and bus.snapshot().reconnects == 1,
+                    "bus.snapshot().connected and bus.snapshot().reconnects == 1")
+    assert wait_for(lambda: not any(s.stale for s in bus.snapshot().servos),
+                    "not any(s.stale for s in bus.snapshot().servos)")
     assert _servo(bus, "hand").mode == "HOLD"  # no stale command resumes after a reconnect
     bus.submit(["hand"], [POSITION], [0.3], [])
-    assert wait_for(lambda: abs(sim.bus.servo(5).present_position - rad_to_ticks(0.3)) <= 2)
+    assert wait_for(lambda: abs(sim.bus.servo(5).present_position - rad_to_ticks(0.3)) <= 2,
+                    "abs(sim.bus.servo(5).present_position - rad_to_ticks(0.3)) <= 2")
 
 
 def test_torque_switched_off_stays_off_after_a_reconnect(rig) -> None:
     sim, bus = rig(BENTO, reconnect_backoff=[0.05, 0.2])
     assert bus.torque_enable(False)[0]
     sim.inject("vanish", value=0.3)
-    assert wait_for(lambda: not bus.snapshot().connected)
-    assert wait_for(lambda: bus.snapshot().connected and not any(s.stale for s in bus.snapshot().servos))
+    assert wait_for(lambda: not bus.snapshot().connected, "not bus.snapshot().connected")
+    assert wait_for(lambda: bus.snapshot().connected and not any(s.stale for s in bus.snapshot().servos),
+                    "bus.snapshot().connected and not any(s.stale for s in bus.snapshot(...")
     assert not any(s.torque_enabled for s in sim.bus.servos)
 
 
 @pytest.mark.parametrize("behaviour, torque", [("hold", True), ("torque_off", False)])
 def test_shutdown_behaviour(rig, behaviour: str, torque: bool) -> None:
     sim, bus = rig(BENTO, shutdown=behaviour)
-    bus.submit(["shoulder_rotation"], [VELOCITY], [], [0.8])
-    time.sleep(0.2)
+    servo = sim.bus.servo(1)
+
+    def moving_up() -> bool:  # repeated: a stalled bus thread may let one command expire unsent
+        bus.submit(["shoulder_rotation"], [VELOCITY], [], [0.8])
+        return servo.goal_position == 3073 and servo.moving
+
+    wait_for(moving_up, "the shoulder moving towards its upper limit")
     message = bus.stop()
     assert all(s.torque_enabled == torque for s in sim.bus.servos), message
     if torque:
-        servo = sim.bus.servo(1)
         assert wait_for(lambda: abs(servo.goal_position - servo.present_position) <= 15
-                        and servo.goal_position < 3073)
+                        and servo.goal_position < 3073, "the shoulder holding short of its limit")
+
+
+def test_torque_off_at_shutdown_leaves_every_goal_at_the_present_position(rig) -> None:
+    """Whatever turns torque on later must not drive a joint to the limit it was heading for."""
+    sim, bus = rig(BENTO, shutdown="torque_off")
+    servos = [sim.bus.servo(1), sim.bus.servo(4)]
+
+    def moving() -> bool:
+        bus.submit(["shoulder_rotation", "wrist_flexion"], [VELOCITY, VELOCITY], [], [0.8, -0.8])
+        return servos[0].goal_position == 3073 and servos[1].goal_position == 790 and all(
+            s.moving for s in servos)
+
+    wait_for(moving, "two joints moving towards their limits")
+    bus.stop()
+    for servo in sim.bus.servos:
+        assert not servo.torque_enabled
+        # The goal is the position read just before it was written; the joint moves at most a tick
+        # or two on the way to it before torque goes off.
+        assert abs(servo.goal_position - servo.present_position) <= 2, (servo.id, servo.goal_position,
+                                                                        servo.present_position)
 
 
 def test_state_read_does_not_use_group_bulk_read(rig, monkeypatch) -> None:
@@ -246,7 +278,8 @@ def test_state_read_does_not_use_group_bulk_read(rig, monkeypatch) -> None:
     params = list(inspect.signature(dynamixel_sdk.Protocol1PacketHandler.bulkReadTx).parameters)
     assert params == ["self", "port", "param", "param_length"]
     _, bus = rig(BENTO)
-    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos))
+    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos),
+                    "bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapsho...")
 
 
 def test_reconfigure_applies_new_limits(rig) -> None:
@@ -256,7 +289,7 @@ def test_reconfigure_applies_new_limits(rig) -> None:
     ok, message = bus.reconfigure(load_arm_config(data).with_port(bus.arm.bus.port))
     assert ok, message
     bus.submit(["hand"], [POSITION], [3.0], [])
-    assert wait_for(lambda: sim.bus.servo(5).goal_position == 2400)
+    assert wait_for(lambda: sim.bus.servo(5).goal_position == 2400, "sim.bus.servo(5).goal_position == 2400")
     data["bus"]["protocol"] = 2.0
     assert not bus.can_reconfigure(load_arm_config(data))
 
@@ -278,7 +311,8 @@ def test_p2_sync_read_with_the_sdk_4_signature(rig, monkeypatch) -> None:
 
     monkeypatch.setattr(dynamixel_sdk.Protocol2PacketHandler, "syncReadTx", sync_read_4x)
     _, bus = rig(MX2)
-    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos))
+    assert wait_for(lambda: bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapshot().servos),
+                    "bus.snapshot().cycles > 10 and not any(s.stale for s in bus.snapsho...")
     assert options and not any(options)
 
 
