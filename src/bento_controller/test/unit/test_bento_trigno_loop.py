@@ -7,6 +7,7 @@ import os
 import numpy as np
 import pytest
 
+from bento_common.diagnostics import OK, WARN
 from bento_controller.mapping.emg_config import load_mapping
 from bento_controller.mapping.trigno_loop import (
     TrignoCommandLoop,
@@ -103,3 +104,20 @@ def test_reconfigure_applies_and_refuses_invalid(loop):
     assert loop.mapping.channels[1].maximum == 1.0  # refused: max below threshold
     assert accepted["ch1_max"] == 1.0
     assert len(errors) == 1 and "biceps_2" in errors[0]
+
+
+def test_diagnostics_status_follows_the_stream(loop):
+    assert (loop.status(0.0).level, loop.status(0.0).message) == (WARN, "waiting for EMG on /trigno/emg")
+    end = stream(loop, {1: 0.001, 2: 0.001}, 10)
+    loop.command(end)
+    status = loop.status(end)
+    assert (status.level, status.message) == (OK, "proportional control active")
+    values = dict(status.values)
+    assert values["batches"] == "10" and values["samples"] == str(10 * FRAME)
+    assert float(values["command elbow_flexion [rad/s]"]) > 0.0
+    assert not loop.on_batch([float("nan")] * FRAME * 16, FRAME, IDS, 10 * FRAME, RATE, end, end)
+    rejected = loop.status(end)
+    assert (rejected.level, rejected.message) == (WARN, "proportional control active; 1 EMG batches rejected")
+    assert loop.status(end).level == OK  # reported once, at the next status
+    loop.command(end + 1.0)
+    assert loop.status(end + 1.0).message.startswith("no EMG for 1.0 s: zero velocity")

@@ -19,11 +19,14 @@ from pathlib import Path
 import pytest
 import serial
 
+from bento_common.waiting import wait_for
+
 dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
 from bento_controller.emulator import protocol as pr  # noqa: E402
-from bento_controller.emulator.dynamixel_sim import DynamixelSim, main, parse_fault  # noqa: E402
+from bento_controller.emulator.dynamixel_sim import DynamixelSim, main  # noqa: E402
+from bento_controller.emulator.faults import parse_fault  # noqa: E402
 from bento_controller.emulator.sim_process import DynamixelSimProcess  # noqa: E402
 
 CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
@@ -32,15 +35,6 @@ MX2 = str(CONFIG_DIR / "mx2_arm.yaml")
 IDS = [1, 2, 3, 4, 5]
 P1_MODELS = {1: 310, 2: 320, 3: 29, 4: 29, 5: 29}
 P2_MODELS = {1: 311, 2: 321, 3: 30, 4: 30, 5: 30}
-
-
-def wait_for(condition, timeout=30.0, period=0.01):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if condition():
-            return True
-        time.sleep(period)
-    return condition()
 
 
 SDK_LATENCY_TIMER = dxl.port_handler.LATENCY_TIMER
@@ -63,7 +57,8 @@ def sdk_timeout(sim, port):
         yield
     finally:
         dxl.port_handler.LATENCY_TIMER = 1000
-        assert wait_for(lambda: sim.snapshot()["pending_replies"] == 0)
+        assert wait_for(lambda: sim.snapshot()["pending_replies"] == 0,
+                        "sim.snapshot()['pending_replies'] == 0")
         time.sleep(0.02)
         port.ser.reset_input_buffer()
 
@@ -120,7 +115,8 @@ def test_p1_read_write_and_torque(p1):
     assert ph.write2ByteTxRx(port, 2, 32, 300) == (dxl.COMM_SUCCESS, 0)
     assert ph.write2ByteTxRx(port, 2, 30, 2400) == (dxl.COMM_SUCCESS, 0)
     assert ph.read1ByteTxRx(port, 2, 24) == (1, dxl.COMM_SUCCESS, 0)
-    assert wait_for(lambda: ph.read2ByteTxRx(port, 2, 36)[0] == 2400)
+    assert wait_for(lambda: ph.read2ByteTxRx(port, 2, 36)[0] == 2400,
+                    "ph.read2ByteTxRx(port, 2, 36)[0] == 2400")
     # Out-of-range values and read-only registers answer with the range error bit.
     comm, error = ph.write2ByteTxRx(port, 2, 32, 1500)
     assert comm == dxl.COMM_SUCCESS and error & ct.ERROR_RANGE
@@ -146,7 +142,7 @@ def test_p1_sync_write_and_bulk_read_of_five_servos(p1):
         assert result == dxl.COMM_SUCCESS
         return all(group.getData(i, 36, 2) == goals[i] for i in IDS)
 
-    assert wait_for(arrived)
+    assert wait_for(arrived, "arrived")
     group, result = bulk_read_state(port, ph, IDS)
     assert result == dxl.COMM_SUCCESS
     for i in IDS:
@@ -169,7 +165,8 @@ def test_p1_present_speed_sign_while_moving(p1):
         assert comm == dxl.COMM_SUCCESS
         return ct.decode_p1_signed(data[0] | (data[1] << 8)), data[8]
 
-    assert wait_for(lambda: speed_and_moving() == (-50, 1))  # 2.4 s of travel to catch it in
+    assert wait_for(lambda: speed_and_moving() == (-50, 1),
+                    "speed_and_moving() == (-50, 1)")  # 2.4 s of travel to catch it in
 
 
 def test_p1_missing_servo_times_out_and_the_others_still_answer(p1):
@@ -230,7 +227,7 @@ def test_p1_port_vanishes_and_reappears_at_the_same_link(p1):
         for _ in range(3):
             ph.ping(port, 1)
     port.closePort()
-    assert wait_for(lambda: os.path.lexists(sim.link))
+    assert wait_for(lambda: os.path.lexists(sim.link), "os.path.lexists(sim.link)")
     port2 = open_port(sim.link)
     try:
         assert ph.ping(port2, 1)[:2] == (310, dxl.COMM_SUCCESS)
@@ -273,7 +270,7 @@ def test_p2_ping_sync_read_and_sync_write(p2):
         assert reader.txRxPacket() == dxl.COMM_SUCCESS
         return all(reader.getData(i, 132, 4) == goals[i] and reader.getData(i, 122, 1) == 0 for i in IDS)
 
-    assert wait_for(arrived)
+    assert wait_for(arrived, "arrived")
     for i in IDS:
         assert reader.isAvailable(i, start, length)
         assert reader.getData(i, 144, 2) == 120
