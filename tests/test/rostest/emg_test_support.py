@@ -1,13 +1,18 @@
-"""What the EMG control rostests share: the thesis's sensor placement, a working activation, waiting."""
+"""What the EMG control rostests share: the thesis's sensor placement, a working activation.
+
+Waiting is bento_common.waiting's: on positive evidence, never for a fixed time.
+"""
 
 from __future__ import annotations
 
 import threading
-import time
 
 import rospy
 
-TIMEOUT = 30.0  # [s] for anything the loaded test machine must get done
+from bento_common.waiting import DEFAULT_TIMEOUT as TIMEOUT
+from bento_common.waiting import wait_for
+
+__all__ = ["ACTIVE", "BICEPS", "TIMEOUT", "TRICEPS", "Latest", "wait_for"]
 BICEPS = (1, 2)
 TRICEPS = (3, 4)
 # Emulated EMG RMS is 3 mV x activation; its mean absolute value ~0.8 RMS. At 0.2 the amplified
@@ -38,12 +43,3 @@ class Latest:
             return self.messages[-1] if self.messages else None
 
 
-def wait_for(predicate, what: str, timeout: float = TIMEOUT):
-    """The first truthy value of `predicate`, polled until `timeout`; a timeout fails the test."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")

@@ -3,12 +3,13 @@
 
 from __future__ import annotations
 
-import threading
 import unittest
 
 import rospy
 import rostest
 from bento_lfd_tests.contract import RELAY_NODES, messages_equal, sample_messages
+
+from bento_common.waiting import Inbox, wait_for
 
 
 class MessageContractRoundTrip(unittest.TestCase):
@@ -28,23 +29,16 @@ class MessageContractRoundTrip(unittest.TestCase):
 
     @staticmethod
     def _send_through_relay(node: str, message: object, timeout: float = 20.0) -> object:
-        arrived = threading.Event()
-        received = []
-
-        def keep(reply: object) -> None:
-            received.append(reply)
-            arrived.set()
-
-        subscriber = rospy.Subscriber(f"/{node}/output", type(message), keep)
+        received = Inbox()
+        subscriber = rospy.Subscriber(f"/{node}/output", type(message), received)
         publisher = rospy.Publisher(f"/{node}/input", type(message), queue_size=1, latch=True)
-        deadline = rospy.Time.now() + rospy.Duration(timeout)
-        while publisher.get_num_connections() == 0 and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
-        publisher.publish(message)
-        arrived.wait(timeout)
-        subscriber.unregister()
-        publisher.unregister()
-        return received[0] if received else None
+        try:
+            wait_for(lambda: publisher.get_num_connections() > 0, f"the relay {node} subscribed", timeout)
+            publisher.publish(message)
+            return received.wait_count(1, f"the message back from {node}", timeout)[0]
+        finally:
+            subscriber.unregister()
+            publisher.unregister()
 
 
 if __name__ == "__main__":

@@ -1,29 +1,19 @@
-"""What the bento_controller rostests share: waiting for a condition, and the latest message of a topic.
+"""What the bento_controller rostests share: the latest message of a topic, with its stamps.
 
-Every wait polls a condition against a deadline instead of sleeping a fixed time, so a test is fast
-on an idle machine and still passes on a loaded one; the deadlines are generous for that reason.
+Waiting is bento_common.waiting's: on positive evidence, never for a fixed time.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from typing import Callable
 
 import rospy
 
-TIMEOUT = 30.0  # [s] longer than any descheduling seen on a loaded 2-core machine
-POLL_PERIOD = 0.02  # [s]
+from bento_common.waiting import DEFAULT_TIMEOUT as TIMEOUT
+from bento_common.waiting import wait_for
 
-
-def wait_for(condition: Callable[[], object], timeout: float = TIMEOUT) -> bool:
-    """Whether ``condition()`` became true before ``timeout`` [s] (or ROS shut down)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and not rospy.is_shutdown():
-        if condition():
-            return True
-        time.sleep(POLL_PERIOD)
-    return bool(condition())
+__all__ = ["TIMEOUT", "Listener", "wait_for"]
 
 
 class Listener:

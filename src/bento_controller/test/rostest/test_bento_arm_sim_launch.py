@@ -43,17 +43,20 @@ class BentoArmSimLaunchTest(unittest.TestCase):
             return self.state.position[self.state.name.index(name)]
 
     def test_arm_moves_and_reports_an_injected_alarm(self) -> None:
-        self.assertTrue(wait_for(lambda: self.state is not None and self.pub.get_num_connections() > 0))
+        self.assertTrue(wait_for(lambda: self.state is not None and self.pub.get_num_connections() > 0,
+                                 "self.state is not None and self.pub.get_num_connections() > 0"))
         self.assertEqual(list(self.state.name), NAMES)
         msg = JointCommand(name=["elbow_flexion"], mode=[JointCommand.POSITION], position=[0.35])
         self.pub.publish(msg)
-        self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.35) < 0.02))
+        self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.35) < 0.02,
+                                 "abs(self.angle('elbow_flexion') - 0.35) < 0.02"))
         rospy.wait_for_service("/dynamixel_sim/inject_fault", timeout=TIMEOUT)
         inject = rospy.ServiceProxy("/dynamixel_sim/inject_fault", InjectFault)
         self.assertTrue(inject(fault="alarm", servo_id=5, alarm="overheat").success)
         self.assertTrue(wait_for(lambda: self.hand_status is not None
                                  and self.hand_status.level == DiagnosticStatus.ERROR
-                                 and "overheating" in self.hand_status.message))
+                                 and "overheating" in self.hand_status.message,
+                                 "self.hand_status is not None and self.hand_status.level == Diagnost..."))
 
 
 if __name__ == "__main__":

@@ -13,12 +13,13 @@ import signal
 import statistics
 import subprocess
 import sys
-import time
+import tempfile
 import unittest
 
 import roslib.packages
 import rospy
 import rostest
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rostest_support import TIMEOUT, Listener, wait_for
 from sensor_msgs.msg import JointState
@@ -60,8 +61,9 @@ class BentoControllerNodeTest(unittest.TestCase):
         cls.torque = rospy.ServiceProxy(f"{DRIVER}/torque_enable", SetBool)
         cls.hold = rospy.ServiceProxy(f"{DRIVER}/hold", Trigger)
         cls.reload = rospy.ServiceProxy(f"{DRIVER}/reload_config", Trigger)
-        assert wait_for(lambda: cls.joints.get() is not None and cls.pub.get_num_connections() > 0)
-        assert wait_for(lambda: cls.diagnostics.get() is not None)
+        assert wait_for(lambda: cls.joints.get() is not None and cls.pub.get_num_connections() > 0,
+                        "cls.joints.get() is not None and cls.pub.get_num_connections() > 0")
+        assert wait_for(lambda: cls.diagnostics.get() is not None, "cls.diagnostics.get() is not None")
 
     @classmethod
     def tearDownClass(cls) -> None:
@@ -88,6 +90,10 @@ class BentoControllerNodeTest(unittest.TestCase):
                 return status
         return None
 
+    def hand_message(self) -> str:
+        status = self.status("hand")
+        return "" if status is None else status.message
+
     def value(self, name: str, key: str) -> str | None:
         status = self.status(name)
         if status is None:
@@ -99,7 +105,8 @@ class BentoControllerNodeTest(unittest.TestCase):
         # The header stamps are the state-read times on the bus thread: their median interval is the
         # publish period, however late a loaded machine delivers some of the messages.
         start = self.joints.count()
-        self.assertTrue(wait_for(lambda: self.joints.count() >= start + 100))
+        self.assertTrue(wait_for(lambda: self.joints.count() >= start + 100,
+                                 "self.joints.count() >= start + 100"))
         intervals = [b - a for a, b in zip(self.joints.stamps_since(start)[:-1],
                                            self.joints.stamps_since(start)[1:])]
         period = 1.0 / self.arm.bus.publish_rate
@@ -117,36 +124,41 @@ class BentoControllerNodeTest(unittest.TestCase):
         self.send(["elbow_flexion", "wrist_rotation"], modes, [0.4, -0.6], [0.0, 1.5])
         tolerance = self.arm.joint("elbow_flexion").tolerance
         self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.4) < tolerance
-                                 and abs(self.angle("wrist_rotation") + 0.6) < tolerance))
+                                 and abs(self.angle("wrist_rotation") + 0.6) < tolerance,
+                                 "abs(self.angle('elbow_flexion') - 0.4) < tolerance and abs(self.ang..."))
         elbow = self.sim.bus.servo(2)
-        self.assertTrue(wait_for(lambda: abs(elbow.present_position - rad_to_ticks(0.4)) <= 1))
+        self.assertTrue(wait_for(lambda: abs(elbow.present_position - rad_to_ticks(0.4)) <= 1,
+                                 "abs(elbow.present_position - rad_to_ticks(0.4)) <= 1"))
         # Beyond the limit: the joint stops at the limit.
         self.send(["hand"], [JointCommand.POSITION], [3.0])
-        self.assertTrue(wait_for(lambda: self.sim.bus.servo(5).present_position == 2800))
+        self.assertTrue(wait_for(lambda: self.sim.bus.servo(5).present_position == 2800,
+                                 "self.sim.bus.servo(5).present_position == 2800"))
 
     def test_velocity_command_expires_after_the_watchdog(self) -> None:
         self.send(["wrist_flexion"], [JointCommand.POSITION], [0.0])
-        self.assertTrue(wait_for(lambda: abs(self.angle("wrist_flexion")) < 0.03))
+        self.assertTrue(wait_for(lambda: abs(self.angle("wrist_flexion")) < 0.03,
+                                 "abs(self.angle('wrist_flexion')) < 0.03"))
         expiries = int(self.value("bus", "watchdog expiries") or 0)
 
         def moving() -> bool:  # repeated until the joint moves: a stalled driver may expire one
             self.send(["wrist_flexion"], [JointCommand.VELOCITY], [], [0.5])
             return self.angle("wrist_flexion") > 0.05
 
-        self.assertTrue(wait_for(moving))
+        self.assertTrue(wait_for(moving, "moving"))
         # The last command is never repeated: the joint stops on its own, far from its limit
         # (at 0.5 rad/s it would need 3 s to get there).
-        self.assertTrue(wait_for(self.settled))
+        self.assertTrue(wait_for(self.settled, "self.settled"))
         stopped = self.angle("wrist_flexion")
         limit = (3328 - 2048) * 2 * math.pi / 4096
         self.assertLess(stopped, limit - 0.5)
-        self.assertTrue(wait_for(lambda: int(self.value("bus", "watchdog expiries")) > expiries))
+        self.assertTrue(wait_for(lambda: int(self.value("bus", "watchdog expiries")) > expiries,
+                                 "int(self.value('bus', 'watchdog expiries')) > expiries"))
         self.assertAlmostEqual(self.angle("wrist_flexion"), stopped, delta=0.02)
 
     def settled(self) -> bool:
         """No joint moves in two consecutive joint_states."""
         before = self.joints.get()
-        self.assertTrue(wait_for(lambda: self.joints.get() is not before))
+        self.assertTrue(wait_for(lambda: self.joints.get() is not before, "self.joints.get() is not before"))
         after = self.joints.get()
         return all(abs(a - b) < 1e-3 for a, b in zip(before.position, after.position))
 
@@ -154,9 +166,14 @@ class BentoControllerNodeTest(unittest.TestCase):
         response = self.torque(False)
         self.assertTrue(response.success, response.message)
         self.assertTrue(all(not s.torque_enabled for s in self.sim.bus.servos))
-        self.assertTrue(wait_for(lambda: not any(m.torque_enabled for m in self.motors.get().motors)))
+        self.assertTrue(wait_for(lambda: not any(m.torque_enabled for m in self.motors.get().motors),
+                                 "not any(m.torque_enabled for m in self.motors.get().motors)"))
         self.send(["shoulder_rotation"], [JointCommand.POSITION], [0.7])
-        time.sleep(0.3)
+        # Evidence that the driver took the command: the joint's mode; then a full cycle later
+        # (a later motor_states message) the goal was still not written.
+        wait_for(lambda: self.value("shoulder_rotation", "mode") == "POSITION", "the command taken")
+        seen = self.motors.count()
+        wait_for(lambda: self.motors.count() > seen + 1, "two more motor_states after it")
         self.assertNotEqual(self.sim.bus.servo(1).goal_position, rad_to_ticks(0.7))
         response = self.torque(True)
         self.assertTrue(response.success, response.message)
@@ -167,46 +184,59 @@ class BentoControllerNodeTest(unittest.TestCase):
 
     def test_bad_commands_are_rejected_and_move_nothing(self) -> None:
         self.assertTrue(self.hold().success)
-        time.sleep(0.2)
         goals = [s.goal_position for s in self.sim.bus.servos]
-        self.assertTrue(wait_for(lambda: self.value("bus", "rejected commands") is not None))
+        self.assertTrue(wait_for(lambda: self.value("bus", "rejected commands") is not None,
+                                 "self.value('bus', 'rejected commands') is not None"))
         before = int(self.value("bus", "rejected commands"))
         self.send(["elbow_flexion", "hand"], [JointCommand.POSITION] * 2, [0.3, float("nan")])
         self.send(["elbow_flexion"], [JointCommand.VELOCITY], [], [float("inf")])
         self.send(["elbow"], [JointCommand.POSITION], [0.3])
         self.send(["elbow_flexion", "hand"], [JointCommand.POSITION] * 2, [0.3])
-        self.assertTrue(wait_for(lambda: int(self.value("bus", "rejected commands")) >= before + 4))
-        self.assertEqual([s.goal_position for s in self.sim.bus.servos], goals)
+        self.assertTrue(wait_for(lambda: int(self.value("bus", "rejected commands")) >= before + 4,
+                                 "four more rejected commands"))
+        # A good command after the bad ones: once it is on the bus, so would they have been.
+        self.send(["shoulder_rotation"], [JointCommand.POSITION], [0.1])
+        wait_for(lambda: self.sim.bus.servo(1).goal_position == rad_to_ticks(0.1), "the later good command")
+        self.assertEqual([s.goal_position for s in self.sim.bus.servos][1:], goals[1:])
 
     def test_injected_alarm_is_reported_and_stops_the_joint(self) -> None:
         self.send(["elbow_flexion"], [JointCommand.VELOCITY], [], [0.3])
         self.sim.inject("alarm", servo_id=2, alarm="overload")
         self.assertTrue(wait_for(lambda: self.status("elbow_flexion") is not None
                                  and self.status("elbow_flexion").level == DiagnosticStatus.ERROR
-                                 and "overload" in self.status("elbow_flexion").message))
+                                 and "overload" in self.status("elbow_flexion").message,
+                                 "self.status('elbow_flexion') is not None and self.status('elbow_fle..."))
         self.assertTrue(self.motors.get().motors[1].alarm)
         self.assertEqual(self.motors.get().motors[1].torque_limit, 0)
         pinned = self.sim.bus.servo(2).goal_position
-        self.send(["elbow_flexion"], [JointCommand.POSITION], [0.5])
-        time.sleep(0.3)
+        self.send(["elbow_flexion", "hand"], [JointCommand.POSITION] * 2, [0.5, 0.4])
+        # The hand's goal, from the same command, shows it was applied; the elbow's did not move.
+        wait_for(lambda: self.sim.bus.servo(5).goal_position == rad_to_ticks(0.4), "the hand's part applied")
         self.assertEqual(self.sim.bus.servo(2).goal_position, pinned)
         self.sim.inject("clear_alarm", servo_id=2)
         self.assertTrue(self.torque(True).success)
-        self.assertTrue(wait_for(lambda: not self.motors.get().motors[1].alarm))
+        self.assertTrue(wait_for(lambda: not self.motors.get().motors[1].alarm,
+                                 "not self.motors.get().motors[1].alarm"))
         self.send(["elbow_flexion"], [JointCommand.POSITION], [0.2])
-        self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.2) < 0.03))
+        self.assertTrue(wait_for(lambda: abs(self.angle("elbow_flexion") - 0.2) < 0.03,
+                                 "abs(self.angle('elbow_flexion') - 0.2) < 0.03"))
 
     def test_unplugged_port_then_recovery(self) -> None:
         reconnects = int(self.value("bus", "reconnects"))
         self.sim.inject("vanish")  # gone until the test plugs it back in
-        self.assertTrue(wait_for(lambda: self.status("bus").level == DiagnosticStatus.ERROR))
-        self.assertTrue(wait_for(lambda: self.value("hand", "stale") == "True"))
+        self.assertTrue(wait_for(lambda: self.status("bus").level == DiagnosticStatus.ERROR,
+                                 "self.status('bus').level == DiagnosticStatus.ERROR"))
+        self.assertTrue(wait_for(lambda: self.value("hand", "stale") == "True",
+                                 "self.value('hand', 'stale') == 'True'"))
         self.sim.inject("clear")
         self.assertTrue(wait_for(lambda: self.value("bus", "connected") == "True"
-                                 and int(self.value("bus", "reconnects")) > reconnects))
-        self.assertTrue(wait_for(lambda: not any(m.stale for m in self.motors.get().motors)))
+                                 and int(self.value("bus", "reconnects")) > reconnects,
+                                 "self.value('bus', 'connected') == 'True' and int(self.value('bus', ..."))
+        self.assertTrue(wait_for(lambda: not any(m.stale for m in self.motors.get().motors),
+                                 "not any(m.stale for m in self.motors.get().motors)"))
         self.send(["wrist_rotation"], [JointCommand.POSITION], [0.25])
-        self.assertTrue(wait_for(lambda: abs(self.angle("wrist_rotation") - 0.25) < 0.03))
+        self.assertTrue(wait_for(lambda: abs(self.angle("wrist_rotation") - 0.25) < 0.03,
+                                 "abs(self.angle('wrist_rotation') - 0.25) < 0.03"))
 
     def test_reload_config(self) -> None:
         original = rospy.get_param(f"{DRIVER}/joints")
@@ -217,21 +247,52 @@ class BentoControllerNodeTest(unittest.TestCase):
             response = self.reload()
             self.assertTrue(response.success, response.message)
             self.send(["hand"], [JointCommand.POSITION], [3.0])
-            self.assertTrue(wait_for(lambda: self.sim.bus.servo(5).goal_position == 2400))
+            self.assertTrue(wait_for(lambda: self.sim.bus.servo(5).goal_position == 2400,
+                                     "self.sim.bus.servo(5).goal_position == 2400"))
             broken = [dict(j) for j in original]
             broken[1]["min"] = 3000
             rospy.set_param(f"{DRIVER}/joints", broken)
             response = self.reload()
             self.assertFalse(response.success)
-            self.assertIn("joint 'elbow_flexion'", response.message)
-            self.send(["hand"], [JointCommand.POSITION], [3.0])  # the narrower limits still apply
-            time.sleep(0.2)
-            self.assertEqual(self.sim.bus.servo(5).goal_position, 2400)
+            self.assertIn("joints[1] (elbow_flexion).min: 3000 is not below max 2570", response.message)
+            # The narrower limits still apply: away from the limit, then back against it.
+            self.send(["hand"], [JointCommand.POSITION], [0.0])
+            wait_for(lambda: self.sim.bus.servo(5).goal_position == 2048, "the hand's goal at 0 rad")
+            self.send(["hand"], [JointCommand.POSITION], [3.0])
+            wait_for(lambda: self.sim.bus.servo(5).goal_position == 2400,
+                     "the hand's goal at the narrower limit")
         finally:
             rospy.set_param(f"{DRIVER}/joints", original)
             self.assertTrue(self.reload().success)
         self.send(["hand"], [JointCommand.POSITION], [0.6])
-        self.assertTrue(wait_for(lambda: abs(self.angle("hand") - 0.6) < 0.03))
+        self.assertTrue(wait_for(lambda: abs(self.angle("hand") - 0.6) < 0.03,
+                                 "abs(self.angle('hand') - 0.6) < 0.03"))
+
+    def test_reload_config_replaces_the_whole_configuration(self) -> None:
+        """~config_file read whole: a key left out of the new file is back at its default, not kept."""
+        with open(self.config) as stream:
+            data = yaml.safe_load(stream)
+        hot = dict(data, bus=dict(data["bus"], temperature_warn=1.0))  # every servo is warmer than 1 C
+        plain = dict(data, bus={k: v for k, v in data["bus"].items() if k != "temperature_warn"})
+        with tempfile.TemporaryDirectory() as directory:
+            paths = [os.path.join(directory, name) for name in ("hot.yaml", "plain.yaml")]
+            for path, content in zip(paths, (hot, plain)):
+                with open(path, "w") as stream:
+                    yaml.safe_dump(content, stream)
+            try:
+                rospy.set_param(f"{DRIVER}/config_file", paths[0])
+                response = self.reload()
+                self.assertTrue(response.success, response.message)
+                wait_for(lambda: self.hand_message().startswith("temperature"),
+                         "a temperature warning at temperature_warn 1 C")
+                rospy.set_param(f"{DRIVER}/config_file", paths[1])
+                response = self.reload()
+                self.assertTrue(response.success, response.message)
+                wait_for(lambda: self.hand_message() == "OK",
+                         "no warning once temperature_warn is back at its default")
+            finally:
+                rospy.set_param(f"{DRIVER}/config_file", "")
+                self.assertTrue(self.reload().success)
 
     def test_shutdown_behaviour_of_a_stopped_driver(self) -> None:
         """A second driver on its own emulator, stopped with SIGINT, for each shutdown behaviour."""
@@ -253,15 +314,17 @@ class BentoControllerNodeTest(unittest.TestCase):
             executable = roslib.packages.find_node("bento_controller", "bento_controller")[0]
             proc = subprocess.Popen([sys.executable, executable, f"__name:={name}", *remaps])
             try:
-                self.assertTrue(wait_for(lambda: all(s.torque_enabled for s in sim.bus.servos)))
+                self.assertTrue(wait_for(lambda: all(s.torque_enabled for s in sim.bus.servos),
+                                         "all(s.torque_enabled for s in sim.bus.servos)"))
                 mover = rospy.Publisher(f"/{name}/joint_command", JointCommand, queue_size=1)
-                self.assertTrue(wait_for(lambda: mover.get_num_connections() > 0))
+                self.assertTrue(wait_for(lambda: mover.get_num_connections() > 0,
+                                         "mover.get_num_connections() > 0"))
 
                 def moving_up() -> bool:  # keeps the velocity command alive until the servo has it
                     mover.publish(command(["shoulder_rotation"], [JointCommand.VELOCITY], [], [0.8]))
                     return servo.goal_position == 3073
 
-                self.assertTrue(wait_for(moving_up))
+                self.assertTrue(wait_for(moving_up, "moving_up"))
                 proc.send_signal(signal.SIGINT)
                 self.assertEqual(proc.wait(timeout=TIMEOUT), 0)
             finally:
@@ -269,8 +332,12 @@ class BentoControllerNodeTest(unittest.TestCase):
                     proc.kill()
                     proc.wait()
             self.assertTrue(all(s.torque_enabled == torque_after for s in sim.bus.servos), behaviour)
+            if not torque_after:  # every goal at the present position, not at the limit it was heading for
+                self.assertTrue(all(abs(s.goal_position - s.present_position) <= 2 for s in sim.bus.servos),
+                                [(s.goal_position, s.present_position) for s in sim.bus.servos])
             if torque_after:
-                self.assertTrue(wait_for(lambda: servo.goal_position < 3073 and not servo.moving))
+                self.assertTrue(wait_for(lambda: servo.goal_position < 3073 and not servo.moving,
+                                         "servo.goal_position < 3073 and not servo.moving"))
         finally:
             sim.stop()
 

@@ -17,6 +17,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from dynamic_reconfigure.client import Client
 from std_srvs.srv import Trigger
 
+from bento_common.waiting import Inbox
+from bento_controller.mapping.emg_config import load_mapping
 from bento_controller.msg import EmgProcessed, JointCommand
 from delsys_trigno.msg import EmgBatch
 
@@ -60,39 +62,23 @@ class TestBentoTrignoNode(unittest.TestCase):
     def setUpClass(cls) -> None:
         rospy.init_node("test_bento_trigno_node")
         cls.source = EmgSource()
-        cls.lock = threading.Lock()
-        cls.commands = []
-        cls.processed = []
-        cls.diagnostics = []
-        rospy.Subscriber("/bento/joint_command", JointCommand, cls._keep(cls.commands))
-        rospy.Subscriber("/bento_trigno/processed", EmgProcessed, cls._keep(cls.processed))
-        rospy.Subscriber("/diagnostics", DiagnosticArray, cls._keep(cls.diagnostics))
+        cls.commands, cls.processed, cls.diagnostics = Inbox(), Inbox(), Inbox()
+        rospy.Subscriber("/bento/joint_command", JointCommand, cls.commands)
+        rospy.Subscriber("/bento_trigno/processed", EmgProcessed, cls.processed)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.diagnostics)
         rospy.wait_for_service("/bento_trigno/save_config", timeout=60.0)
         cls.reconfigure = Client("/bento_trigno", timeout=60.0)
+        cls.joint = load_mapping(rospy.get_param("/bento_trigno/config_file")).joint_names[0]
 
-    @classmethod
-    def _keep(cls, store):
-        def callback(msg):
-            with cls.lock:
-                store.append(msg)
-                del store[:-200]
-
-        return callback
-
-    def wait_for(self, predicate, store, what: str):
-        deadline = time.monotonic() + TIMEOUT
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                latest = store[-1] if store else None
-            if latest is not None and predicate(latest):
-                return latest
-            time.sleep(0.02)
-        self.fail(f"timed out waiting for {what}; last message: {latest}")
+    def wait_for(self, predicate, store: Inbox, what: str):
+        """The newest message of ``store`` once it satisfies ``predicate``."""
+        return store.wait_for(lambda messages: messages and predicate(messages[-1]) and messages[-1],
+                              what, TIMEOUT)
 
     def elbow(self, predicate, what: str) -> JointCommand:
         def check(msg):
             return (
-                msg.name == ["elbow_flexion"]
+                msg.name == [self.joint]
                 and list(msg.mode) == [JointCommand.VELOCITY]
                 and predicate(msg.velocity[0])
             )

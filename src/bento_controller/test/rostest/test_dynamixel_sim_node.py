@@ -32,7 +32,7 @@ class DynamixelSimNodeTest(unittest.TestCase):
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.diagnostics.append)
         rospy.wait_for_service(NODE + "/inject_fault", timeout=TIMEOUT)
         cls.inject = rospy.ServiceProxy(NODE + "/inject_fault", InjectFault)
-        assert wait_for(lambda: cls.ports and cls.ports[-1])
+        assert wait_for(lambda: cls.ports and cls.ports[-1], "cls.ports and cls.ports[-1]")
         cls.link = rospy.get_param(NODE + "/link")
 
     def open(self):
@@ -54,7 +54,7 @@ class DynamixelSimNodeTest(unittest.TestCase):
                     s.name.startswith("dynamixel_sim") and s.level == DiagnosticStatus.WARN
                     for d in self.diagnostics
                     for s in d.status
-                )
+                ), "any( s.name.startswith('dynamixel_sim') and s.level == DiagnosticSt..."
             )
         )
 
@@ -85,8 +85,9 @@ class DynamixelSimNodeTest(unittest.TestCase):
         before = len(self.ports)
         reply = self.inject(fault="vanish", value=1.0)
         self.assertTrue(reply.success, reply.message)
-        self.assertTrue(wait_for(lambda: "" in self.ports[before:]))
-        self.assertTrue(wait_for(lambda: self.ports[-1] != "" and os.path.exists(self.link)))
+        self.assertTrue(wait_for(lambda: "" in self.ports[before:], "'' in self.ports[before:]"))
+        self.assertTrue(wait_for(lambda: self.ports[-1] != "" and os.path.exists(self.link),
+                                 "self.ports[-1] != '' and os.path.exists(self.link)"))
         port, ph = self.open()
         self.assertEqual(ph.ping(port, 1)[:2], (310, dxl.COMM_SUCCESS))
 
