@@ -13,7 +13,7 @@ import rostest
 from sensor_msgs.msg import JointState
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from emg_test_support import ACTIVE, BICEPS, TRICEPS, Latest, wait_for
+from emg_test_support import ACTIVE, BICEPS, ELBOW, TRICEPS, Latest, wait_for
 
 from delsys_trigno.srv import SetActivation
 
@@ -31,9 +31,9 @@ class TestEmgToArm(unittest.TestCase):
 
     def elbow(self) -> float | None:
         state = self.states.newest()
-        if state is None or "elbow_flexion" not in state.name:
+        if state is None or ELBOW not in state.name:
             return None
-        return state.position[state.name.index("elbow_flexion")]
+        return state.position[state.name.index(ELBOW)]
 
     def settled(self) -> tuple[float] | None:
         """(the elbow's position,) once it has stayed within HOLD for HOLD_TIME, polled; else None."""

@@ -17,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from dynamic_reconfigure.client import Client
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from emg_test_support import ACTIVE, BICEPS, TIMEOUT, TRICEPS, Latest, wait_for
+from emg_test_support import ACTIVE, BICEPS, ELBOW, TIMEOUT, TRICEPS, Latest, wait_for
 
 from bento_controller.msg import JointCommand
 from delsys_trigno.srv import InjectFault, Query, SetActivation
@@ -40,13 +40,14 @@ class TestEmgToJointCommand(unittest.TestCase):
         self.activate(0.0, 0.0)
 
     def activate(self, biceps: float, triceps: float) -> None:
-        reply = self.set_activation(sensors=list(BICEPS + TRICEPS), levels=[biceps] * 2 + [triceps] * 2)
+        levels = [biceps] * len(BICEPS) + [triceps] * len(TRICEPS)
+        reply = self.set_activation(sensors=list(BICEPS + TRICEPS), levels=levels)
         self.assertTrue(reply.success, reply.message)
 
     def elbow(self, predicate, what: str, timeout: float = TIMEOUT) -> float:
         def latest_matches():
             messages = self.commands.snapshot()
-            if not messages or messages[-1].name != ["elbow_flexion"]:
+            if not messages or messages[-1].name != [ELBOW]:
                 return None
             msg = messages[-1]
             self.assertEqual(list(msg.mode), [JointCommand.VELOCITY])

@@ -25,7 +25,8 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 
 from bento_common.diagnostics import to_diagnostic_array
-from bento_controller.config import ArmConfig, ConfigError, load_arm_config
+from bento_common.validation import ConfigError
+from bento_controller.config import ArmConfig, load_arm_config
 from bento_controller.driver.arm_driver import ArmDriver
 from bento_controller.driver.bus import BusSnapshot, StartupError
 from bento_controller.driver.commands import CommandRejectedError

@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import String
 
 from bento_common.diagnostics import to_diagnostic_array
-from bento_controller.config import ConfigError
+from bento_common.validation import ConfigError
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.emulator.faults import parse_fault
 from bento_controller.emulator.sim_status import sim_status
