@@ -1,4 +1,5 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["delsys_trigno"], package_dir={"": "src"}))
+PACKAGES = ["delsys_trigno", "delsys_trigno.client", "delsys_trigno.emulator", "delsys_trigno.nodes"]
+setup(**generate_distutils_setup(packages=PACKAGES, package_dir={"": "src"}))

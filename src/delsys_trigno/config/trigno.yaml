@@ -5,6 +5,8 @@ emg_port: 50041              # legacy / backwards-compatible EMG, 16 floats per 
 acc_port: 50042              # legacy ACC, 48 floats per sample
 im_emg_port: 50043           # IM / Avanti EMG
 im_aux_port: 50044           # IM / Avanti AUX, 144 floats per sample
+ports_param: ""              # if set, wait for this parameter (a dict of the *_port keys) and take the ports from it
+ports_timeout: 30.0          # [s] how long to wait for ports_param
 sensors: []                  # sensors to publish (1-16); empty = every paired sensor
 emg_stream: emg              # emg (port 50041) or im_emg (port 50043)
 acc: true                    # publish /trigno/acc from port 50042

@@ -1,1 +1,1 @@
-"""Delsys Trigno Wireless client core: the SDK command protocol and the data-stream readers."""
+"""Delsys Trigno Wireless: a client of the Trigno Control Utility's SDK server, and an emulator of it."""

@@ -18,7 +18,6 @@ REPLY_INVALID = "INVALID COMMAND"
 REPLY_CANNOT_COMPLETE = "CANNOT COMPLETE"
 ASYNC_STOPPED = "STOPPED"
 
-COMMAND_PORT = 50040
 SENSOR_COUNT = 16
 BYTES_PER_VALUE = 4
 FRAME_INTERVAL = 0.0135
@@ -31,10 +30,12 @@ EMG_RANGE_VOLTS = 0.011
 
 @dataclass(frozen=True)
 class StreamSpec:
-    """One data port: what it carries and how many float32 values each sensor owns in a sample."""
+    """One data port: what it carries and how many float32 values each sensor owns in a sample.
+
+    The port numbers are settings (the presets in config/), not facts of the stream.
+    """
 
     name: str
-    default_port: int
     values_per_sensor: int
     kind: str  # "emg" or "aux"
 
@@ -48,10 +49,10 @@ class StreamSpec:
 
 
 STREAMS: dict[str, StreamSpec] = {
-    "emg": StreamSpec("emg", 50041, 1, "emg"),
-    "acc": StreamSpec("acc", 50042, 3, "aux"),
-    "im_emg": StreamSpec("im_emg", 50043, 1, "emg"),
-    "im_aux": StreamSpec("im_aux", 50044, 9, "aux"),
+    "emg": StreamSpec("emg", 1, "emg"),
+    "acc": StreamSpec("acc", 3, "aux"),
+    "im_emg": StreamSpec("im_emg", 1, "emg"),
+    "im_aux": StreamSpec("im_aux", 9, "aux"),
 }
 
 # Sensor modes as reported by `SENSOR n MODE?` (codes as used by the public clients).

@@ -1,4 +1,4 @@
-"""Command-port framing and reply interpretation, under every way the byte stream can be cut."""
+"""The client's command-port framing and reply interpretation, under every way the byte stream can be cut."""
 
 from __future__ import annotations
 
@@ -7,9 +7,8 @@ import itertools
 import numpy as np
 import pytest
 
-from delsys_trigno.command import (
+from delsys_trigno.client.command import (
     CannotCompleteError,
-    CommandFramer,
     InvalidCommandError,
     ReplyFramer,
     TrignoProtocolError,
@@ -120,17 +119,3 @@ def test_flag_and_number_errors_name_the_command() -> None:
     with pytest.raises(UnexpectedReplyError, match="a number"):
         parse_number("FRAME INTERVAL?", "soon")
     assert parse_number("FRAME INTERVAL?", "0.0135") == pytest.approx(0.0135)
-
-
-def test_server_side_packets_may_hold_several_commands() -> None:
-    data = b"SENSOR 1 PAIRED?\r\nSENSOR 1 MODE?\r\n\r\nSTART\r\n\r\n"
-    expected = ["SENSOR 1 PAIRED?", "SENSOR 1 MODE?", "START"]
-    for cut in range(len(data) + 1):
-        assert feed_pieces(CommandFramer(), data, [cut]) == expected
-    assert feed_pieces(CommandFramer(), data, range(1, len(data))) == expected
-
-
-def test_server_side_overlong_packet_becomes_an_unknown_command() -> None:
-    framer = CommandFramer(max_packet_bytes=16)
-    assert framer.feed(b"A" * 17) == [""]
-    assert framer.feed(b"STOP\r\n\r\n") == ["STOP"]

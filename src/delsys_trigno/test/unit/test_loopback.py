@@ -10,33 +10,29 @@ import time
 import numpy as np
 import pytest
 
-from delsys_trigno.client import DataConnection, TrignoClient
-from delsys_trigno.command import (
+from bento_common.waiting import wait_for
+from delsys_trigno.client.command import (
     CannotCompleteError,
     InvalidCommandError,
     TrignoConnectionError,
     TrignoProtocolError,
     TrignoTimeoutError,
 )
+from delsys_trigno.client.connection import DataConnection, TrignoClient
+from delsys_trigno.client.settings import StreamerConfig
+from delsys_trigno.client.streamer import StreamStats, TrignoStreamer
+from delsys_trigno.emulator.sim_signal import (
+    COUNTER_AUX_STEP,
+    COUNTER_EMG_STEP,
+    COUNTER_MODULUS,
+    counter_index,
+)
+from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
 from delsys_trigno.protocol import AUX_SAMPLES_PER_FRAME, FRAME_INTERVAL, STREAMS
-from delsys_trigno.sim_signal import COUNTER_EMG_STEP, counter_index
-from delsys_trigno.stream import StreamTracker
-from delsys_trigno.streamer import StreamerConfig, StreamStats, TrignoStreamer
-from delsys_trigno.trigno_sim import TrignoSim, sensors_from_config
 
 SENSORS = [{"sensor": n, "type": "D", "mode": 40} for n in range(1, 5)] + [
     {"sensor": 5, "type": "L", "mode": 66}
 ]
-
-
-def wait_for(predicate, timeout: float = 20.0, what: str = "condition"):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 @pytest.fixture()
@@ -194,6 +190,32 @@ def test_reconnects_after_the_base_station_drops(streaming) -> None:
     assert all(b > a for a, b in zip(firsts, firsts[1:]))
 
 
+def test_after_a_reconnect_every_sample_has_its_exact_index(streaming) -> None:
+    """The base station drops every connection at a known frame; frames acquired until the client is
+    back are lost, whole, and every later sample is published with the index of its acquisition.
+
+    The counter signal encodes each sample's index on the base station's acquisition clock, which runs
+    on while nobody is connected, so the published index must equal the encoded one, sample by sample.
+    """
+    sim, streamer, collector = streaming
+    drop_frame = sim.frames_sent["emg"] + 10
+    sim.close_at_frame(drop_frame)
+    wait_for(lambda: streamer.sessions >= 2 and streamer.state == "streaming", "the session after the drop")
+    resumed = sim.session_frame
+    assert resumed > drop_frame
+    after = drop_frame * 27
+    wait_for(lambda: sum(len(b[1]) for b in collector.get("emg") if b[0] > after) >= 2000, "1 s of EMG")
+    wait_for(lambda: any(b[0] > drop_frame * 2 for b in collector.get("acc")), "ACC after it")
+    for stream, step, per_frame in (("emg", COUNTER_EMG_STEP, 27), ("acc", COUNTER_AUX_STEP, 2)):
+        batches = collector.get(stream)
+        for first, rows, _, _, _ in batches:
+            published = (first + np.arange(len(rows))) % COUNTER_MODULUS
+            np.testing.assert_array_equal(published, counter_index(rows, step), f"{stream} from {first}")
+        [(first, missed)] = [(b[0], b[3]) for b in batches if b[3]]
+        assert (first, missed) == (resumed * per_frame, (resumed - drop_frame) * per_frame), stream
+        assert streamer.stats[stream].dropped == missed and streamer.stats[stream].gaps == 1
+
+
 def test_reconnects_with_backoff_while_the_base_station_is_away(sim) -> None:
     collector = Collector()
     config = StreamerConfig(command_port=sim.ports["command"], backoff_initial=0.05, backoff_max=0.2)
@@ -295,7 +317,7 @@ def test_a_read_is_timed_after_every_frame_it_takes() -> None:
     frame = np.full((AUX_SAMPLES_PER_FRAME, spec.channels), 0.5, dtype="<f4").tobytes()
     received: list = []
     streamer = TrignoStreamer(StreamerConfig(), lambda *args: received.append(args))
-    streamer.trackers["acc"] = StreamTracker(rate, AUX_SAMPLES_PER_FRAME)
+    streamer.trackers["acc"] = StreamerConfig().tracker(rate, AUX_SAMPLES_PER_FRAME)
     streamer.stats["acc"] = StreamStats()
     streamer._bad_reads["acc"] = 0
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as server:

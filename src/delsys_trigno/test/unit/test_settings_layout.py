@@ -1,4 +1,4 @@
-"""Node parameters and the column layout of what is published."""
+"""Node parameters and presets, checked by the shared validation; the column layout of what is published."""
 
 from __future__ import annotations
 
@@ -9,49 +9,98 @@ import numpy as np
 import pytest
 import yaml
 
+from bento_common.validation import ConfigError
+from delsys_trigno.client.settings import (
+    DEFAULTS,
+    SCHEMA,
+    PublishOptions,
+    StreamerConfig,
+    from_params,
+    read_file,
+)
+from delsys_trigno.config import preset_path
 from delsys_trigno.layout import acc_columns, choose_sensors, emg_columns, imu_columns
-from delsys_trigno.settings import SettingsError, from_params
 
 CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "trigno.yaml")
 
 
-def test_the_shipped_preset_is_valid_and_complete() -> None:
+def test_the_shipped_preset_is_the_home_of_every_default() -> None:
+    assert os.path.samefile(preset_path("trigno.yaml"), CONFIG)
     with open(CONFIG) as handle:
         params = yaml.safe_load(handle)
-    config, options = from_params(params)
-    assert config.ports == {"emg": 50041, "acc": 50042, "im_emg": 50043, "im_aux": 50044}
-    assert config.command_port == 50040
-    assert options.emg_batch_size == 27 and options.aux_batch_size == 2
-    assert options.sensors == ()
-    known = {"command_port", *(f"{n}_port" for n in config.ports)} | set(vars(config)) | set(vars(options))
-    assert set(params) <= known, set(params) - known
+    assert set(params) == set(SCHEMA["properties"])
+    config, options = StreamerConfig(), PublishOptions()
+    assert config.ports == {name: params[f"{name}_port"] for name in ("emg", "acc", "im_emg", "im_aux")}
+    for key, value in params.items():
+        for settings in (config, options):
+            if hasattr(settings, key) and key != "sensors":
+                assert getattr(settings, key) == value, key
+    assert (config.max_slew, config.catch_up_slew) == (params["max_slew"], params["catch_up_slew"])
+    assert options.sensors == tuple(params["sensors"])
+    assert from_params(params) == (config, options)
+
+
+def test_parameters_left_out_take_the_preset_value() -> None:
+    config, options = from_params({"backoff_initial": 0.2, "emg_batch_size": 54})
+    assert config.backoff_initial == 0.2 and options.emg_batch_size == 54
+    assert config.max_slew == DEFAULTS["max_slew"] and config.gap_threshold == DEFAULTS["gap_threshold"]
 
 
 def test_yaml_on_off_and_null_settings() -> None:
     config, _ = from_params({"imu": True, "upsample": None, "backwards_compatibility": False})
     assert config.imu == "on" and config.upsample is None and config.backwards_compatibility is False
+    config, _ = from_params({"stall_timeout": 1})
+    assert isinstance(config.stall_timeout, float)
 
 
 @pytest.mark.parametrize(
     ("params", "message"),
     [
-        ({"emg_port": "fifty"}, "~emg_port must be a TCP port"),
-        ({"command_port": 70000}, "~command_port must be a TCP port"),
-        ({"sensors": [0, 3]}, "~sensors must be a list"),
-        ({"sensors": "1,2"}, "~sensors must be a list"),
-        ({"emg_stream": "fast"}, "~emg_stream"),
-        ({"imu": "sometimes"}, "~imu"),
-        ({"emg_batch_size": 0}, "~emg_batch_size must be positive"),
-        ({"emg_batch_size": 2.5}, "~emg_batch_size must be an integer"),
-        ({"stall_timeout": -1.0}, "~stall_timeout must be positive"),
-        ({"gap_threshold": float("nan")}, "~gap_threshold must be a number"),
-        ({"acc": "yes"}, "~acc must be true or false"),
-        ({"host": ""}, "~host"),
+        ({"emg_port": "fifty"}, "~emg_port: 'fifty' is not a TCP port number (1-65535)"),
+        ({"command_port": 70000}, "~command_port: 70000 is not a TCP port number"),
+        ({"sensors": [0, 3]}, "~sensors[0]: 0 is not a sensor number (1-16)"),
+        ({"sensors": "1,2"}, "~sensors: must be a list, got '1,2'"),
+        ({"emg_stream": "fast"}, "~emg_stream: 'fast' is not one of 'emg', 'im_emg', ''"),
+        ({"imu": "sometimes"}, "~imu: 'sometimes' is not one of 'auto', 'on', 'off'"),
+        ({"emg_batch_size": 0}, "~emg_batch_size: must be at least 1, got 0"),
+        ({"emg_batch_size": 2.5}, "~emg_batch_size: must be an integer, got 2.5"),
+        ({"stall_timeout": -1.0}, "~stall_timeout: must be above 0, got -1.0"),
+        ({"max_slew": -0.1}, "~max_slew: must be at least 0, got -0.1"),
+        ({"gap_threshold": float("nan")}, "~gap_threshold: must be a finite number, got nan"),
+        ({"acc": "yes"}, "~acc: must be true or false, got 'yes'"),
+        ({"host": ""}, "~host: must not be empty"),
+        ({"max_slwe": 0.001}, "~max_slwe: unknown key"),
     ],
 )
 def test_wrong_parameters_are_named(params: dict, message: str) -> None:
-    with pytest.raises(SettingsError, match=re.escape(message)):
-        from_params(params)
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        from_params(params, "/trigno")
+
+
+def test_every_problem_is_listed_in_order_with_where_it_came_from() -> None:
+    with pytest.raises(ConfigError) as raised:
+        from_params({"host": "", "acc": "yes", "realign_after": 0}, "/trigno")
+    assert str(raised.value).splitlines() == [
+        "invalid trigno parameters /trigno:",
+        "  ~host: must not be empty",
+        "  ~acc: must be true or false, got 'yes'",
+        "  ~realign_after: must be at least 1, got 0",
+    ]
+
+
+def test_a_wrong_preset_file_is_named(tmp_path) -> None:
+    path = tmp_path / "lab.yaml"
+    path.write_text("host: tcu\nlatency: -1\ncatch_up_slew: fast\n")
+    with pytest.raises(ConfigError) as raised:
+        read_file(str(path))
+    assert str(raised.value).splitlines() == [
+        f"invalid trigno preset {path}:",
+        "  latency: must be at least 0, got -1",
+        "  catch_up_slew: must be a number, got 'fast'",
+    ]
+    path.write_text("host: [\n")
+    with pytest.raises(ConfigError, match="(?s)" + re.escape(str(path)) + ".*not valid YAML"):
+        read_file(str(path))
 
 
 def test_sensor_choice() -> None:

@@ -7,10 +7,13 @@ import itertools
 import numpy as np
 import pytest
 
-from delsys_trigno.stream import Batcher, SampleClock, SampleFramer, StreamTracker, count_implausible
+from delsys_trigno.client.settings import StreamerConfig
+from delsys_trigno.client.stream import Batcher, SampleFramer, count_implausible
+from delsys_trigno.protocol import AUX_SAMPLES_PER_FRAME, FRAME_INTERVAL
 
 RATE = 2000.0
 FRAME = 27
+SHIPPED = StreamerConfig()  # the stamp filter and gap settings of config/trigno.yaml
 
 
 def emg_rows(n: int, seed: int = 0) -> np.ndarray:
@@ -70,7 +73,7 @@ def test_misaligned_emg_is_implausible_and_aligned_emg_is_not() -> None:
 
 def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
     rng = np.random.default_rng(5)
-    clock = SampleClock(RATE)
+    clock = SHIPPED.clock(RATE)
     true_t0 = 1000.0
     errors = []
     stamps = []
@@ -88,7 +91,7 @@ def test_clock_stamps_follow_the_counter_despite_jitter() -> None:
 
 
 def test_clock_follows_a_drifting_base_station_crystal() -> None:
-    clock = SampleClock(RATE)
+    clock = SHIPPED.clock(RATE)
     drift = 100e-6  # the base station's clock is 100 ppm slow
     for k in range(20000):
         end = (k + 1) * FRAME
@@ -98,7 +101,7 @@ def test_clock_follows_a_drifting_base_station_crystal() -> None:
 
 
 def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
-    clock = SampleClock(RATE)
+    clock = SHIPPED.clock(RATE)
     clock.update(FRAME, FRAME / RATE + 0.050)  # the first frame arrives 50 ms late
     first = clock.t0
     previous = clock.time_of(0)
@@ -113,7 +116,7 @@ def test_clock_recovers_slowly_from_a_late_first_arrival() -> None:
 
 
 def test_a_loaded_computer_barely_moves_the_stamps() -> None:
-    clock = SampleClock(RATE, window=5.0, max_slew=0.0005)
+    clock = SHIPPED.clock(RATE)
     frame = FRAME / RATE
     worst = 0.0
     for k in range(4000):  # 54 s; from 20 s to 30 s every frame is read 5 ms late
@@ -121,12 +124,13 @@ def test_a_loaded_computer_barely_moves_the_stamps() -> None:
         late = 0.005 if 20.0 < k * frame < 30.0 else 0.0
         clock.update(end, end / RATE + 0.0003 + late)
         worst = max(worst, abs(clock.time_of(k * FRAME) - (k * FRAME / RATE + 0.0003)))
-    assert worst < 0.0005 * 5.0 + 1e-4  # only the 5 s beyond the window, at max_slew
+    # Only the 5 s beyond the window, at max_slew.
+    assert worst < SHIPPED.max_slew * SHIPPED.clock_window + 1e-4
     assert abs(clock.time_of(0) - 0.0003) < 1e-6  # and back as soon as data is on time again
 
 
 def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
-    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
+    tracker = SHIPPED.tracker(RATE, FRAME)
     t = 10.0
     frame = FRAME / RATE
     for k in range(100):
@@ -146,7 +150,7 @@ def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
 
 
 def test_a_backlog_trickling_in_faster_than_real_time_is_not_a_gap() -> None:
-    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
+    tracker = SHIPPED.tracker(RATE, FRAME)
     frame = FRAME / RATE
     for k in range(100):
         tracker.push(FRAME, (k + 1) * frame)
@@ -163,7 +167,7 @@ def test_a_backlog_trickling_in_faster_than_real_time_is_not_a_gap() -> None:
 
 
 def test_tracker_flush_releases_held_reads_at_session_end() -> None:
-    tracker = StreamTracker(RATE, FRAME, gap_threshold=0.25, gap_confirm=0.05)
+    tracker = SHIPPED.tracker(RATE, FRAME)
     frame = FRAME / RATE
     for k in range(10):
         tracker.push(FRAME, (k + 1) * frame)
@@ -175,15 +179,40 @@ def test_tracker_flush_releases_held_reads_at_session_end() -> None:
 
 
 def test_tracker_places_a_new_session_on_the_same_time_line() -> None:
-    tracker = StreamTracker(RATE, FRAME)
+    tracker = SHIPPED.tracker(RATE, FRAME)
     frame = FRAME / RATE
     for k in range(10):
         tracker.push(FRAME, (k + 1) * frame)
     tracker.new_session()
     [(first, missed)] = tracker.push(FRAME, 2.0 + 10 * frame)
-    assert first == pytest.approx(2.0 * RATE + 9 * FRAME, abs=2)
+    assert first % FRAME == 0 and abs(first - (2.0 * RATE + 9 * FRAME)) <= FRAME / 2
     assert missed == first - 10 * FRAME
-    assert tracker.stamp(first) == pytest.approx(2.0 + 9 * frame, abs=1e-3)
+    assert tracker.stamp(first) == pytest.approx(2.0 + 9 * frame, abs=FRAME / RATE)
+
+
+@pytest.mark.parametrize(("rate", "per_frame"), [(RATE, FRAME), (AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL, 2)])
+def test_a_session_after_a_reconnect_starts_exactly_on_a_frame(rate: float, per_frame: int) -> None:
+    """38 frames lost while reconnecting are 38 frames, even when the first read comes a little late."""
+    tracker = SHIPPED.tracker(rate, per_frame)
+    frame = per_frame / rate
+    for k in range(10):
+        tracker.push(per_frame, (k + 1) * frame + 0.0002)  # the lowest network delay: 0.2 ms
+    tracker.new_session()
+    # The new session starts with frame 48 of the base station's clock; its first read is 0.5 ms later.
+    [(first, missed)] = tracker.push(per_frame, 49 * frame + 0.0007)
+    assert (first, missed) == (48 * per_frame, 38 * per_frame)
+    assert tracker.push(per_frame, 50 * frame + 0.0002) == [(49 * per_frame, 0)]
+
+
+def test_a_session_cut_inside_a_frame_resumes_on_the_next_frame() -> None:
+    tracker = SHIPPED.tracker(RATE, FRAME)
+    frame = FRAME / RATE
+    for k in range(10):
+        tracker.push(FRAME, (k + 1) * frame)
+    tracker.push(FRAME - 5, 11 * frame)  # the connection closed inside frame 10
+    tracker.new_session()
+    [(first, missed)] = tracker.push(FRAME, 12 * frame + 0.0001)  # frame 11, right away
+    assert (first, missed) == (11 * FRAME, 5)
 
 
 def test_batcher_cuts_fixed_batches_and_never_spans_a_gap() -> None:

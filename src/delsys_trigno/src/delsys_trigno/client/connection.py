@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 
-from delsys_trigno.command import (
+from delsys_trigno.client.command import (
     ReplyFramer,
     TrignoConnectionError,
     TrignoProtocolError,
@@ -29,8 +29,8 @@ from delsys_trigno.command import (
     parse_flag,
     parse_number,
 )
-from delsys_trigno.protocol import BANNER_PREFIX, COMMAND_PORT, SENSOR_COUNT, StreamSpec
-from delsys_trigno.stream import SampleFramer
+from delsys_trigno.client.stream import SampleFramer
+from delsys_trigno.protocol import BANNER_PREFIX, SENSOR_COUNT, StreamSpec
 
 RECV_BYTES = 65536
 
@@ -51,13 +51,13 @@ def _sensor(n: int) -> int:
 
 
 class TrignoClient:
-    """The command connection (port 50040): banner, commands, replies and the asynchronous STOPPED.
+    """The command connection: banner, commands, replies and the asynchronous STOPPED.
 
     Thread-safe: one command exchange at a time. `poll()` lets a streaming loop pick up asynchronous
     messages without stealing a reply that another thread is waiting for.
     """
 
-    def __init__(self, host: str = "127.0.0.1", port: int = COMMAND_PORT, timeout: float = 5.0) -> None:
+    def __init__(self, host: str, port: int, timeout: float) -> None:
         self.host = host
         self.port = port
         self.timeout = timeout

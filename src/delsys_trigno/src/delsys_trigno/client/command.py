@@ -1,4 +1,4 @@
-"""Command-port framing and reply interpretation, shared by the client and the emulator.
+"""The client's side of the command port: command packets, reply framing and interpretation, errors.
 
 Replies are found only by their terminator, never by `recv` boundaries: the TCU (or a network in
 between) may deliver a reply in pieces or several replies in one read.
@@ -156,32 +156,3 @@ def _decode(raw: bytes) -> str:
     if any((ord(c) < 32 and c not in "\r\n\t") for c in text):
         raise TrignoProtocolError(f"control characters in a reply from the base station: {raw[:64]!r}")
     return text.strip()
-
-
-class CommandFramer:
-    """Server side: the SDK acts on the commands of a packet when the packet's CR/LF CR/LF arrives.
-
-    A packet may carry several commands, each ending in one CR/LF.
-    """
-
-    def __init__(self, max_packet_bytes: int = MAX_REPLY_BYTES) -> None:
-        self._buffer = bytearray()
-        self._max = max_packet_bytes
-
-    def feed(self, data: bytes) -> list[str]:
-        self._buffer.extend(data)
-        commands: list[str] = []
-        while True:
-            end = self._buffer.find(TERMINATOR)
-            if end < 0:
-                break
-            packet = bytes(self._buffer[:end])
-            del self._buffer[: end + len(TERMINATOR)]
-            for line in packet.split(LINE_END):
-                text = line.decode("ascii", errors="replace").strip()
-                if text:
-                    commands.append(text)
-        if len(self._buffer) > self._max:
-            self._buffer.clear()
-            commands.append("")  # an overlong packet is answered like an unknown command
-        return commands

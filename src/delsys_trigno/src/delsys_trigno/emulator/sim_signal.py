@@ -138,6 +138,10 @@ class SyntheticSignal:
         return angle, rate
 
     # -- blocks --------------------------------------------------------------------------------
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        """Continue at these sample indices: the base station acquired on while nobody was connected."""
+        self._emg_index = int(emg_index)
+
     def emg(self, n: int) -> np.ndarray:
         t = self._emg_index / self.emg_rate
         self._emg_index += n
@@ -190,6 +194,9 @@ class FileSignal(SyntheticSignal):
         self._emg = np.zeros((len(emg), SENSOR_COUNT))
         self._emg[:, : emg.shape[1]] = np.clip(emg, -EMG_RANGE_VOLTS, EMG_RANGE_VOLTS)
         self._aux_index = 0
+
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        self._emg_index, self._aux_index = int(emg_index), int(aux_index)
 
     def emg(self, n: int) -> np.ndarray:
         rows = np.arange(self._emg_index, self._emg_index + n) % len(self._emg)
@@ -249,6 +256,9 @@ class CounterSignal:
 
     def set_roll(self, sensor: int, radians: float | None) -> None:
         return None
+
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        self._emg_index, self._aux_index = int(emg_index), int(aux_index)
 
     def emg(self, n: int) -> np.ndarray:
         idx = np.arange(self._emg_index, self._emg_index + n)

@@ -11,31 +11,22 @@ import contextlib
 import select
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
-from delsys_trigno.client import DataConnection, DataPortClosedError, TrignoClient
-from delsys_trigno.command import (
+from delsys_trigno.client.command import (
     REPLY_CANNOT_COMPLETE,
     REPLY_INVALID,
     TrignoCommandError,
     TrignoError,
     TrignoTimeoutError,
 )
-from delsys_trigno.protocol import (
-    ASYNC_STOPPED,
-    AUX_SAMPLES_PER_FRAME,
-    COMMAND_PORT,
-    EMG_SAMPLES_PER_FRAME,
-    FRAME_INTERVAL,
-    IMU_MODES,
-    ORIENTATION_MODES,
-    SENSOR_COUNT,
-    STREAMS,
-)
-from delsys_trigno.stream import StreamTracker, count_implausible
+from delsys_trigno.client.connection import DataConnection, DataPortClosedError, TrignoClient
+from delsys_trigno.client.settings import StreamerConfig
+from delsys_trigno.client.stream import StreamTracker, count_implausible
+from delsys_trigno.protocol import ASYNC_STOPPED, FRAME_INTERVAL, IMU_MODES, ORIENTATION_MODES, STREAMS
 
 STATE_CONNECTING = "connecting"
 STATE_STREAMING = "streaming"
@@ -43,40 +34,6 @@ STATE_STALLED = "stalled"
 STATE_DISCONNECTED = "disconnected"
 STATE_STOPPED_BY_BASE = "stopped by base station"
 STATE_STOPPED = "stopped"
-
-
-@dataclass
-class StreamerConfig:
-    host: str = "127.0.0.1"
-    command_port: int = COMMAND_PORT
-    ports: dict[str, int] = field(default_factory=lambda: {k: s.default_port for k, s in STREAMS.items()})
-    emg_stream: str = "emg"  # "emg" (50041), "im_emg" (50043) or "" for none
-    acc: bool = True  # the legacy ACC port (50042)
-    imu: str = "auto"  # IM AUX port (50044): "auto" (when a sensor's mode gives IMU/orientation), "on", "off"
-    sensors: list[int] = field(default_factory=lambda: list(range(1, SENSOR_COUNT + 1)))
-    backwards_compatibility: bool | None = True
-    upsample: bool | None = True
-    little_endian: bool = True
-    connect_timeout: float = 3.0
-    command_timeout: float = 3.0
-    start_timeout: float = 10.0
-    stop_timeout: float = 1.0
-    stall_timeout: float = 0.5
-    reconnect_after_stall: float = 3.0
-    backoff_initial: float = 0.5
-    backoff_max: float = 5.0
-    gap_threshold: float = 0.25
-    gap_confirm: float = 0.05
-    clock_window: float = 5.0
-    max_slew: float = 0.0005
-    catch_up_slew: float = 0.02
-    latency: float = 0.0
-    emg_rate: float = EMG_SAMPLES_PER_FRAME / FRAME_INTERVAL
-    aux_rate: float = AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL
-    emg_limit: float = 0.1
-    aux_limit: float = 1.0e4
-    realign_after: int = 2
-    resume_after_stopped: bool = True
 
 
 @dataclass
@@ -227,16 +184,7 @@ class TrignoStreamer:
             self._connections.append(conn)
             tracker = self.trackers.get(name)
             if tracker is None:
-                tracker = StreamTracker(
-                    rate,
-                    spf,
-                    cfg.gap_threshold,
-                    cfg.clock_window,
-                    cfg.max_slew,
-                    cfg.latency,
-                    cfg.gap_confirm,
-                    cfg.catch_up_slew,
-                )
+                tracker = cfg.tracker(rate, spf)
                 self.trackers[name] = tracker
                 self.stats[name] = StreamStats()
             tracker.set_rate(rate, spf)
@@ -371,58 +319,3 @@ class TrignoStreamer:
                 self.stats[conn.spec.name].partial_bytes += dropped
         self._connections = []
         self.client.close()
-
-
-LEVEL_OK, LEVEL_WARN, LEVEL_ERROR = 0, 1, 2  # as diagnostic_msgs/DiagnosticStatus
-
-
-class StatusReport:
-    """Diagnostics of a streamer: a level, a summary and key/value pairs, with measured sample rates."""
-
-    def __init__(self, streamer: TrignoStreamer) -> None:
-        self.streamer = streamer
-        self._last: dict[str, tuple[float, int]] = {}
-        self._measured: dict[str, float] = {}
-        self.min_interval = 0.5  # s over which a sample rate is measured
-
-    def __call__(self, now: float) -> tuple[int, str, list[tuple[str, str]]]:
-        s = self.streamer
-        if s.state == STATE_STREAMING:
-            level = LEVEL_OK
-        elif s.state in (STATE_STALLED, STATE_CONNECTING, STATE_STOPPED_BY_BASE):
-            level = LEVEL_WARN
-        else:
-            level = LEVEL_ERROR
-        values = [
-            ("state", s.state),
-            ("detail", s.state_detail),
-            ("host", f"{s.config.host}:{s.config.command_port}"),
-            ("sessions", str(s.sessions)),
-            ("connection errors", str(s.errors)),
-            ("last error", s.last_error),
-            ("unsolicited replies", str(s.client.unsolicited_replies)),
-        ]
-        if s.session is not None:
-            values.append(("banner", s.session.banner))
-        problems = []
-        for name, stats in sorted(s.stats.items()):
-            last_t, last_n = self._last.setdefault(name, (now, stats.received))
-            if now - last_t >= self.min_interval:
-                self._measured[name] = (stats.received - last_n) / (now - last_t)
-                self._last[name] = (now, stats.received)
-            measured = self._measured.get(name, 0.0)
-            values += [
-                (f"{name} rate nominal [Hz]", f"{stats.rate:.3f}"),
-                (f"{name} rate measured [Hz]", f"{measured:.1f}"),
-                (f"{name} samples received", str(stats.received)),
-                (f"{name} samples dropped", str(stats.dropped)),
-                (f"{name} gaps", str(stats.gaps)),
-                (f"{name} samples misaligned", str(stats.misaligned)),
-                (f"{name} partial-sample bytes discarded", str(stats.partial_bytes)),
-            ]
-            if stats.dropped or stats.misaligned or stats.partial_bytes:
-                problems.append(name)
-        summary = s.state if not s.state_detail else f"{s.state}: {s.state_detail}"
-        if problems and level == LEVEL_OK:
-            summary += " (data lost earlier on " + ", ".join(problems) + ")"
-        return level, summary, values

@@ -86,10 +86,10 @@ class SampleClock:
     def __init__(
         self,
         rate: float,
-        window: float = 5.0,
-        max_slew: float = 0.0005,
-        latency: float = 0.0,
-        catch_up_slew: float = 0.02,
+        window: float,
+        max_slew: float,
+        latency: float,
+        catch_up_slew: float,
     ) -> None:
         if rate <= 0:
             raise ValueError("rate must be positive")
@@ -153,12 +153,12 @@ class StreamTracker:
         self,
         rate: float,
         samples_per_frame: int,
-        gap_threshold: float = 0.25,
-        clock_window: float = 5.0,
-        max_slew: float = 0.0005,
-        latency: float = 0.0,
-        gap_confirm: float = 0.05,
-        catch_up_slew: float = 0.02,
+        gap_threshold: float,
+        clock_window: float,
+        max_slew: float,
+        latency: float,
+        gap_confirm: float,
+        catch_up_slew: float,
     ) -> None:
         self.samples_per_frame = samples_per_frame
         self.gap_threshold = gap_threshold
@@ -232,11 +232,7 @@ class StreamTracker:
 
     def _release_session_start(self, count: int, arrival: float) -> tuple[int, int]:
         clock = self.clock
-        if clock.t0 is None:
-            first = self.next_index
-        else:
-            predicted_end = (arrival - clock.latency - clock.t0) * clock.rate
-            first = max(self.next_index, math.ceil(predicted_end - count))
+        first = self.next_index if clock.t0 is None else self._session_first_index(count, arrival)
         self._new_session = False
         missed = first - self.next_index
         self._count_gap(missed)
@@ -244,6 +240,21 @@ class StreamTracker:
         self.received += count
         clock.update(self.next_index, arrival)
         return first, missed
+
+    def _session_first_index(self, count: int, arrival: float) -> int:
+        """Where the first read of a new session starts on the time line of the earlier sessions.
+
+        The base station acquires frames on its own clock whether or not anyone is connected, and a
+        session starts with a whole frame: the first sample of a session is the first of a frame, on
+        the grid of frames that sample 0 started. The arrival time only says which frame, within the
+        network delay, so the estimate is rounded to the nearest frame; it never goes back before
+        the samples already given out (a session cut inside a frame loses the rest of that frame).
+        """
+        clock = self.clock
+        spf = self.samples_per_frame
+        estimate = (arrival - clock.latency - clock.t0) * clock.rate - count
+        first = spf * round(estimate / spf)
+        return max(first, spf * math.ceil(self.next_index / spf))
 
     def _release(self, missed: int) -> list[tuple[int, int]]:
         out = []

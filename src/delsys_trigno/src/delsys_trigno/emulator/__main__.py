@@ -1,0 +1,5 @@
+import sys
+
+from delsys_trigno.emulator.cli import main
+
+sys.exit(main())
