@@ -1,5 +1,6 @@
 <launch>
-  <!-- The Trigno node; sim:=true also starts the emulated base station on this machine. -->
+  <!-- The Trigno node; sim:=true also starts the emulated base station on this machine. Each node's
+       namespace is cleared first, so a key removed from a configuration is not left from an earlier launch. -->
   <arg name="sim" default="false" doc="run trigno_sim and connect to it"/>
   <arg name="host" default="127.0.0.1" doc="the TCU computer"/>
   <arg name="command_port" default="50040"/>
@@ -14,7 +15,7 @@
   <arg name="ports_param" default="" doc="take the ports from this parameter (trigno_sim's ~bound_ports)"/>
   <arg name="output" default="screen"/>
 
-  <node if="$(arg sim)" pkg="delsys_trigno" type="trigno_sim" name="trigno_sim" output="$(arg output)">
+  <node if="$(arg sim)" pkg="delsys_trigno" type="trigno_sim" name="trigno_sim" output="$(arg output)" clear_params="true">
     <rosparam command="load" file="$(arg sim_config)"/>
     <param name="host" value="$(arg host)"/>
     <param name="command_port" value="$(arg command_port)"/>
@@ -26,7 +27,7 @@
     <param name="signal_file" value="$(arg signal_file)"/>
   </node>
 
-  <node pkg="delsys_trigno" type="trigno" name="trigno" output="$(arg output)" required="true">
+  <node pkg="delsys_trigno" type="trigno" name="trigno" output="$(arg output)" required="true" clear_params="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="host" value="$(arg host)"/>
     <param name="command_port" value="$(arg command_port)"/>

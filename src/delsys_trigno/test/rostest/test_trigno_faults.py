@@ -15,14 +15,19 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trigno_test_support import Recorder, trigno_status, trigno_statuses, wait_for
+from bento_common.waiting import wait_for
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trigno_test_support import record, trigno_status, trigno_statuses
+
+from delsys_trigno.client.settings import StreamerConfig
+from delsys_trigno.emulator.sim_signal import COUNTER_EMG_STEP, COUNTER_MODULUS
 from delsys_trigno.msg import EmgBatch
+from delsys_trigno.protocol import FRAME_INTERVAL
 from delsys_trigno.srv import InjectFault, Query
 
-STEP = 2.0e-6  # V per count of the emulator's counter signal
-MODULUS = 8192
+STEP = COUNTER_EMG_STEP  # V per count of the emulator's counter signal
+MODULUS = COUNTER_MODULUS
 
 
 def counter_codes(msg) -> np.ndarray:
@@ -35,26 +40,26 @@ class TestTrignoFaults(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("test_trigno_faults")
-        cls.emg = Recorder("/trigno/emg", EmgBatch)
-        cls.diagnostics = Recorder("/diagnostics", DiagnosticArray)
+        cls.emg = record("/trigno/emg", EmgBatch)
+        cls.diagnostics = record("/diagnostics", DiagnosticArray)
         rospy.wait_for_service("/trigno/query", timeout=60.0)
         rospy.wait_for_service("/trigno_sim/inject_fault", timeout=60.0)
         cls.query = rospy.ServiceProxy("/trigno/query", Query)
         cls.fault = rospy.ServiceProxy("/trigno_sim/inject_fault", InjectFault)
-        wait_for(lambda: len(cls.emg.snapshot()) >= 20, 60.0, "EMG batches")
+        wait_for(lambda: len(cls.emg.items()) >= 20, "EMG batches", 60.0)
 
     def status(self):
         """Diagnostics published after this call, so that counts are never stale."""
         now = rospy.get_time()
-        return wait_for(lambda: trigno_status(self.diagnostics, now), 30.0, "fresh trigno diagnostics")
+        return wait_for(lambda: trigno_status(self.diagnostics, now), "fresh trigno diagnostics", 30.0)
 
     def counts(self) -> dict:
         return self.status()[2]
 
     def wait_streaming(self) -> None:
-        wait_for(lambda: self.status()[2]["state"] == "streaming", 60.0, "streaming again")
+        wait_for(lambda: self.status()[2]["state"] == "streaming", "streaming again", 60.0)
         self.emg.clear()
-        wait_for(lambda: len(self.emg.snapshot()) >= 10, 30.0, "EMG batches again")
+        wait_for(lambda: len(self.emg.items()) >= 10, "EMG batches again", 30.0)
 
     def inject(self, fault: str, **kwargs) -> None:
         reply = self.fault(fault=fault, **kwargs)
@@ -66,6 +71,13 @@ class TestTrignoFaults(unittest.TestCase):
             codes = counter_codes(m)
             np.testing.assert_array_equal(np.diff(codes) % MODULUS, 1)
 
+    def assert_exact(self, msgs) -> None:
+        """Every sample has its exact index: the counter encodes the index on the emulator's
+        acquisition clock, which runs on while the node is away, and the node started with sample 0."""
+        for m in msgs:
+            indices = (m.first_sample + np.arange(m.samples)) % MODULUS
+            np.testing.assert_array_equal(counter_codes(m), indices, f"batch from {m.first_sample}")
+
     def test_1_dropped_connection_is_reported_and_recovered(self) -> None:
         sessions = int(self.counts()["sessions"])
         start = rospy.get_time()
@@ -75,14 +87,15 @@ class TestTrignoFaults(unittest.TestCase):
             statuses = trigno_statuses(self.diagnostics, start)
             return any(level == 2 and "disconnected" in msg for level, msg, _ in statuses)
 
-        wait_for(reported, 30.0, "ERROR diagnostics saying disconnected")
+        wait_for(reported, "ERROR diagnostics saying disconnected", 30.0)
         self.wait_streaming()
         values = self.counts()
         self.assertGreater(int(values["sessions"]), sessions)
         self.assertGreaterEqual(int(values["emg gaps"]), 1)
-        msgs = self.emg.snapshot()
-        self.assert_contiguous(msgs)
+        msgs = self.emg.items()
+        self.assert_exact(msgs)
         self.assertTrue(all(b.first_sample - a.first_sample == 27 for a, b in zip(msgs, msgs[1:])))
+        self.assertEqual(int(values["emg samples dropped"]) % 27, 0, "whole frames lost while away")
 
     def test_2_network_stall_backlog_loses_nothing(self) -> None:
         before = self.counts()
@@ -96,62 +109,63 @@ class TestTrignoFaults(unittest.TestCase):
                 for level, _, v in trigno_statuses(self.diagnostics, start)
             )
 
-        wait_for(stalled, 30.0, "WARN diagnostics saying stalled")
-        wait_for(lambda: self.status()[2]["state"] == "streaming", 30.0, "streaming after the stall")
-        wait_for(lambda: len(self.emg.snapshot()) >= 150, 30.0, "EMG after the stall")
+        wait_for(stalled, "WARN diagnostics saying stalled", 30.0)
+        wait_for(lambda: self.status()[2]["state"] == "streaming", "streaming after the stall", 30.0)
+        wait_for(lambda: len(self.emg.items()) >= 150, "EMG after the stall", 30.0)
         after = self.counts()
         self.assertEqual(after["emg samples dropped"], before["emg samples dropped"])
-        msgs = self.emg.snapshot()
+        msgs = self.emg.items()
         firsts = np.array([m.first_sample for m in msgs])
         np.testing.assert_array_equal(np.diff(firsts), 27)
         self.assert_contiguous(msgs)
         stamps = np.array([m.header.stamp.to_sec() for m in msgs])
-        # One frame apart, up to the stamp filter's catch-up slew (0.02 s/s in config/trigno.yaml).
-        np.testing.assert_allclose(np.diff(stamps), 0.0135, atol=0.02 * 0.0135 + 1e-6)
+        # One frame apart, up to the stamp filter's catch-up slew (config/trigno.yaml).
+        slew = StreamerConfig().catch_up_slew
+        np.testing.assert_allclose(np.diff(stamps), FRAME_INTERVAL, atol=slew * FRAME_INTERVAL + 1e-6)
 
     def test_3_lost_frames_are_counted(self) -> None:
         before = int(self.counts()["emg samples dropped"])
-        start = len(self.emg.snapshot()) - 1  # the last batch before the gap
+        start = len(self.emg.items()) - 1  # the last batch before the gap
         self.inject("stall_drop", duration=1.0)
 
         def gap():
-            msgs = self.emg.snapshot()[start:]
+            msgs = self.emg.items()[start:]
             for a, b in zip(msgs, msgs[1:]):
                 if b.first_sample - a.first_sample != 27:
                     return a, b
             return None
 
-        a, b = wait_for(gap, 30.0, "a gap in first_sample")
+        a, b = wait_for(gap, "a gap in first_sample", 30.0)
         jump = b.first_sample - a.first_sample
         # The counter in the data says how many samples the emulator never sent.
         lost = (counter_codes(b)[0] - counter_codes(a)[-1] - 1) % MODULUS
         self.assertEqual(jump - 27, lost, "first_sample skips exactly the lost samples")
         self.assertLess(abs(lost - 2000), 27 * 4, f"about 1 s of frames lost, {lost} samples")
-        wait_for(lambda: int(self.counts()["emg samples dropped"]) - before == lost, 30.0, "the loss counted")
+        wait_for(lambda: int(self.counts()["emg samples dropped"]) - before == lost, "the loss counted", 30.0)
 
     def test_4_split_writes_keep_alignment(self) -> None:
         self.inject("split", size=37)
         self.emg.clear()
-        wait_for(lambda: len(self.emg.snapshot()) >= 40, 30.0, "EMG while writes are split")
+        wait_for(lambda: len(self.emg.items()) >= 40, "EMG while writes are split", 30.0)
         self.inject("split", size=0)
-        self.assert_contiguous(self.emg.snapshot())
+        self.assert_contiguous(self.emg.items())
         self.assertEqual(self.counts()["emg samples misaligned"], "0")
 
     def test_5_short_write_is_detected(self) -> None:
         self.inject("short_write", stream="emg")
         wait_for(
             lambda: int(self.counts()["emg partial-sample bytes discarded"]) > 0,
-            30.0,
             "discarded partial bytes",
+            30.0,
         )
         self.wait_streaming()
-        self.assert_contiguous(self.emg.snapshot())
+        self.assert_contiguous(self.emg.items())
 
     def test_6_misalignment_is_detected_and_repaired(self) -> None:
         self.inject("corrupt", stream="emg", size=2)
-        wait_for(lambda: int(self.counts()["emg samples misaligned"]) > 0, 30.0, "misaligned samples counted")
+        wait_for(lambda: int(self.counts()["emg samples misaligned"]) > 0, "misaligned samples counted", 30.0)
         self.wait_streaming()
-        self.assert_contiguous(self.emg.snapshot())
+        self.assert_contiguous(self.emg.items())
 
     def test_7_malformed_reply_gives_a_clear_error(self) -> None:
         self.inject("malformed_reply", reply="\u00ff\u00fe\r\n\r\n")
@@ -164,7 +178,7 @@ class TestTrignoFaults(unittest.TestCase):
     def test_8_stop_trigger_restarts_streaming(self) -> None:
         sessions = int(self.counts()["sessions"])
         self.inject("trigger_stop")
-        wait_for(lambda: int(self.counts()["sessions"]) > sessions, 30.0, "a new session")
+        wait_for(lambda: int(self.counts()["sessions"]) > sessions, "a new session", 30.0)
         self.wait_streaming()
 
 

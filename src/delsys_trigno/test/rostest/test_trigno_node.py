@@ -12,14 +12,18 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trigno_test_support import Recorder, trigno_status, wait_for
+from bento_common.waiting import wait_for
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trigno_test_support import record, trigno_status
+
+from delsys_trigno.client.settings import StreamerConfig
 from delsys_trigno.msg import AuxBatch, EmgBatch
+from delsys_trigno.protocol import FRAME_INTERVAL as FRAME
 from delsys_trigno.srv import Query, SetActivation
 
-FRAME = 0.0135
-MAX_SLEW, CATCH_UP_SLEW = 0.0005, 0.02  # the stamp filter's bounds [s/s] in config/trigno.yaml
+SHIPPED = StreamerConfig()  # the node runs with config/trigno.yaml, whose values these are
+MAX_SLEW, CATCH_UP_SLEW = SHIPPED.max_slew, SHIPPED.catch_up_slew  # the stamp filter's bounds [s/s]
 STAMP_RESOLUTION = 1e-6  # float seconds of a wall-clock stamp, rounded
 
 
@@ -27,18 +31,18 @@ class TestTrignoNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("test_trigno_node")
-        cls.emg = Recorder("/trigno/emg", EmgBatch)
-        cls.acc = Recorder("/trigno/acc", AuxBatch)
-        cls.imu = Recorder("/trigno/imu", AuxBatch)
-        cls.diagnostics = Recorder("/diagnostics", DiagnosticArray)
+        cls.emg = record("/trigno/emg", EmgBatch)
+        cls.acc = record("/trigno/acc", AuxBatch)
+        cls.imu = record("/trigno/imu", AuxBatch)
+        cls.diagnostics = record("/diagnostics", DiagnosticArray)
         rospy.wait_for_service("/trigno/query", timeout=60.0)
         rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
         cls.query = rospy.ServiceProxy("/trigno/query", Query)
         cls.set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
-        wait_for(lambda: len(cls.emg.snapshot()) >= 150, 60.0, "150 EMG batches")
+        wait_for(lambda: len(cls.emg.items()) >= 150, "150 EMG batches", 60.0)
 
     def test_emg_batches(self) -> None:
-        msgs = self.emg.snapshot()
+        msgs = self.emg.items()
         for m in msgs:
             self.assertEqual(list(m.sensor_ids), [1, 2, 3, 4, 5])
             self.assertEqual(m.units, "V")
@@ -53,7 +57,7 @@ class TestTrignoNode(unittest.TestCase):
         np.testing.assert_array_equal(np.diff(firsts), 27)
 
     def test_stamps_follow_the_sample_counter(self) -> None:
-        msgs = self.emg.snapshot()
+        msgs = self.emg.items()
         stamps = np.array([m.header.stamp.to_sec() for m in msgs])
         firsts = np.array([m.first_sample for m in msgs], dtype=float)
         self.assertTrue(np.all(np.diff(stamps) > 0), "stamps must increase")
@@ -68,25 +72,25 @@ class TestTrignoNode(unittest.TestCase):
         self.assertLess(abs(rospy.get_time() - newest), 1.0, "stamps are wall-clock times")
 
     def test_acc_and_orientation(self) -> None:
-        wait_for(lambda: len(self.imu.snapshot()) >= 20, 30.0, "IMU batches")
-        acc = self.acc.snapshot()[-1]
+        wait_for(lambda: len(self.imu.items()) >= 20, "IMU batches", 30.0)
+        acc = self.acc.items()[-1]
         self.assertEqual(list(acc.sensor_ids), [1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 5])
         self.assertEqual(list(acc.channel_names[:3]), ["acc_x", "acc_y", "acc_z"])
         self.assertEqual(set(acc.units), {"g"})
         self.assertEqual(acc.samples, 2)
         xyz = np.asarray(acc.data).reshape(2, 5, 3)
         np.testing.assert_allclose(np.linalg.norm(xyz, axis=2), 1.0, atol=0.1)
-        imu = self.imu.snapshot()[-1]
+        imu = self.imu.items()[-1]
         self.assertEqual(list(imu.sensor_ids), [5, 5, 5, 5])
         self.assertEqual(list(imu.channel_names), ["quat_w", "quat_x", "quat_y", "quat_z"])
         self.assertEqual(list(imu.units), ["1"] * 4)
         quat = np.asarray(imu.data).reshape(2, 4)
         np.testing.assert_allclose(np.linalg.norm(quat, axis=1), 1.0, atol=1e-4)
-        rolls = [2 * np.arctan2(m.data[1], m.data[0]) for m in self.imu.snapshot()]
+        rolls = [2 * np.arctan2(m.data[1], m.data[0]) for m in self.imu.items()]
         self.assertGreater(np.ptp(rolls), 0.05, "the wrist sensor's roll follows the profile")
 
     def test_diagnostics(self) -> None:
-        status = wait_for(lambda: trigno_status(self.diagnostics), 30.0, "trigno diagnostics")
+        status = wait_for(lambda: trigno_status(self.diagnostics), "trigno diagnostics", 30.0)
         level, message, values = status
         self.assertEqual(level, 0, message)
         self.assertEqual(values["state"], "streaming")
@@ -96,8 +100,8 @@ class TestTrignoNode(unittest.TestCase):
         self.assertAlmostEqual(float(values["emg rate nominal [Hz]"]), 2000.0)
         wait_for(
             lambda: abs(float(trigno_status(self.diagnostics)[2]["emg rate measured [Hz]"]) - 2000) < 300,
-            30.0,
             "a measured EMG rate near 2000 Hz",
+            30.0,
         )
 
     def test_query_passes_through(self) -> None:
@@ -119,8 +123,8 @@ class TestTrignoNode(unittest.TestCase):
 
         self.assertTrue(self.set_activation([3], [1.0]).success)
         self.emg.clear()
-        wait_for(lambda: len(self.emg.snapshot()) >= 40, 30.0, "EMG after activation")
-        msgs = self.emg.snapshot()[10:]
+        wait_for(lambda: len(self.emg.items()) >= 40, "EMG after activation", 30.0)
+        msgs = self.emg.items()[10:]
         self.assertGreater(rms(2, msgs), 1e-3)
         self.assertLess(rms(0, msgs), 1e-4)
         self.assertTrue(self.set_activation([3], [0.0]).success)

@@ -178,13 +178,23 @@ def test_tracker_flush_releases_held_reads_at_session_end() -> None:
     assert tracker.flush() == []
 
 
+def session_reads(tracker, rate: float, per_frame: int, first_frame: int, delays) -> list:
+    """Push one read per frame of a new session starting at `first_frame`, each `delay` after its frame."""
+    frame = per_frame / rate
+    released = []
+    for k, delay in enumerate(delays):
+        released += tracker.push(per_frame, (first_frame + k + 1) * frame + delay)
+    return released
+
+
 def test_tracker_places_a_new_session_on_the_same_time_line() -> None:
     tracker = SHIPPED.tracker(RATE, FRAME)
     frame = FRAME / RATE
     for k in range(10):
         tracker.push(FRAME, (k + 1) * frame)
     tracker.new_session()
-    [(first, missed)] = tracker.push(FRAME, 2.0 + 10 * frame)
+    assert tracker.push(FRAME, 2.0 + 10 * frame) == []  # held for gap_confirm, or until the session ends
+    [(first, missed)] = tracker.flush()
     assert first % FRAME == 0 and abs(first - (2.0 * RATE + 9 * FRAME)) <= FRAME / 2
     assert missed == first - 10 * FRAME
     assert tracker.stamp(first) == pytest.approx(2.0 + 9 * frame, abs=FRAME / RATE)
@@ -198,10 +208,22 @@ def test_a_session_after_a_reconnect_starts_exactly_on_a_frame(rate: float, per_
     for k in range(10):
         tracker.push(per_frame, (k + 1) * frame + 0.0002)  # the lowest network delay: 0.2 ms
     tracker.new_session()
-    # The new session starts with frame 48 of the base station's clock; its first read is 0.5 ms later.
-    [(first, missed)] = tracker.push(per_frame, 49 * frame + 0.0007)
-    assert (first, missed) == (48 * per_frame, 38 * per_frame)
-    assert tracker.push(per_frame, 50 * frame + 0.0002) == [(49 * per_frame, 0)]
+    # The new session starts with frame 48 of the base station's clock; its first read is 0.5 ms late.
+    released = session_reads(tracker, rate, per_frame, 48, [0.0007] * 6)
+    assert released[0] == (48 * per_frame, 38 * per_frame)
+    assert released[1:] == [((48 + k) * per_frame, 0) for k in range(1, len(released))]
+    assert tracker.dropped == 38 * per_frame and tracker.gaps == 1
+
+
+def test_a_loaded_computer_delaying_the_first_reads_does_not_shift_the_session() -> None:
+    tracker = SHIPPED.tracker(RATE, FRAME)
+    frame = FRAME / RATE
+    for k in range(10):
+        tracker.push(FRAME, (k + 1) * frame + 0.0002)
+    tracker.new_session()
+    # The first two reads come 9 ms and 12 ms late (more than half a frame), the third on time.
+    released = session_reads(tracker, RATE, FRAME, 48, [0.009, 0.012, 0.0004, 0.003, 0.0005, 0.0004])
+    assert released[0] == (48 * FRAME, 38 * FRAME)
 
 
 def test_a_session_cut_inside_a_frame_resumes_on_the_next_frame() -> None:
@@ -211,8 +233,8 @@ def test_a_session_cut_inside_a_frame_resumes_on_the_next_frame() -> None:
         tracker.push(FRAME, (k + 1) * frame)
     tracker.push(FRAME - 5, 11 * frame)  # the connection closed inside frame 10
     tracker.new_session()
-    [(first, missed)] = tracker.push(FRAME, 12 * frame + 0.0001)  # frame 11, right away
-    assert (first, missed) == (11 * FRAME, 5)
+    released = session_reads(tracker, RATE, FRAME, 11, [0.0001] * 5)  # frame 11, right away
+    assert released[0] == (11 * FRAME, 5)
 
 
 def test_batcher_cuts_fixed_batches_and_never_spans_a_gap() -> None:

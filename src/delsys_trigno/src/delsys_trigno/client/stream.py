@@ -147,6 +147,8 @@ class StreamTracker:
     stream stays late at its nominal pace for `gap_confirm` seconds, the server never sent those
     frames, and the held reads are released after a gap of that many whole frames (how the server
     loses data). Holding first means no sample is published with an index it has to give up later.
+    The first reads of a new session are held for `gap_confirm` as well, to place the session on
+    the frames of the earlier ones (see `_session_gap`).
     """
 
     def __init__(
@@ -200,9 +202,13 @@ class StreamTracker:
         if count <= 0:
             return []
         clock = self.clock
-        if clock.t0 is None or self._new_session:
-            return [self._release_session_start(count, arrival)]
+        if clock.t0 is None:
+            return [self._release_first(count, arrival)]
         self._held.append((count, arrival))
+        if self._new_session:
+            if arrival - self._held[0][1] < self.gap_confirm:
+                return []
+            return self._release(self._session_gap())
         late = clock.residual(self.next_index + self.held, arrival)
         self._late = late
         if late <= self.gap_threshold:
@@ -225,36 +231,42 @@ class StreamTracker:
         """Release held reads (the session ends): still late means frames were lost."""
         if not self._held:
             return []
+        if self._new_session:
+            return self._release(self._session_gap())
         return self._release(self._missing(self._late) if self._late > self.gap_threshold else 0)
 
     def _missing(self, late: float) -> int:
         return round(late * self.clock.rate / self.samples_per_frame) * self.samples_per_frame
 
-    def _release_session_start(self, count: int, arrival: float) -> tuple[int, int]:
-        clock = self.clock
-        first = self.next_index if clock.t0 is None else self._session_first_index(count, arrival)
+    def _release_first(self, count: int, arrival: float) -> tuple[int, int]:
+        """The very first read: it anchors the clock, and its first sample is index 0 (or goes on)."""
+        first = self.next_index
         self._new_session = False
-        missed = first - self.next_index
-        self._count_gap(missed)
         self.next_index = first + count
         self.received += count
-        clock.update(self.next_index, arrival)
-        return first, missed
+        self.clock.update(self.next_index, arrival)
+        return first, 0
 
-    def _session_first_index(self, count: int, arrival: float) -> int:
-        """Where the first read of a new session starts on the time line of the earlier sessions.
+    def _session_gap(self) -> int:
+        """Samples lost between the last session and the held first reads of the new one.
 
         The base station acquires frames on its own clock whether or not anyone is connected, and a
-        session starts with a whole frame: the first sample of a session is the first of a frame, on
-        the grid of frames that sample 0 started. The arrival time only says which frame, within the
-        network delay, so the estimate is rounded to the nearest frame; it never goes back before
-        the samples already given out (a session cut inside a frame loses the rest of that frame).
+        session starts with a whole frame, so the new session's first sample is the first of a frame
+        on the grid that sample 0 started. Arrival times say which frame only up to the delays of
+        the network and the computer, which are never negative: of the reads held since the session
+        started (for `gap_confirm`), the one that came soonest after its frame places the session,
+        rounded to the nearest frame. A session cut inside a frame loses the rest of that frame.
         """
+        self._new_session = False
         clock = self.clock
         spf = self.samples_per_frame
-        estimate = (arrival - clock.latency - clock.t0) * clock.rate - count
-        first = spf * round(estimate / spf)
-        return max(first, spf * math.ceil(self.next_index / spf))
+        end = 0
+        soonest = math.inf
+        for count, arrival in self._held:
+            end += count
+            soonest = min(soonest, (arrival - clock.latency - clock.t0) * clock.rate - end)
+        first = max(spf * round(soonest / spf), spf * math.ceil(self.next_index / spf))
+        return first - self.next_index
 
     def _release(self, missed: int) -> list[tuple[int, int]]:
         out = []
