@@ -14,6 +14,7 @@ import subprocess
 
 import pytest
 import yaml
+
 from bento_common.waiting import wait_for
 
 rospkg = pytest.importorskip("rospkg")
@@ -127,6 +128,7 @@ def test_a_second_launch_runs_with_its_own_configuration_only(ros, tmp_path) -> 
         for stale in ("/trigno/max_slwe", "/trigno/frame_id", "/trigno_sim/start_delay"):
             assert not ros.has_param(stale), f"{stale} left from the first launch"
         echo = ros.run(["rostopic", "echo", "-n", "1", "/trigno/emg/header/frame_id"])
-        assert echo.stdout.split()[:1] == ["trigno"], echo  # the preset's default, not lab_a
+        # The preset's default, not lab_a.
+        assert yaml.safe_load(echo.stdout.split("---")[0]) == "trigno", echo
     finally:
         assert stop(second) == 0, text(second_log)
