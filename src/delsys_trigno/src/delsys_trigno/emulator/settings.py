@@ -90,10 +90,11 @@ def _check_levels(levels: Any, path: tuple) -> Iterable[Problem]:
     if not isinstance(levels, Mapping):
         return
     for key, value in levels.items():
+        where = (*path, str(key))  # a sensor number as a key, not a list index
         if _sensor_key(key) is None:
-            yield Problem((*path, key), f"{key!r} is not a sensor number (1-{SENSOR_COUNT})")
+            yield Problem(where, f"{key!r} is not a sensor number (1-{SENSOR_COUNT})")
         elif isinstance(value, bool) or not isinstance(value, (int, float)) or not 0.0 <= value <= 1.0:
-            yield Problem((*path, key), f"an activation is a number in [0, 1], got {value!r}")
+            yield Problem(where, f"an activation is a number in [0, 1], got {value!r}")
 
 
 def _levels_rule(data: Any) -> Iterable[Problem]:
