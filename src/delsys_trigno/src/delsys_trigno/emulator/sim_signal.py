@@ -15,26 +15,16 @@ from typing import Dict, Iterable, Mapping
 import numpy as np
 from scipy import signal as sps
 
+from bento_common.validation import read_yaml_mapping
+from delsys_trigno.config import preset_path
 from delsys_trigno.protocol import EMG_RANGE_VOLTS, SENSOR_COUNT
 
 AuxBlock = Dict[
     str, np.ndarray
 ]  # "acc" (n,16,3) g, "gyro" (n,16,3) deg/s, "mag" (n,16,3) uT, "quat" (n,16,4)
 
-DEFAULTS = {
-    "band_hz": [20.0, 450.0],
-    "filter_order": 4,
-    "rest_rms": 5.0e-6,
-    "active_rms": 3.0e-3,
-    "activation": {},
-    "profile": [],
-    "profile_period": 0.0,
-    "acc_noise": 0.005,
-    "gyro_noise": 0.5,
-    "mag_field": [20.0, 0.0, -40.0],
-    "roll": {"sensors": [], "amplitude_deg": 0.0, "period": 4.0, "offset_deg": 0.0},
-    "seed": 0,
-}
+# The synthetic signal's defaults are those of the shipped emulator preset (one home for them).
+DEFAULTS = read_yaml_mapping(preset_path("trigno_sim.yaml"), "trigno_sim preset")["synthetic"]
 
 
 def _levels(mapping: Mapping) -> dict[int, float]:
