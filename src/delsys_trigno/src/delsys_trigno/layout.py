@@ -70,3 +70,17 @@ def imu_columns(sensors: Iterable[int], modes: Mapping[int, int | None]) -> Colu
             out.units.append(unit)
     out.columns = np.array(cols, dtype=np.intp)
     return out
+
+
+def session_columns(
+    requested: Iterable[int], paired: Mapping[int, bool], modes: Mapping[int, int | None]
+) -> tuple[list, dict[str, ColumnSet]]:
+    """The sensors to publish in a session and, per stream, the columns that carry them."""
+    sensors = choose_sensors(requested, paired)
+    columns = {
+        "emg": emg_columns(sensors),
+        "im_emg": emg_columns(sensors),
+        "acc": acc_columns(sensors),
+        "im_aux": imu_columns(sensors, modes),
+    }
+    return sensors, columns

@@ -19,7 +19,7 @@ from delsys_trigno.client.settings import (
     read_file,
 )
 from delsys_trigno.config import preset_path
-from delsys_trigno.layout import acc_columns, choose_sensors, emg_columns, imu_columns
+from delsys_trigno.layout import acc_columns, choose_sensors, emg_columns, imu_columns, session_columns
 
 CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "trigno.yaml")
 
@@ -125,3 +125,15 @@ def test_columns_follow_the_port_layouts() -> None:
     assert imu.units[4:] == ["g"] * 3 + ["deg/s"] * 3 + ["uT"] * 3
     np.testing.assert_array_equal(imu.columns[:4], [36, 37, 38, 39])
     np.testing.assert_array_equal(imu.columns[4:], np.arange(45, 54))
+
+
+def test_a_session_publishes_the_requested_or_every_paired_sensor() -> None:
+    paired = {1: True, 2: True, 5: True, 9: False}
+    modes = {1: 40, 2: 40, 5: 66}
+    sensors, columns = session_columns((), paired, modes)
+    assert sensors == [1, 2, 5]
+    assert columns["emg"].sensor_ids == columns["im_emg"].sensor_ids == [1, 2, 5]
+    assert columns["acc"].sensor_ids == [1] * 3 + [2] * 3 + [5] * 3
+    assert columns["im_aux"].sensor_ids == [5] * 4
+    sensors, columns = session_columns((2,), paired, modes)
+    assert sensors == [2] and len(columns["im_aux"]) == 0

@@ -17,7 +17,7 @@ from delsys_trigno.client.settings import DEFAULTS, from_params
 from delsys_trigno.client.status import StatusReport
 from delsys_trigno.client.stream import Batcher
 from delsys_trigno.client.streamer import TrignoStreamer
-from delsys_trigno.layout import ColumnSet, acc_columns, choose_sensors, emg_columns, imu_columns
+from delsys_trigno.layout import ColumnSet, session_columns
 from delsys_trigno.msg import AuxBatch, EmgBatch
 from delsys_trigno.srv import Query, QueryResponse
 
@@ -52,14 +52,9 @@ class TrignoNode:
     def on_session(self, session) -> None:
         paired = {n: s.paired for n, s in session.sensors.items()}
         modes = {n: s.mode for n, s in session.sensors.items()}
-        sensors = choose_sensors(self.options.sensors, paired)
+        sensors, columns = session_columns(self.options.sensors, paired, modes)
         with self._lock:
-            self._columns = {
-                "emg": emg_columns(sensors),
-                "im_emg": emg_columns(sensors),
-                "acc": acc_columns(sensors),
-                "im_aux": imu_columns(sensors, modes),
-            }
+            self._columns = columns
         described = ", ".join(f"{n}:{s.type or '-'}/{s.mode}" for n, s in session.sensors.items() if s.paired)
         rospy.loginfo(
             "trigno: %s; paired sensors (type/mode) %s; publishing sensors %s; streams %s",
