@@ -78,17 +78,20 @@ def streaming(sim):
     streamer.stop()
 
 
-def check_counter(batches, sessions: bool = False) -> None:
+def check_counter(batches, reported_gaps_may_shift: bool = False) -> None:
     """first_sample and the data's counter agree for every sample: nothing lost unseen, nothing shifted.
 
-    With `sessions`, a new streaming session (the emulator's count restarts) starts a new comparison.
+    The counter encodes each sample's index on the emulator's acquisition clock, which runs on through
+    reconnections, so the offset stays that of the first batch. With `reported_gaps_may_shift`, a
+    batch after a reported gap may start a new comparison (for a sender slower than real time, which
+    no receiver can tell from one that lost frames).
     """
     offsets = []
     for first, rows, _, missed, _ in batches:
         codes = counter_index(rows, COUNTER_EMG_STEP)
         np.testing.assert_array_equal(np.diff(codes) % 8192, 1)
         offset = (first - int(codes[0])) % 8192
-        if not offsets or (sessions and missed):
+        if not offsets or (reported_gaps_may_shift and missed):
             offsets.append(offset)
         assert offset == offsets[-1], (first, offset, offsets)
 
@@ -258,11 +261,13 @@ def test_lost_frames_are_counted_exactly(streaming) -> None:
 
 def test_split_writes_keep_alignment(streaming) -> None:
     sim, streamer, collector = streaming
+    # Some 80 writes per frame, with pauses: on a loaded computer the emulator can fall behind real
+    # time, which the client rightly counts as lost frames; alignment is what is checked here.
     sim.split_writes(max_chunk=61)
     before = collector.samples("emg")
     wait_for(lambda: collector.samples("emg") > before + 1000, what="EMG with split writes")
     sim.split_writes(0)
-    check_counter(collector.get("emg"))
+    check_counter(collector.get("emg"), reported_gaps_may_shift=True)
     assert streamer.stats["emg"].misaligned == 0
 
 
@@ -278,7 +283,7 @@ def test_short_write_and_corruption_are_reported_and_repaired(streaming) -> None
     wait_for(lambda: collector.samples("emg") > before + 270, what="EMG after realigning")
     for _, rows, _, _, _ in collector.get("emg"):
         assert np.max(np.abs(rows)) <= 0.011  # nothing misaligned was ever handed out
-    check_counter(collector.get("emg"), sessions=True)
+    check_counter(collector.get("emg"))
 
 
 def test_async_stopped_restarts_streaming_and_query_passes_through(streaming) -> None:

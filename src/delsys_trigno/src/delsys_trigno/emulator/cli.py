@@ -2,8 +2,9 @@
 
     python -m delsys_trigno.emulator --help
 
-Ports and the start delay default to those of the shipped preset (config/trigno_sim.yaml); the
-sensors are all paired, in EMG mode unless named as IMU or orientation sensors.
+Ports, the start delay and the roll profile default to those of the shipped preset
+(config/trigno_sim.yaml); the sensors are all paired, in EMG mode unless named as IMU or
+orientation sensors.
 """
 
 from __future__ import annotations
@@ -41,8 +42,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--activation", nargs="*", default=[], metavar="SENSOR=LEVEL")
     parser.add_argument("--imu-sensor", type=int, action="append", default=[], help="sensor in EMG+IMU mode")
     parser.add_argument("--orientation-sensor", type=int, action="append", default=[])
-    parser.add_argument("--roll-amplitude", type=float, default=45.0, help="deg, for orientation/IMU sensors")
-    parser.add_argument("--roll-period", type=float, default=4.0, help="s")
+    roll = DEFAULTS["synthetic"]["roll"]
+    parser.add_argument(
+        "--roll-amplitude", type=float, default=roll["amplitude_deg"], help="deg, for orientation/IMU sensors"
+    )
+    parser.add_argument("--roll-period", type=float, default=roll["period"], help="s")
     parser.add_argument("--split-writes", type=int, default=0, metavar="BYTES", help="fault: write in pieces")
     parser.add_argument(
         "--start-delay", type=float, default=DEFAULTS["start_delay"], help="s from START to the first sample"
