@@ -16,14 +16,13 @@ import sys
 from typing import Any, Callable, Mapping, Sequence
 
 from bento_common.validation import ConfigError, read_yaml_mapping
-from bento_controller.config import load_arm_config, validate_arm
+from bento_controller.config import load_arm_config
 from bento_controller.exit_status import EXIT_BAD_CONFIG
 from bento_controller.mapping.emg_mapping import EmgMapping
 
 
 def _arm(data: Mapping[str, Any], path: str) -> str:
-    validate_arm(data, path)
-    arm = load_arm_config(data)
+    arm = load_arm_config(data, path)
     return f"arm configuration, {len(arm.joints)} joints on {arm.bus.port} (Protocol {arm.bus.protocol:.1f})"
 
 

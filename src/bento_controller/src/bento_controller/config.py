@@ -292,11 +292,13 @@ class ArmConfig:
         return ArmConfig(bus=bus, joints=self.joints)
 
 
-def load_arm_config(source: str | os.PathLike | Mapping[str, Any]) -> ArmConfig:
-    """Read and validate an arm configuration from a YAML path or an already-parsed mapping."""
+def load_arm_config(source: str | os.PathLike | Mapping[str, Any], name: str | None = None) -> ArmConfig:
+    """Read and validate an arm configuration from a YAML path or an already-parsed mapping.
+
+    ``name`` is what errors call a mapping's origin (a path is named by itself).
+    """
     if isinstance(source, Mapping):
         data: Any = source
-        name = None
     else:
         data = read_arm_file(source)
         name = str(source)

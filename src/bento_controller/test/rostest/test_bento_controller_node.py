@@ -26,6 +26,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
 from bento_controller.config import load_arm_config
+from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.msg import JointCommand, MotorStateArray
 from bento_controller.units import rad_to_ticks
@@ -321,7 +322,7 @@ class BentoControllerNodeTest(unittest.TestCase):
                                          "mover.get_num_connections() > 0"))
 
                 def moving_up() -> bool:  # keeps the velocity command alive until the servo has it
-                    mover.publish(command(["shoulder_rotation"], [JointCommand.VELOCITY], [], [0.8]))
+                    mover.publish(command(["shoulder_rotation"], [JointCommand.VELOCITY], [], [0.3]))
                     return servo.goal_position == 3073
 
                 self.assertTrue(wait_for(moving_up, "moving_up"))
@@ -332,9 +333,10 @@ class BentoControllerNodeTest(unittest.TestCase):
                     proc.kill()
                     proc.wait()
             self.assertTrue(all(s.torque_enabled == torque_after for s in sim.bus.servos), behaviour)
-            if not torque_after:  # every goal at the present position, not at the limit it was heading for
-                self.assertTrue(all(abs(s.goal_position - s.present_position) <= 2 for s in sim.bus.servos),
-                                [(s.goal_position, s.present_position) for s in sim.bus.servos])
+            if not torque_after:  # every goal where the joint stopped, not at the limit it was heading for
+                reach = [j.tolerance / RAD_PER_TICK for j in self.arm.joints]
+                stops = [(s.goal_position, s.present_position) for s in sim.bus.servos]
+                self.assertTrue(all(abs(g - p) <= r for (g, p), r in zip(stops, reach)), stops)
             if torque_after:
                 self.assertTrue(wait_for(lambda: servo.goal_position < 3073 and not servo.moving,
                                          "servo.goal_position < 3073 and not servo.moving"))

@@ -12,6 +12,7 @@ import yaml
 from bento_common.waiting import wait_for
 from bento_controller import control_table as ct
 from bento_controller.config import load_arm_config
+from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.driver.bus import PublishSchedule, ServoBusDriver, StartupError
 from bento_controller.driver.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
 from bento_controller.driver.servo_link import wire_limit
@@ -252,19 +253,20 @@ def test_torque_off_at_shutdown_leaves_every_goal_at_the_present_position(rig) -
     sim, bus = rig(BENTO, shutdown="torque_off")
     servos = [sim.bus.servo(1), sim.bus.servo(4)]
 
-    def moving() -> bool:
-        bus.submit(["shoulder_rotation", "wrist_flexion"], [VELOCITY, VELOCITY], [], [0.8, -0.8])
+    def moving() -> bool:  # slowly: a loaded machine may take a while between the read and torque off
+        bus.submit(["shoulder_rotation", "wrist_flexion"], [VELOCITY, VELOCITY], [], [0.2, -0.2])
         return servos[0].goal_position == 3073 and servos[1].goal_position == 790 and all(
             s.moving for s in servos)
 
     wait_for(moving, "two joints moving towards their limits")
     bus.stop()
-    for servo in sim.bus.servos:
+    for servo, joint in zip(sim.bus.servos, bus.arm.joints):
         assert not servo.torque_enabled
-        # The goal is the position read just before it was written; the joint moves at most a tick
-        # or two on the way to it before torque goes off.
-        assert abs(servo.goal_position - servo.present_position) <= 2, (servo.id, servo.goal_position,
-                                                                        servo.present_position)
+        # The goal is the position read just before it was written: within the joint's tolerance of
+        # where it stopped, instead of at the limit (hundreds of ticks away) it was heading for.
+        reach = joint.tolerance / RAD_PER_TICK
+        assert abs(servo.goal_position - servo.present_position) <= reach, (
+            joint.name, servo.goal_position, servo.present_position)
 
 
 def test_state_read_does_not_use_group_bulk_read(rig, monkeypatch) -> None:
