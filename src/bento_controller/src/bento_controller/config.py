@@ -54,7 +54,7 @@ from bento_common.validation import ConfigError, Problem, check, read_yaml_mappi
 from bento_controller import control_table
 
 __all__ = ["ARM_RULES", "ARM_SCHEMA", "VELOCITY_BOUND", "ArmConfig", "BusConfig", "ConfigError",
-           "JointConfig", "load_arm_config", "read_arm_file", "validate_arm"]
+           "JointConfig", "load_arm_config", "node_arm_config", "read_arm_file", "validate_arm"]
 
 WHAT = "arm configuration"
 PROTOCOLS = control_table.PROTOCOLS
@@ -325,3 +325,22 @@ def load_arm_config(source: str | os.PathLike | Mapping[str, Any], name: str | N
                 default_speed=float(j["default_speed"]), tolerance=float(j["tolerance"]))
             for j in data["joints"]),
     )
+
+
+def node_arm_config(config_file: str, params: Mapping[str, Any] | None, port: str = "", shutdown: str = "",
+                    namespace: str = "~") -> ArmConfig:
+    """The driver node's configuration: the whole of ``config_file`` when it is given (never merged
+    with what an earlier launch or reload left on the parameter server), else ``params`` (``bus`` and
+    ``joints``); then the launch file's ``port`` and ``shutdown`` overrides, where not empty."""
+    if config_file:
+        arm = load_arm_config(config_file)
+    elif params is None:
+        raise ConfigError([f"set {namespace}config_file (the arm YAML), or {namespace}bus and "
+                           f"{namespace}joints (rosparam load a config/*.yaml into the node's namespace)"])
+    else:
+        arm = load_arm_config(params)
+    if shutdown and shutdown not in SHUTDOWN_BEHAVIOURS:
+        choices = ", ".join(SHUTDOWN_BEHAVIOURS)
+        raise ConfigError([f"{namespace}shutdown: {shutdown!r} is not one of {choices}"])
+    overrides = {key: value for key, value in (("port", port), ("shutdown", shutdown)) if value}
+    return arm.with_bus(**overrides)

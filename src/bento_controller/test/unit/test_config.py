@@ -6,7 +6,7 @@ import os
 import pytest
 import yaml
 
-from bento_controller.config import ConfigError, load_arm_config
+from bento_controller.config import ConfigError, load_arm_config, node_arm_config
 
 CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
 
@@ -172,3 +172,24 @@ def test_optional_keys_fall_back_to_their_defaults() -> None:
     bus = load_arm_config(data).bus
     assert (bus.diagnostics_rate, bus.return_delay_us, bus.comm_timeout) == (1.0, None, None)
     assert (bus.temperature_warn, bus.temperature_error, bus.reconnect_backoff) == (65.0, 80.0, (0.1, 2.0))
+
+
+def test_the_node_reads_the_whole_file_and_applies_the_launch_overrides(tmp_path) -> None:
+    data = _bento()
+    data["bus"]["temperature_warn"] = 20
+    path = tmp_path / "arm.yaml"
+    path.write_text(yaml.safe_dump(data))
+    stale = _bento()  # what an earlier launch left on the parameter server: ignored for the file
+    stale["bus"]["comm_timeout"] = 0.5
+    arm = node_arm_config(str(path), stale, port="/dev/ttyUSB3", shutdown="torque_off")
+    assert (arm.bus.temperature_warn, arm.bus.comm_timeout) == (20.0, None)
+    assert (arm.bus.port, arm.bus.shutdown) == ("/dev/ttyUSB3", "torque_off")
+    assert node_arm_config("", stale).bus.comm_timeout == 0.5
+    assert node_arm_config("", stale).bus.port == "/dev/bento_arm"
+
+
+def test_the_node_names_its_parameters_when_they_are_missing_or_wrong() -> None:
+    with pytest.raises(ConfigError, match=r"set /bento_controller/config_file \(the arm YAML\)"):
+        node_arm_config("", None, namespace="/bento_controller/")
+    with pytest.raises(ConfigError, match=r"controller/shutdown: 'drop' is not one of hold, torque_off"):
+        node_arm_config("", _bento(), shutdown="drop", namespace="/bento_controller/")

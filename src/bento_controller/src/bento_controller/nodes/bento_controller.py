@@ -26,7 +26,7 @@ from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
-from bento_controller.config import ArmConfig, load_arm_config
+from bento_controller.config import ArmConfig, node_arm_config
 from bento_controller.driver.arm_driver import ArmDriver
 from bento_controller.driver.bus import BusSnapshot, StartupError
 from bento_controller.driver.commands import CommandRejectedError
@@ -49,21 +49,14 @@ class RospyLogHandler(logging.Handler):
 
 
 def read_arm_config() -> ArmConfig:
-    """The configuration as it stands now: the whole file when ~config_file is set, never a merge."""
-    path = str(rospy.get_param("~config_file", "") or "")
-    if path:
-        arm = load_arm_config(path)
-    else:
-        for key in ("~bus", "~joints"):
-            if not rospy.has_param(key):
-                raise ConfigError([f"parameter {rospy.resolve_name(key)} is not set (set ~config_file, or "
-                                   "rosparam load a config/*.yaml into the node's namespace)"])
-        arm = load_arm_config({"bus": rospy.get_param("~bus"), "joints": rospy.get_param("~joints")})
-    overrides = {key: str(rospy.get_param("~" + key, "") or "") for key in ("port", "shutdown")}
-    overrides = {key: value for key, value in overrides.items() if value}
-    if overrides.get("shutdown") not in (None, "hold", "torque_off"):
-        raise ConfigError([f"~shutdown {overrides['shutdown']!r} is not one of hold, torque_off"])
-    return arm.with_bus(**overrides) if overrides else arm
+    """The configuration as it stands now on the parameter server (see ``node_arm_config``)."""
+    params = None
+    if rospy.has_param("~bus") and rospy.has_param("~joints"):
+        params = {"bus": rospy.get_param("~bus"), "joints": rospy.get_param("~joints")}
+    return node_arm_config(str(rospy.get_param("~config_file", "") or ""), params,
+                           port=str(rospy.get_param("~port", "") or ""),
+                           shutdown=str(rospy.get_param("~shutdown", "") or ""),
+                           namespace=rospy.resolve_name("~"))
 
 
 class BentoControllerNode:
