@@ -1,4 +1,7 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["cyberglove"], package_dir={"": "src"}))
+setup(**generate_distutils_setup(
+    packages=["cyberglove", "cyberglove.glove", "cyberglove.bridge", "cyberglove.emulator", "cyberglove.nodes"],
+    package_dir={"": "src"},
+))

@@ -1,0 +1,167 @@
+"""cyberglove_server: read the glove, calibrate, and serve the bridge protocol (default port 5050).
+
+Runs where the glove is plugged in (in the lab, a Windows laptop) with Python 3.8+ and pyserial only:
+    python -m cyberglove.bridge.server_cli --glove COM3 --calibration right_hand.cal
+Settings come from the command line, or from a JSON file (``--config``) whose keys are the long
+option names with underscores; the command line wins.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import signal
+import sys
+import threading
+from typing import Any, Dict, List, Optional
+
+from cyberglove.bridge import protocol
+from cyberglove.bridge.server import BridgeServer, ServerSettings
+from cyberglove.calibration import CalibrationError, load_calibration
+from cyberglove.glove.feed import GloveFeed
+from cyberglove.glove.reader import GloveInfo, ReaderSettings
+from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, SAMPLE_ERROR
+
+log = logging.getLogger("cyberglove_server")
+
+DEFAULTS: Dict[str, Any] = {
+    "glove": None, "baud_rate": 115200, "glove_rate": 100.0, "glove_mode": "stream", "status_byte": True,
+    "glove_timeout": 0.5, "calibration": None, "host": "0.0.0.0", "port": protocol.DEFAULT_PORT,
+    "rate": 25.0, "allow": [], "max_clients": 8, "idle_timeout": 30.0, "stall_timeout": 10.0,
+    "port_file": None, "log_level": "info",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="cyberglove_server", description=__doc__.split("\n")[0],
+                                argument_default=argparse.SUPPRESS)
+    p.add_argument("--config", help="JSON file with any of the settings below")
+    p.add_argument("--glove", help="the glove's serial port (COM3, /dev/ttyUSB0, or a pyserial URL)")
+    p.add_argument("--baud-rate", type=int, help="serial baud rate (default 115200)")
+    p.add_argument("--glove-rate", type=float, help="glove sample rate [Hz] (default 100)")
+    p.add_argument("--glove-mode", choices=("stream", "poll"), help="S streaming (default) or G polling")
+    p.add_argument("--no-status-byte", dest="status_byte", action="store_false",
+                   help="do not ask the glove for its status byte")
+    p.add_argument("--glove-timeout", type=float, help="[s] a glove reply slower than this is missing")
+    p.add_argument("--calibration", help="sr_cyberglove .cal/.xml or gain/offset .json calibration file")
+    p.add_argument("--host", help="address to listen on (default 0.0.0.0: every interface)")
+    p.add_argument("--port", type=int, help="TCP port (default 5050; 0 picks a free one)")
+    p.add_argument("--rate", type=float, help="records per second to each client [Hz] (default 25)")
+    p.add_argument("--allow", action="append", help="client address or network allowed (repeatable)")
+    p.add_argument("--max-clients", type=int, help="clients served at once (default 8)")
+    p.add_argument("--idle-timeout", type=float, help="[s] close a connection with no command this long")
+    p.add_argument("--stall-timeout", type=float, help="[s] close a client that reads nothing this long")
+    p.add_argument("--port-file", help="write the bound port to this file once listening")
+    p.add_argument("--log-level", choices=("debug", "info", "warning", "error"))
+    return p
+
+
+def settings_from(argv: List[str]) -> Dict[str, Any]:
+    # roslaunch appends __name:= and __log:= arguments; they are not ours.
+    args = vars(build_parser().parse_args([a for a in argv if not a.startswith("__")]))
+    settings = dict(DEFAULTS)
+    config = args.pop("config", None)
+    if config:
+        try:
+            with open(config) as stream:
+                data = json.load(stream)
+        except (OSError, ValueError) as error:
+            raise SystemExit(f"cyberglove_server: cannot read --config {config}: {error}") from None
+        unknown = sorted(set(data) - set(DEFAULTS)) if isinstance(data, dict) else ["(not a mapping)"]
+        if unknown:
+            raise SystemExit(f"cyberglove_server: {config}: unknown settings {', '.join(unknown)}")
+        settings.update(data)
+    settings.update(args)
+    for required in ("glove", "calibration"):
+        if not settings[required]:
+            raise SystemExit(f"cyberglove_server: --{required} is required")
+    return settings
+
+
+class GloveServer:
+    """The glove feed wired to the bridge server."""
+
+    def __init__(self, settings: Dict[str, Any]) -> None:
+        self.calibration = load_calibration(settings["calibration"])
+        self.reader_settings = ReaderSettings(
+            port=settings["glove"], baud_rate=int(settings["baud_rate"]), rate=float(settings["glove_rate"]),
+            mode=settings["glove_mode"], status_byte=bool(settings["status_byte"]),
+            timeout=float(settings["glove_timeout"]))
+        self.server = BridgeServer(ServerSettings(
+            host=settings["host"], port=int(settings["port"]), rate=float(settings["rate"]),
+            allow=tuple(settings["allow"]), max_clients=int(settings["max_clients"]),
+            idle_timeout=float(settings["idle_timeout"]), stall_timeout=float(settings["stall_timeout"]),
+        ), self.describe)
+        self.info: Optional[GloveInfo] = None
+        self.feed = GloveFeed(self.reader_settings, self.calibration, self.server.publish, self.on_condition,
+                              self.on_open)
+        self.port_file = settings["port_file"]
+
+    def describe(self) -> Dict[str, Any]:
+        return {"sensors": list(self.feed.names), "glove_rate": self.reader_settings.rate,
+                "calibration": self.calibration.id}
+
+    def on_open(self, info: GloveInfo) -> None:
+        self.info = info
+        log.info("glove on %s: %d sensors, %g Hz, wrist toggle %s", self.reader_settings.port, info.sensors,
+                 1.0 / info.period, "on" if info.wrist_toggle else "off")
+
+    def on_condition(self, condition: int, text: str) -> None:
+        if condition == SAMPLE_ERROR:
+            log.debug("glove: %s", text)
+        elif condition == GLOVE_OK:
+            log.info("glove: %s", text)
+        else:
+            log.warning("glove: %s: %s", CONDITION_NAMES[condition], text)
+        self.server.set_condition(condition, text)
+
+    def start(self) -> None:
+        host, port = self.server.start()
+        log.info("serving %s version %d on %s:%d (calibration %s)", protocol.PROTOCOL_NAME, protocol.VERSION,
+                 host, port, self.calibration.id)
+        if host in ("0.0.0.0", "::"):
+            log.info("listening on every interface: any computer on this network can read the glove")
+        if self.port_file:
+            tmp = self.port_file + ".tmp"
+            with open(tmp, "w") as out:
+                out.write(f"{port}\n")
+            os.replace(tmp, self.port_file)
+        self.feed.start()
+
+    def stop(self) -> None:
+        self.feed.stop()
+        self.server.stop()
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    settings = settings_from(sys.argv[1:] if argv is None else argv)
+    logging.basicConfig(level=getattr(logging, settings["log_level"].upper()),
+                        format="%(asctime)s %(name)s %(levelname)s: %(message)s")
+    try:
+        glove_server = GloveServer(settings)
+        glove_server.start()
+    except CalibrationError as error:
+        log.error("%s", error)
+        return 2
+    except (ValueError, OSError) as error:
+        log.error("cannot start: %s", error)
+        return 2
+    done = threading.Event()
+
+    def request_stop(signum: int, _frame: Any) -> None:
+        log.info("signal %d: stopping", signum)
+        done.set()
+
+    signal.signal(signal.SIGINT, request_stop)
+    signal.signal(signal.SIGTERM, request_stop)
+    while not done.wait(0.5):
+        pass
+    glove_server.stop()
+    log.info("stopped")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
