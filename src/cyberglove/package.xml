@@ -2,13 +2,18 @@
 <package format="3">
   <name>cyberglove</name>
   <version>0.1.0</version>
-  <description>CyberTouch II data-glove bridge: serial reader, TCP server (port 5050) and the ROS client node publishing glove joint states.</description>
+  <description>CyberTouch II data-glove bridge: serial reader, TCP server (port 5050) and the ROS client node publishing glove joint states, and a glove emulator on a pseudo-terminal.</description>
   <maintainer email="bento-lfd@users.noreply.github.com">Bento Arm LfD maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>std_msgs</depend>
+  <exec_depend>bento_common</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -36,6 +36,7 @@ class ServerSettings:
     idle_timeout: float = 30.0  # [s] a connection that sends no complete command line for this long is closed
     stall_timeout: float = 10.0  # [s] a client that accepts no bytes for this long while data waits is closed
     max_queued: int = 200  # records waiting for one client before new samples are dropped for it
+    heartbeat: float = 1.0  # [s] a streaming client gets a status record after this long without a record
 
     def __post_init__(self) -> None:
         if not 0 <= self.port <= 65535:
@@ -46,8 +47,8 @@ class ServerSettings:
             ipaddress.ip_network(entry, strict=False)  # raises ValueError naming a bad entry
         if self.max_clients < 1 or self.max_queued < 1:
             raise ValueError("max_clients and max_queued must be at least 1")
-        if not (self.idle_timeout > 0 and self.stall_timeout > 0):
-            raise ValueError("idle_timeout and stall_timeout must be positive")
+        if not (self.idle_timeout > 0 and self.stall_timeout > 0 and 0 < self.heartbeat <= 1.0):
+            raise ValueError("idle_timeout and stall_timeout must be positive, heartbeat within 0-1 s")
 
 
 @dataclass
@@ -66,6 +67,7 @@ class _Client:
     next_due: float = 0.0  # glove time from which the next sample is due
     last_line: float = 0.0
     last_progress: float = 0.0
+    last_record: float = 0.0
     closing: bool = False
 
     @property
@@ -338,6 +340,8 @@ class BridgeServer:
         for client in list(self._clients.values()):
             if client.streaming and client.stream_end and now >= client.stream_end:
                 self._end(client, protocol.END_DURATION)
+            elif client.streaming and now - client.last_record >= self.settings.heartbeat:
+                self._send_record(client, protocol.encode_status(self._next_seq(client), *self.condition))
             if not client.streaming and not client.outbox and now - client.last_line > self.settings.idle_timeout:
                 self.stats["closed_idle"] += 1
                 self._close(client, f"no command for {self.settings.idle_timeout:g} s")
@@ -355,8 +359,10 @@ class BridgeServer:
     def _send_record(self, client: _Client, data: bytes, force: bool = False) -> None:
         if client.closing and not force:
             return
+        now = self._clock()
         if not client.outbox:
-            client.last_progress = self._clock()
+            client.last_progress = now
+        client.last_record = now
         client.outbox.append(data)
         self._flush(client)
 
