@@ -20,7 +20,7 @@ import json
 import math
 import os
 import xml.etree.ElementTree as ET
-from typing import Dict, List, Sequence, Tuple
+from typing import Sequence
 
 
 class CalibrationError(ValueError):
@@ -34,11 +34,11 @@ class CalibrationError(ValueError):
 class PiecewiseLinear:
     """Interpolation between points sorted by raw value, held at the end points outside them."""
 
-    def __init__(self, points: Sequence[Tuple[float, float]]) -> None:
+    def __init__(self, points: Sequence[tuple[float, float]]) -> None:
         self.raw = [p[0] for p in points]
         self.angle = [p[1] for p in points]
 
-    def __call__(self, raw: float) -> Tuple[float, bool]:
+    def __call__(self, raw: float) -> tuple[float, bool]:
         """(angle, in range) for one reading."""
         if raw <= self.raw[0]:
             return self.angle[0], raw >= self.raw[0]
@@ -53,14 +53,14 @@ class Linear:
     def __init__(self, gain: float, offset: float) -> None:
         self.gain, self.offset = gain, offset
 
-    def __call__(self, raw: float) -> Tuple[float, bool]:
+    def __call__(self, raw: float) -> tuple[float, bool]:
         return self.gain * raw + self.offset, 0.0 <= raw <= 1.0
 
 
 class Calibration:
-    """Per-joint maps for the glove's joints, in the glove's order, and an id that names the file's content."""
+    """Per-joint maps for the glove's joints, in the glove's order, and an id naming the file's content."""
 
-    def __init__(self, calibration_id: str, maps: Dict[str, object]) -> None:
+    def __init__(self, calibration_id: str, maps: dict[str, object]) -> None:
         self.id = calibration_id
         self.maps = maps
 
@@ -74,11 +74,11 @@ class Calibration:
 class JointCalibration:
     """A Calibration bound to one glove's joint order."""
 
-    def __init__(self, calibration_id: str, maps: List[object]) -> None:
+    def __init__(self, calibration_id: str, maps: list[object]) -> None:
         self.id = calibration_id
         self._maps = maps
 
-    def apply(self, raw: Sequence[float]) -> Tuple[List[float], int]:
+    def apply(self, raw: Sequence[float]) -> tuple[list[float], int]:
         """(angles [rad], how many readings were outside the calibrated range)."""
         if len(raw) != len(self._maps):
             raise ValueError(f"calibration has {len(self._maps)} joints, the sample {len(raw)}")
@@ -107,7 +107,7 @@ def load_calibration(path: str) -> Calibration:
     return Calibration(calibration_id, maps)
 
 
-def _number(text: object, where: str, problems: List[str]) -> float:
+def _number(text: object, where: str, problems: list[str]) -> float:
     try:
         value = float(text)  # type: ignore[arg-type]
     except (TypeError, ValueError):
@@ -118,13 +118,13 @@ def _number(text: object, where: str, problems: List[str]) -> float:
     return value
 
 
-def _sr_xml(path: str, content: bytes) -> Dict[str, object]:
+def _sr_xml(path: str, content: bytes) -> dict[str, object]:
     try:
         root = ET.fromstring(content)
     except ET.ParseError as error:
         raise CalibrationError(path, [f"not valid XML: {error}"]) from error
-    problems: List[str] = []
-    maps: Dict[str, object] = {}
+    problems: list[str] = []
+    maps: dict[str, object] = {}
     for index, joint in enumerate(root.iter("Joint")):
         name = joint.get("name")
         if not name:
@@ -152,19 +152,19 @@ def _sr_xml(path: str, content: bytes) -> Dict[str, object]:
     return maps
 
 
-def _gain_offset(path: str, content: bytes) -> Dict[str, object]:
+def _gain_offset(path: str, content: bytes) -> dict[str, object]:
     try:
         data = json.loads(content.decode("utf-8"))
     except (UnicodeDecodeError, ValueError) as error:
         raise CalibrationError(path, [f"not valid JSON: {error}"]) from error
-    problems: List[str] = []
+    problems: list[str] = []
     if not isinstance(data, dict) or not isinstance(data.get("joints"), dict) or not data["joints"]:
         raise CalibrationError(path, ["must be a mapping with a non-empty 'joints' mapping"])
     units = data.get("units", "deg")
     if units not in ("deg", "rad"):
         problems.append(f"units: {units!r} is not 'deg' or 'rad'")
     scale = math.pi / 180.0 if units == "deg" else 1.0
-    maps: Dict[str, object] = {}
+    maps: dict[str, object] = {}
     for name, entry in data["joints"].items():
         if not isinstance(entry, dict) or set(entry) != {"gain", "offset"}:
             problems.append(f"joints.{name}: must hold exactly 'gain' and 'offset'")

@@ -8,14 +8,12 @@ per second so that two clocks running at slightly different rates stay matched.
 
 from __future__ import annotations
 
-from typing import Optional
-
 
 class ClockMapper:
     def __init__(self, drift: float = 1e-4, max_jump: float = 1.0) -> None:
         self.drift = drift
         self.max_jump = max_jump  # [s] an offset this far off means the other clock restarted
-        self.offset: Optional[float] = None
+        self.offset: float | None = None
         self._last_glove = 0.0
 
     def reset(self) -> None:

@@ -7,7 +7,6 @@ below 80 % of the expected is a WARN; recent sample errors or gaps in the record
 from __future__ import annotations
 
 import collections
-from typing import Deque, Dict, List, Optional
 
 from bento_common.diagnostics import ERROR, OK, STALE, WARN, Status
 from cyberglove.sample import CONDITION_NAMES, GLOVE_OK
@@ -18,14 +17,14 @@ class StreamHealth:
                  window: float = 2.0) -> None:
         self.name, self.hardware_id = name, hardware_id
         self.expected_rate, self.stale_timeout, self.window = expected_rate, stale_timeout, window
-        self._arrivals: Deque[float] = collections.deque()
+        self._arrivals: collections.deque[float] = collections.deque()
         self.connected = False
         self.link_text = "not connected yet"
-        self.condition: Optional[int] = None
+        self.condition: int | None = None
         self.condition_text = ""
         self.session = ""
-        self.counts: Dict[str, int] = {}
-        self._reported: Dict[str, int] = {}
+        self.counts: dict[str, int] = {}
+        self._reported: dict[str, int] = {}
 
     def sample(self, now: float) -> None:
         self._arrivals.append(now)
@@ -37,7 +36,7 @@ class StreamHealth:
             return 0.0
         return (len(self._arrivals) - 1) / max(self._arrivals[-1] - self._arrivals[0], 1e-9)
 
-    def statuses(self, now: float) -> List[Status]:
+    def statuses(self, now: float) -> list[Status]:
         rate = self.rate(now)
         last = self._arrivals[-1] if self._arrivals else None
         status = Status(self.name, OK, f"streaming at {rate:.1f} Hz", self.hardware_id)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Sequence
+from typing import Sequence
 
 #: Glove conditions, as the bridge's status records carry them (docs/cyberglove.md).
 GLOVE_OK, SAMPLE_ERROR, UNPLUGGED, NO_GLOVE = 0, 1, 2, 3
@@ -18,4 +18,4 @@ class GloveSample:
     raw: Sequence[float]  # normalised readings 0..1, in the glove's joint order
     angles: Sequence[float]  # calibrated [rad]
     out_of_range: int = 0  # readings outside the calibrated range (held at its end)
-    status: Optional[int] = None  # the glove's status byte, when it sends one
+    status: int | None = None  # the glove's status byte, when it sends one

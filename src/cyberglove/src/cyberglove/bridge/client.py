@@ -7,11 +7,12 @@ is kept in ``info``; ``stats`` counts what diagnostics report. Standard library 
 
 from __future__ import annotations
 
+import contextlib
 import socket
 import threading
 import time
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Optional
+from typing import Any, Callable
 
 from cyberglove.bridge import protocol
 from cyberglove.bridge.protocol import EndRecord, ReplyError, SampleRecord, StatusRecord
@@ -27,7 +28,7 @@ class ClientSettings:
     duration: float = 0.0  # [s] experiment time; 0 streams until stopped
     port_file: str = ""  # read the port from this file before each connection (a server on port 0)
     connect_timeout: float = 2.0
-    receive_timeout: float = 3.0  # [s] silence that counts as a lost server (it sends a heartbeat each second)
+    receive_timeout: float = 3.0  # [s] silence that means a lost server (it beats each second)
     retry_initial: float = 0.25
     retry_max: float = 5.0
 
@@ -50,13 +51,13 @@ class BridgeClient:
         self.on_sample = on_sample
         self.on_event = on_event
         self._clock = clock
-        self.info: Dict[str, Any] = {}
+        self.info: dict[str, Any] = {}
         self.condition = -1
         self.stats = {"connects": 0, "samples": 0, "gaps": 0, "missing": 0, "corrupt": 0,
                       "skipped_bytes": 0, "sample_errors": 0, "out_of_range": 0}
         self.finished = threading.Event()
         self._stop = threading.Event()
-        self._sock: Optional[socket.socket] = None
+        self._sock: socket.socket | None = None
         self._thread = threading.Thread(target=self._run, name="bridge-client", daemon=True)
 
     def start(self) -> None:
@@ -67,14 +68,10 @@ class BridgeClient:
         self._stop.set()
         sock = self._sock
         if sock is not None:
-            try:
+            with contextlib.suppress(OSError):
                 sock.sendall(protocol.STOP_LINE)
-            except OSError:
-                pass
-            try:
+            with contextlib.suppress(OSError):
                 sock.shutdown(socket.SHUT_RDWR)
-            except OSError:
-                pass
         self._thread.join(timeout)
 
     @property
@@ -122,7 +119,7 @@ class BridgeClient:
         self.on_event("session", f"{protocol.PROTOCOL_NAME} v{self.info['version']} at "
                                  f"{self.info.get('rate')} Hz, calibration {self.info.get('calibration')}")
         decoder = protocol.RecordDecoder()
-        expected: Optional[int] = None
+        expected: int | None = None
         got_any = False
         data = rest
         while not self._stop.is_set():

@@ -12,7 +12,7 @@ import json
 import struct
 import zlib
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Sequence, Union
 
 PROTOCOL_NAME = "cyberglove-bridge"
 VERSION = 1
@@ -42,8 +42,8 @@ class SampleRecord:
     index: int
     glove_time: float
     flags: int
-    raw: Tuple[float, ...]
-    angles: Tuple[float, ...]
+    raw: tuple[float, ...]
+    angles: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -87,7 +87,7 @@ def encode_status(seq: int, condition: int, text: str) -> bytes:
     return _frame(STATUS, STATUS_HEAD.pack(seq & 0xFFFFFFFF, condition) + text.encode("utf-8")[:512])
 
 
-def _decode_payload(kind: int, payload: bytes) -> Optional[AnyRecord]:
+def _decode_payload(kind: int, payload: bytes) -> AnyRecord | None:
     """The record in a payload whose CRC matched, or None when its layout is wrong for its type."""
     if kind == SAMPLE and len(payload) >= SAMPLE_HEAD.size:
         seq, index, glove_time, flags, count = SAMPLE_HEAD.unpack_from(payload)
@@ -111,9 +111,9 @@ class RecordDecoder:
         self.skipped_bytes = 0
         self.bad_records = 0
 
-    def feed(self, data: bytes) -> List[AnyRecord]:
+    def feed(self, data: bytes) -> list[AnyRecord]:
         self._buffer.extend(data)
-        records: List[AnyRecord] = []
+        records: list[AnyRecord] = []
         buf = self._buffer
         while True:
             start = buf.find(MAGIC)
@@ -162,7 +162,7 @@ class CommandError(ValueError):
     """A command line the server refuses; the text is what the ERR reply says."""
 
 
-def parse_command(line: bytes) -> Tuple[str, Optional[float]]:
+def parse_command(line: bytes) -> tuple[str, float | None]:
     """("connect", seconds) or ("stop", None) for one line without its newline."""
     try:
         text = line.decode("ascii").strip()
@@ -194,7 +194,7 @@ def connect_line(seconds: float) -> bytes:
 STOP_LINE = b"stop\n"
 
 
-def ok_line(info: Dict[str, Any]) -> bytes:
+def ok_line(info: dict[str, Any]) -> bytes:
     return b"OK " + json.dumps(info, separators=(",", ":")).encode("ascii") + b"\n"
 
 
@@ -206,7 +206,7 @@ class ReplyError(Exception):
     """The server refused the command (an ``ERR`` line), or its reply is not of this protocol."""
 
 
-def parse_reply(line: bytes) -> Dict[str, Any]:
+def parse_reply(line: bytes) -> dict[str, Any]:
     """The session description of an ``OK`` line; ``ERR`` and anything else raise ReplyError."""
     text = line.decode("utf-8", "replace").rstrip("\r\n")
     if text.startswith("ERR"):

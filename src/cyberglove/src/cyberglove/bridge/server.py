@@ -11,6 +11,7 @@ accepts nothing for ``stall_timeout`` is closed on its own.
 from __future__ import annotations
 
 import collections
+import contextlib
 import ipaddress
 import logging
 import selectors
@@ -18,7 +19,7 @@ import socket
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Deque, Dict, Optional, Tuple
+from typing import Any, Callable
 
 from cyberglove.bridge import protocol
 from cyberglove.sample import CONDITION_NAMES, NO_GLOVE, GloveSample
@@ -31,7 +32,7 @@ class ServerSettings:
     host: str = "0.0.0.0"
     port: int = protocol.DEFAULT_PORT
     rate: float = 25.0  # records per second sent to each client [Hz]
-    allow: Tuple[str, ...] = ()  # client addresses or networks allowed; empty allows everyone
+    allow: tuple[str, ...] = ()  # client addresses or networks allowed; empty allows everyone
     max_clients: int = 8
     idle_timeout: float = 30.0  # [s] a connection that sends no complete command line for this long is closed
     stall_timeout: float = 10.0  # [s] a client that accepts no bytes for this long while data waits is closed
@@ -54,10 +55,10 @@ class ServerSettings:
 @dataclass
 class _Client:
     sock: socket.socket
-    address: Tuple[Any, ...]
+    address: tuple[Any, ...]
     connected_at: float
     inbox: bytearray = field(default_factory=bytearray)
-    outbox: Deque[bytes] = field(default_factory=collections.deque)
+    outbox: collections.deque[bytes] = field(default_factory=collections.deque)
     sent_offset: int = 0
     streaming: bool = False
     stream_end: float = 0.0  # monotonic; 0 streams until stop
@@ -76,7 +77,7 @@ class _Client:
 
 
 class BridgeServer:
-    def __init__(self, settings: ServerSettings, describe: Callable[[], Dict[str, Any]],
+    def __init__(self, settings: ServerSettings, describe: Callable[[], dict[str, Any]],
                  clock: Callable[[], float] = time.monotonic) -> None:
         """``describe()`` gives the glove's part of the OK reply: sensors, glove_rate, calibration."""
         self.settings = settings
@@ -84,22 +85,22 @@ class BridgeServer:
         self._clock = clock
         self._allow = [ipaddress.ip_network(a, strict=False) for a in settings.allow]
         self._selector = selectors.DefaultSelector()
-        self._listener: Optional[socket.socket] = None
+        self._listener: socket.socket | None = None
         self._wake_r, self._wake_w = socket.socketpair()
         self._wake_r.setblocking(False)
         self._wake_w.setblocking(False)
-        self._pending: Deque[Tuple[str, Any]] = collections.deque()
+        self._pending: collections.deque[tuple[str, Any]] = collections.deque()
         self._pending_lock = threading.Lock()
-        self._clients: Dict[int, _Client] = {}
+        self._clients: dict[int, _Client] = {}
         self._running = threading.Event()
         self._stopped = threading.Event()
-        self._thread: Optional[threading.Thread] = None
+        self._thread: threading.Thread | None = None
         self.condition = (NO_GLOVE, CONDITION_NAMES[NO_GLOVE])
         self.stats = {"accepted": 0, "refused": 0, "closed_idle": 0, "closed_stalled": 0, "bad_lines": 0}
 
     # -- life cycle ---------------------------------------------------------------------------------------
 
-    def bind(self) -> Tuple[str, int]:
+    def bind(self) -> tuple[str, int]:
         """Bind and listen; returns the bound address (port 0 picks a free port)."""
         family = socket.AF_INET6 if ":" in self.settings.host else socket.AF_INET
         listener = socket.socket(family, socket.SOCK_STREAM)
@@ -112,7 +113,7 @@ class BridgeServer:
         self._selector.register(self._wake_r, selectors.EVENT_READ, "wake")
         return listener.getsockname()[:2]
 
-    def start(self) -> Tuple[str, int]:
+    def start(self) -> tuple[str, int]:
         address = self.bind()
         self._running.set()
         self._thread = threading.Thread(target=self._loop, name="bridge-server", daemon=True)
@@ -141,10 +142,9 @@ class BridgeServer:
         self._wake()
 
     def _wake(self) -> None:
-        try:
+        # A full socket means a wake-up is already pending; a closed one, that the server is closing.
+        with contextlib.suppress(OSError):
             self._wake_w.send(b"\0")
-        except (BlockingIOError, OSError):
-            pass  # a wake-up is already pending, or the server is closing
 
     @property
     def client_count(self) -> int:
@@ -342,7 +342,8 @@ class BridgeServer:
                 self._end(client, protocol.END_DURATION)
             elif client.streaming and now - client.last_record >= self.settings.heartbeat:
                 self._send_record(client, protocol.encode_status(self._next_seq(client), *self.condition))
-            if not client.streaming and not client.outbox and now - client.last_line > self.settings.idle_timeout:
+            idle = now - client.last_line > self.settings.idle_timeout
+            if not client.streaming and not client.outbox and idle:
                 self.stats["closed_idle"] += 1
                 self._close(client, f"no command for {self.settings.idle_timeout:g} s")
             elif client.outbox and now - client.last_progress > self.settings.stall_timeout:
@@ -383,19 +384,15 @@ class BridgeServer:
             client.outbox.popleft()
             client.sent_offset = 0
         events = selectors.EVENT_READ | (selectors.EVENT_WRITE if client.outbox else 0)
-        try:
+        with contextlib.suppress(KeyError, ValueError):
             self._selector.modify(client.sock, events, "client")
-        except (KeyError, ValueError):
-            pass
 
     def _close(self, client: _Client, reason: str) -> None:
         if self._clients.pop(client.sock.fileno(), None) is None:
             return
         client.closing = True
-        try:
+        with contextlib.suppress(KeyError, ValueError):
             self._selector.unregister(client.sock)
-        except (KeyError, ValueError):
-            pass
         client.sock.close()
         log.info("client %s: disconnected (%s); %d clients", client.name, reason, len(self._clients))
 

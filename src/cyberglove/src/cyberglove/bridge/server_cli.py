@@ -15,7 +15,7 @@ import os
 import signal
 import sys
 import threading
-from typing import Any, Dict, List, Optional
+from typing import Any
 
 from cyberglove.bridge import protocol
 from cyberglove.bridge.server import BridgeServer, ServerSettings
@@ -26,7 +26,7 @@ from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, SAMPLE_ERROR
 
 log = logging.getLogger("cyberglove_server")
 
-DEFAULTS: Dict[str, Any] = {
+DEFAULTS: dict[str, Any] = {
     "glove": None, "baud_rate": 115200, "glove_rate": 100.0, "glove_mode": "stream", "status_byte": True,
     "glove_timeout": 0.5, "calibration": None, "host": "0.0.0.0", "port": protocol.DEFAULT_PORT,
     "rate": 25.0, "allow": [], "max_clients": 8, "idle_timeout": 30.0, "stall_timeout": 10.0,
@@ -58,7 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def settings_from(argv: List[str]) -> Dict[str, Any]:
+def settings_from(argv: list[str]) -> dict[str, Any]:
     # roslaunch appends __name:= and __log:= arguments; they are not ours.
     args = vars(build_parser().parse_args([a for a in argv if not a.startswith("__")]))
     settings = dict(DEFAULTS)
@@ -83,7 +83,7 @@ def settings_from(argv: List[str]) -> Dict[str, Any]:
 class GloveServer:
     """The glove feed wired to the bridge server."""
 
-    def __init__(self, settings: Dict[str, Any]) -> None:
+    def __init__(self, settings: dict[str, Any]) -> None:
         self.calibration = load_calibration(settings["calibration"])
         self.reader_settings = ReaderSettings(
             port=settings["glove"], baud_rate=int(settings["baud_rate"]), rate=float(settings["glove_rate"]),
@@ -94,12 +94,12 @@ class GloveServer:
             allow=tuple(settings["allow"]), max_clients=int(settings["max_clients"]),
             idle_timeout=float(settings["idle_timeout"]), stall_timeout=float(settings["stall_timeout"]),
         ), self.describe)
-        self.info: Optional[GloveInfo] = None
+        self.info: GloveInfo | None = None
         self.feed = GloveFeed(self.reader_settings, self.calibration, self.server.publish, self.on_condition,
                               self.on_open)
         self.port_file = settings["port_file"]
 
-    def describe(self) -> Dict[str, Any]:
+    def describe(self) -> dict[str, Any]:
         return {"sensors": list(self.feed.names), "glove_rate": self.reader_settings.rate,
                 "calibration": self.calibration.id}
 
@@ -135,7 +135,7 @@ class GloveServer:
         self.server.stop()
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def main(argv: list[str] | None = None) -> int:
     settings = settings_from(sys.argv[1:] if argv is None else argv)
     logging.basicConfig(level=getattr(logging, settings["log_level"].upper()),
                         format="%(asctime)s %(name)s %(levelname)s: %(message)s")

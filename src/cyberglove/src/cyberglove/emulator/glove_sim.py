@@ -12,6 +12,7 @@ Command line: ``python -m cyberglove.emulator.glove_sim --link /tmp/glove`` prin
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import select
 import sys
@@ -19,7 +20,7 @@ import termios
 import threading
 import time
 import tty
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Mapping, Sequence
 
 from cyberglove.emulator import serial_codec
 from cyberglove.emulator.hand import HeldHand, RecordedHand, SubjectHand, SyntheticHand
@@ -30,14 +31,15 @@ DEFAULT_PERIOD = 1152 / 115200.0  # the glove's power-on period: 100 Hz
 
 
 class GloveSim:
-    def __init__(self, sensors: int = 18, hand=None, sensor_ranges: Optional[Mapping[str, Sequence[float]]] = None,
+    def __init__(self, sensors: int = 18, hand=None,
+                 sensor_ranges: Mapping[str, Sequence[float]] | None = None,
                  wrist_toggle: bool = True, button: bool = False, light: bool = True,
                  link: str = "") -> None:
         self.names = joint_names(sensors)
         self.sensors = sensors
         self.hand = hand if hand is not None else SyntheticHand(self.names)
         ranges = dict(sensor_ranges or {})
-        self.ranges: List[Tuple[float, float]] = [tuple(ranges.get(n, (-0.5, 2.0))) for n in self.names]
+        self.ranges: list[tuple[float, float]] = [tuple(ranges.get(n, (-0.5, 2.0))) for n in self.names]
         for name, (lo, hi) in zip(self.names, self.ranges):
             if not hi > lo:
                 raise ValueError(f"sensor range of {name}: the upper end must exceed the lower")
@@ -51,7 +53,7 @@ class GloveSim:
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._parser = serial_codec.CommandParser()
-        self.counts: Dict[str, int] = {"records": 0, "commands": 0, "unknown": 0}
+        self.counts: dict[str, int] = {"records": 0, "commands": 0, "unknown": 0}
         self._master, slave = os.openpty()
         tty.setraw(slave)
         attrs = termios.tcgetattr(slave)
@@ -80,10 +82,8 @@ class GloveSim:
         if self.link and os.path.islink(self.link):
             os.unlink(self.link)
         for fd in (self._master, self._slave):
-            try:
+            with contextlib.suppress(OSError):
                 os.close(fd)
-            except OSError:
-                pass
 
     def inject(self, fault: str, count: int = 1) -> None:
         """Set a fault; ``sample_error`` and ``corrupt`` last ``count`` records, the others until ``none``."""
@@ -95,11 +95,11 @@ class GloveSim:
 
     # -- the glove ----------------------------------------------------------------------------------------
 
-    def levels(self, t: float) -> List[float]:
+    def levels(self, t: float) -> list[float]:
         """Sensor readings 0..1 of the hand at time ``t`` [s]."""
         return [(a - lo) / (hi - lo) for a, (lo, hi) in zip(self.hand.angles(t), self.ranges)]
 
-    def _status(self) -> Optional[int]:
+    def _status(self) -> int | None:
         if not self.status_enabled:
             return None
         return (0x02 if self.button else 0) | (0x04 if self.light else 0)
@@ -155,10 +155,8 @@ class GloveSim:
 
     def _write(self, data: bytes) -> None:
         if data and self.fault != "silent":
-            try:
+            with contextlib.suppress(OSError):
                 os.write(self._master, data)
-            except OSError:
-                pass
 
     def _run(self) -> None:
         next_record = time.monotonic()
@@ -185,7 +183,7 @@ class GloveSim:
 
 
 def hand_from(source: str, names: Sequence[str], path: str = "", seed: int = 0,
-              synthetic: Optional[Mapping[str, object]] = None):
+              synthetic: Mapping[str, object] | None = None):
     """The hand the glove measures: ``synthetic``, ``file`` (CSV), ``subject`` or ``held``."""
     if source == "synthetic":
         return SyntheticHand(names, **dict(synthetic or {}))
@@ -200,8 +198,8 @@ def hand_from(source: str, names: Sequence[str], path: str = "", seed: int = 0,
     raise ValueError(f"unknown hand source {source!r} (synthetic, file, subject, held)")
 
 
-def main(argv: Optional[List[str]] = None) -> int:
-    parser = argparse.ArgumentParser(prog="glove_sim", description="An emulated CyberGlove on a pseudo-terminal.")
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="glove_sim", description="An emulated CyberGlove on a pty.")
     parser.add_argument("--sensors", type=int, choices=(18, 22), default=18)
     parser.add_argument("--source", default="synthetic", choices=("synthetic", "file", "subject", "held"))
     parser.add_argument("--file", default="", help="CSV of time and G_* angles [rad] for --source file")

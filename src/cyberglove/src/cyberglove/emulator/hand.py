@@ -15,7 +15,7 @@ import bisect
 import csv
 import math
 import threading
-from typing import Dict, List, Mapping, Sequence
+from typing import Mapping, Sequence
 
 
 class SyntheticHand:
@@ -28,7 +28,7 @@ class SyntheticHand:
         self.period, self.wrist_period = period, wrist_period
         self.finger_range, self.wrist_range, self.thumb_range = finger_range, wrist_range, thumb_range
 
-    def angles(self, t: float) -> List[float]:
+    def angles(self, t: float) -> list[float]:
         closure = 0.5 - 0.5 * math.cos(2.0 * math.pi * t / self.period)
         wrist = 0.5 - 0.5 * math.cos(2.0 * math.pi * t / self.wrist_period)
         out = []
@@ -72,7 +72,7 @@ class RecordedHand:
             raise ValueError(f"{path}: every value must be a number: {error}") from None
         return cls(names, times, columns)
 
-    def angles(self, t: float) -> List[float]:
+    def angles(self, t: float) -> list[float]:
         local = self.times[0] + (t % self.length)
         i = min(max(bisect.bisect_right(self.times, local), 1), len(self.times) - 1)
         t0, t1 = self.times[i - 1], self.times[i]
@@ -101,7 +101,7 @@ class HeldHand:
     def __init__(self, names: Sequence[str], angles: Sequence[float] = ()) -> None:
         self.names = list(names)
         self._lock = threading.Lock()
-        self._angles: Dict[str, float] = dict(zip(self.names, angles or [0.0] * len(self.names)))
+        self._angles: dict[str, float] = dict(zip(self.names, angles or [0.0] * len(self.names)))
 
     def set(self, angles: Mapping[str, float]) -> None:
         unknown = sorted(set(angles) - set(self.names))
@@ -110,6 +110,6 @@ class HeldHand:
         with self._lock:
             self._angles.update(angles)
 
-    def angles(self, t: float) -> List[float]:
+    def angles(self, t: float) -> list[float]:
         with self._lock:
             return [self._angles[n] for n in self.names]

@@ -9,7 +9,7 @@ byte), which the glove echoes.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Optional, Sequence
+from typing import Sequence
 
 CTRL_C = 0x03
 
@@ -27,9 +27,9 @@ class CommandParser:
         self._buf = bytearray()
         self._max_line = max_line
 
-    def feed(self, data: bytes) -> List[Command]:
+    def feed(self, data: bytes) -> list[Command]:
         self._buf.extend(data)
-        out: List[Command] = []
+        out: list[Command] = []
         while self._buf:
             first = self._buf[0]
             if first in (ord("G"), ord("S"), CTRL_C):
@@ -64,15 +64,15 @@ class CommandParser:
 
 def sensor_bytes(levels: Sequence[float]) -> bytes:
     """Readings 0..1 as the glove's sensor bytes 1..254 (0 is never sent in data)."""
-    return bytes(min(254, max(1, int(round(1 + 254 * level)))) for level in levels)
+    return bytes(min(254, max(1, round(1 + 254 * level))) for level in levels)
 
 
-def record(letter: bytes, data: bytes, status: Optional[int]) -> bytes:
+def record(letter: bytes, data: bytes, status: int | None) -> bytes:
     tail = b"" if status is None else bytes([status & 0xFF])
     return letter + data + tail + b"\x00"
 
 
-def error_record(letter: bytes, data: bytes, status: Optional[int], code: bytes) -> bytes:
+def error_record(letter: bytes, data: bytes, status: int | None, code: bytes) -> bytes:
     """A record whose NUL is replaced by ``e`` and the error code (``s`` sample error, ``g`` unplugged)."""
     tail = b"" if status is None else bytes([status & 0xFF])
     return letter + data + tail + b"e" + code
@@ -84,7 +84,7 @@ def query_reply(letter: bytes, value: int) -> bytes:
     return b"?" + letter + bytes([value]) + b"\x00"
 
 
-def period_from_line(line: bytes, clock_hz: float = 115200.0) -> Optional[float]:
+def period_from_line(line: bytes, clock_hz: float = 115200.0) -> float | None:
     """The period [s] a ``t a b`` line sets, or None when it is not one."""
     parts = line.decode("ascii", "replace").split()
     if len(parts) != 3 or parts[0] != "t":

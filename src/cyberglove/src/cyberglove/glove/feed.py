@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Callable, Optional
+from typing import Callable
 
 import serial
 
 from cyberglove.calibration import Calibration, CalibrationError, JointCalibration
-from cyberglove.glove.protocol import GloveUnplugged, NoReply, ProtocolError, SampleError
+from cyberglove.glove.protocol import GloveUnpluggedError, NoReplyError, ProtocolError, SampleError
 from cyberglove.glove.reader import GloveInfo, GloveReader, ReaderSettings
 from cyberglove.joints import joint_names
 from cyberglove.sample import GLOVE_OK, NO_GLOVE, SAMPLE_ERROR, UNPLUGGED, GloveSample
@@ -25,7 +25,7 @@ ConditionCallback = Callable[[int, str], None]
 
 class GloveFeed:
     def __init__(self, settings: ReaderSettings, calibration: Calibration, on_sample: SampleCallback,
-                 on_condition: ConditionCallback, on_open: Optional[Callable[[GloveInfo], None]] = None,
+                 on_condition: ConditionCallback, on_open: Callable[[GloveInfo], None] | None = None,
                  retry_initial: float = 0.2, retry_max: float = 2.0) -> None:
         self.settings = settings
         self.calibration = calibration
@@ -62,9 +62,9 @@ class GloveFeed:
                     self.on_open(info)
                 delay = self.retry_initial
                 self._read(reader, bound)
-            except (OSError, serial.SerialException, NoReply) as error:
+            except (OSError, serial.SerialException, NoReplyError) as error:
                 self._report(NO_GLOVE, f"{self.settings.port}: {error}")
-            except GloveUnplugged as error:
+            except GloveUnpluggedError as error:
                 self._report(UNPLUGGED, str(error))
             except ProtocolError as error:  # a reply at set-up that is no reply of a glove
                 self._report(NO_GLOVE, f"{self.settings.port}: {error}")

@@ -11,7 +11,6 @@ NUL. Nothing here touches a port: the reader feeds bytes in and gets samples or 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional, Tuple
 
 BAUD_RATE = 115200
 #: ``t a b`` sets a sample period of ``a * b`` ticks of this clock [Hz] (``t 1152 1`` is 100 Hz).
@@ -40,7 +39,7 @@ class SampleError(GloveError):
     """``e s``: the glove could not take this sample; the next one may well succeed."""
 
 
-class GloveUnplugged(GloveError):
+class GloveUnpluggedError(GloveError):
     """``e g``: the glove is not plugged into its control box."""
 
 
@@ -48,7 +47,7 @@ class ProtocolError(GloveError):
     """Bytes that are not a valid reply: a corrupted or misaligned record. The reader re-synchronises."""
 
 
-class NoReply(GloveError):
+class NoReplyError(GloveError):
     """The glove did not answer within the read timeout: a silent or disconnected port."""
 
 
@@ -56,10 +55,10 @@ class NoReply(GloveError):
 class Record:
     """One record of sensor bytes (1..254 each) and the status byte, when the glove sends one."""
 
-    values: Tuple[int, ...]
-    status: Optional[int] = None
+    values: tuple[int, ...]
+    status: int | None = None
 
-    def normalized(self) -> Tuple[float, ...]:
+    def normalized(self) -> tuple[float, ...]:
         """Each sensor byte as ``(v - 1) / 254``, the normalisation sr_cyberglove calibrations assume."""
         return tuple((v - 1) / 254.0 for v in self.values)
 
@@ -94,7 +93,7 @@ def error_for(code: int) -> GloveError:
     if code == SAMPLE_ERROR_CODE:
         return SampleError("the glove reported a sample error (e s)")
     if code == UNPLUGGED_CODE:
-        return GloveUnplugged("the glove reported that it is unplugged (e g)")
+        return GloveUnpluggedError("the glove reported that it is unplugged (e g)")
     return ProtocolError(f"unknown error reply e {code:#04x}")
 
 

@@ -1,7 +1,7 @@
 """Reading a CyberGlove on a serial port with pyserial: set-up, polled or streamed records, stop.
 
 The reader owns the port and nothing else; it raises the glove's errors (``SampleError``,
-``GloveUnplugged``), ``NoReply`` for a silent port and ``ProtocolError`` for bytes that are not a
+``GloveUnpluggedError``), ``NoReplyError`` for a silent port and ``ProtocolError`` for bytes that are not a
 record, after which it has already re-synchronised on the next record.
 """
 
@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 import serial
 
 from cyberglove.glove import protocol
-from cyberglove.glove.protocol import NoReply, ProtocolError, Record
+from cyberglove.glove.protocol import NoReplyError, ProtocolError, Record
 
 POLL, STREAM = "poll", "stream"
 
@@ -26,7 +26,7 @@ class ReaderSettings:
     rate: float = 100.0  # glove sample rate [Hz]
     mode: str = STREAM  # "stream" (S, the glove paces) or "poll" (G at `rate`)
     status_byte: bool = True
-    timeout: float = 0.5  # [s] a reply slower than this is NoReply
+    timeout: float = 0.5  # [s] a reply slower than this is NoReplyError
 
     def __post_init__(self) -> None:
         if self.mode not in (POLL, STREAM):
@@ -53,7 +53,7 @@ class GloveReader:
         self._port: Any = None
         self._streaming = False
         self._next_poll = 0.0
-        self.info: Optional[GloveInfo] = None
+        self.info: GloveInfo | None = None
 
     # -- set-up and shutdown ------------------------------------------------------------------------------
 
@@ -128,7 +128,7 @@ class GloveReader:
         while True:
             byte = self._port.read(1)
             if not byte:
-                raise NoReply("the glove stopped streaming while re-synchronising")
+                raise NoReplyError("the glove stopped streaming while re-synchronising")
             if byte[0] == protocol.NUL:
                 return
 
@@ -137,7 +137,7 @@ class GloveReader:
     def _read_exact(self, count: int) -> bytes:
         data = self._port.read(count)
         if len(data) != count:
-            raise NoReply(f"the glove sent {len(data)} of {count} bytes within {self.settings.timeout:g} s")
+            raise NoReplyError(f"the glove sent {len(data)} of {count} bytes in {self.settings.timeout:g} s")
         return bytes(data)
 
     def _query(self, command: bytes, reply_length: int) -> bytes:

@@ -6,9 +6,11 @@ Publishes <prefix>/raw/joint_states (normalised readings 0..1) and <prefix>/cali
 
 from __future__ import annotations
 
+import contextlib
 import threading
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import to_diagnostic_array
@@ -21,23 +23,23 @@ from cyberglove.glove.reader import ReaderSettings
 from cyberglove.health import StreamHealth
 from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, SAMPLE_ERROR
 from cyberglove.settings import node_settings
-from diagnostic_msgs.msg import DiagnosticArray
 
 
 class CybergloveNode:
     def __init__(self) -> None:
         self.settings = s = node_settings(rospy.get_param("~", {}), rospy.get_name())
-        self.raw_pub = rospy.Publisher(s.prefix + "/raw/joint_states", JointState, queue_size=10)
-        self.calibrated_pub = rospy.Publisher(s.prefix + "/calibrated/joint_states", JointState, queue_size=10)
+        self.raw_pub = rospy.Publisher(f"{s.prefix}/raw/joint_states", JointState, queue_size=10)
+        self.calibrated_pub = rospy.Publisher(f"{s.prefix}/calibrated/joint_states", JointState,
+                                              queue_size=10)
         self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         self.clock = ClockMapper()
         self._lock = threading.Lock()
         self.names: list = []
         if s.source == "bridge":
             hardware = f"{s.host}:{s.port_file or s.port}"
-            self.client = BridgeClient(ClientSettings(s.host, s.port, s.duration, s.port_file,
-                                                      receive_timeout=s.receive_timeout, retry_max=s.retry_max),
-                                       self.on_record, self.on_event)
+            client_settings = ClientSettings(s.host, s.port, s.duration, s.port_file,
+                                             receive_timeout=s.receive_timeout, retry_max=s.retry_max)
+            self.client = BridgeClient(client_settings, self.on_record, self.on_event)
             self.feed = None
         else:
             hardware = s.serial_port
@@ -110,10 +112,8 @@ class CybergloveNode:
         source = self.client or self.feed
         self.health.counts = dict(source.stats if self.client else source.counts)
         statuses = self.health.statuses(rospy.get_time())
-        try:
+        with contextlib.suppress(rospy.ROSException):
             self.diag_pub.publish(to_diagnostic_array(statuses, rospy.Time.now()))
-        except rospy.ROSException:
-            pass
 
     def shutdown(self) -> None:
         rospy.loginfo("cyberglove: stopping")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import OK, WARN, Status, to_diagnostic_array
@@ -20,7 +21,6 @@ from cyberglove.emulator.glove_sim import GloveSim, hand_from
 from cyberglove.emulator.hand import HeldHand
 from cyberglove.joints import joint_names
 from cyberglove.srv import InjectFault, InjectFaultResponse
-from diagnostic_msgs.msg import DiagnosticArray
 
 
 def default_link() -> str:
