@@ -92,6 +92,7 @@ class BridgeServer:
         self._pending: collections.deque[tuple[str, Any]] = collections.deque()
         self._pending_lock = threading.Lock()
         self._clients: dict[int, _Client] = {}
+        self._slack = 0.001  # [s] half a glove period, from the glove rate
         self._running = threading.Event()
         self._stopped = threading.Event()
         self._thread: threading.Thread | None = None
@@ -277,6 +278,7 @@ class BridgeServer:
         assert seconds is not None
         now = self._clock()
         info = dict(self._describe())
+        self._slack = 0.5 / float(info.get("glove_rate") or 500.0)
         if not info.get("sensors"):
             self._send(client, protocol.err_line(f"no glove yet ({self.condition[1]}); try again"))
             return
@@ -321,11 +323,13 @@ class BridgeServer:
         period = 1.0 / self.settings.rate
         flags = protocol.FLAG_OUT_OF_RANGE if sample.out_of_range else 0
         for client in list(self._clients.values()):
-            if not client.streaming or sample.time < client.next_due:
+            if not client.streaming or sample.time < client.next_due - self._slack:
                 continue
-            # Due times advance on the glove's clock, so 100 Hz decimated to 25 Hz is every 4th sample
-            # however the glove jitters; half a glove period of slack keeps jitter from skipping one.
-            client.next_due = max(client.next_due + period, sample.time + period * 0.5)
+            # Due times advance on the glove's clock, so 100 Hz decimated to 25 Hz is every 4th sample;
+            # half a glove period of slack keeps the glove's jitter from skipping one.
+            client.next_due = client.next_due + period if client.next_due else sample.time + period
+            if client.next_due <= sample.time - self._slack:  # after a pause in the glove's samples
+                client.next_due = sample.time + period
             if len(client.outbox) >= self.settings.max_queued:
                 client.samples_dropped += 1
                 client.seq += 1  # the client sees the drop as a gap
@@ -400,9 +404,10 @@ class BridgeServer:
         for client in list(self._clients.values()):
             if client.streaming:
                 self._end(client, protocol.END_SHUTDOWN)
-            client.sock.setblocking(True)
-            client.sock.settimeout(0.5)
+            if client.closing:  # sending the end record found the connection gone
+                continue
             try:
+                client.sock.settimeout(0.5)
                 while client.outbox:
                     head = client.outbox.popleft()
                     client.sock.sendall(head[client.sent_offset:])
