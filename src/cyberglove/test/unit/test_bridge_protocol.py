@@ -24,7 +24,8 @@ ANGLES = [i / 10 - 0.9 for i in range(18)]
 
 def stream_of(count: int) -> tuple:
     records = [protocol.encode_status(0, 0, "reading 18 sensors at 100 Hz")]
-    records += [protocol.encode_sample(i, 4 * i, 10.0 + 0.04 * i, RAW, ANGLES, i % 2) for i in range(1, count)]
+    records += [protocol.encode_sample(i, 4 * i, 10.0 + 0.04 * i, RAW, ANGLES, i % 2)
+                for i in range(1, count)]
     records.append(protocol.encode_end(count, protocol.END_DURATION, count - 1))
     return records, b"".join(records)
 
@@ -50,7 +51,7 @@ def test_end_and_status_round_trip() -> None:
 
 @pytest.mark.parametrize("chunk", [1, 2, 3, 7, 50, 161, 1000])
 def test_every_split_gives_the_same_records(chunk: int) -> None:
-    records, data = stream_of(20)
+    _records, data = stream_of(20)
     decoder = RecordDecoder()
     out = []
     for i in range(0, len(data), chunk):

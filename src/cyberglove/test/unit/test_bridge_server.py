@@ -188,7 +188,7 @@ def test_shutdown_ends_streams_with_the_shutdown_reason(fed_server) -> None:
 
 
 def test_settings_are_checked() -> None:
-    from cyberglove.bridge.server import ServerSettings  # noqa: PLC0415
+    from cyberglove.bridge.server import ServerSettings
 
     with pytest.raises(ValueError):
         ServerSettings(allow=("10.0.1.300",))

@@ -28,6 +28,9 @@ SR_EXAMPLE = """<Cyberglove_calibration>
 """
 
 
+TWO = ["G_ThumbRotate", "G_WristPitch"]
+
+
 def write(tmp_path, name: str, text: str) -> str:
     path = tmp_path / name
     path.write_text(text)
@@ -35,7 +38,7 @@ def write(tmp_path, name: str, text: str) -> str:
 
 
 def test_sr_xml_is_piecewise_linear_in_degrees(tmp_path) -> None:
-    cal = load_calibration(write(tmp_path, "hand.cal", SR_EXAMPLE)).for_joints(["G_ThumbRotate", "G_WristPitch"])
+    cal = load_calibration(write(tmp_path, "hand.cal", SR_EXAMPLE)).for_joints(TWO)
     angles, outside = cal.apply([0.21, 0.65])
     assert angles[0] == pytest.approx(math.radians(20.0))
     assert angles[1] == pytest.approx(math.radians(20.0))  # points given out of order are sorted
@@ -43,7 +46,7 @@ def test_sr_xml_is_piecewise_linear_in_degrees(tmp_path) -> None:
 
 
 def test_readings_past_the_end_points_are_held_and_counted(tmp_path) -> None:
-    cal = load_calibration(write(tmp_path, "hand.cal", SR_EXAMPLE)).for_joints(["G_ThumbRotate", "G_WristPitch"])
+    cal = load_calibration(write(tmp_path, "hand.cal", SR_EXAMPLE)).for_joints(TWO)
     # 1.0 and above is where sr_cyberglove's lookup table reads one past its end.
     angles, outside = cal.apply([1.0, 0.1])
     assert angles == pytest.approx([math.radians(100.0), math.radians(-40.0)])

@@ -56,7 +56,7 @@ def test_period_commands_match_the_known_glove_settings(rate: float, command: by
 
 
 def test_period_outside_the_glove_range_is_refused() -> None:
-    with pytest.raises(ValueError, match="0.1-1000 Hz"):
+    with pytest.raises(ValueError, match=r"0\.1-1000 Hz"):
         protocol.period_command(0.0)
 
 

@@ -83,7 +83,7 @@ def test_queries_and_one_record(glove) -> None:
 
 
 def test_status_byte_and_sample_period(glove) -> None:
-    sim, r = glove
+    _sim, r = glove
     r.send(b"u 1\r")
     assert r.read_until(b"\r") == b"u 1\r"  # the emulator echoes ASCII commands
     r.send(b"t 1152 1\r")

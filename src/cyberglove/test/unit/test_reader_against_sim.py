@@ -150,7 +150,7 @@ def test_feed_calibrates_and_reports_conditions(sim) -> None:
         # 1.0 rad on a 0..2.54 rad sensor is byte 101; the emulated glove's calibration maps the
         # reading over its own range (-1.2..1.2 rad for the wrist): the angle is that, not 1.0.
         assert sample.raw[index] == pytest.approx(100 / 254)
-        assert sample.angles[index] == pytest.approx(-1.2 + 2.4 * 100 / 254, abs=1e-5)  # .cal degrees have 4 decimals
+        assert sample.angles[index] == pytest.approx(-1.2 + 2.4 * 100 / 254, abs=1e-5)  # 4-decimal degrees
         glove.inject("sample_error", 1)
         conditions.wait_message(lambda c: c[0] == SAMPLE_ERROR, "a sample error")
         mark = conditions.mark()

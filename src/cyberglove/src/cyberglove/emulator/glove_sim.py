@@ -28,6 +28,7 @@ from cyberglove.joints import joint_names
 
 FAULTS = ("none", "unplugged", "sample_error", "silent", "corrupt")
 DEFAULT_PERIOD = 1152 / 115200.0  # the glove's power-on period: 100 Hz
+DEFAULT_RANGE = (-0.5, 2.0)  # [rad] the response of a sensor given no range of its own: a finger's bend
 
 
 class GloveSim:
@@ -39,7 +40,7 @@ class GloveSim:
         self.sensors = sensors
         self.hand = hand if hand is not None else SyntheticHand(self.names)
         ranges = dict(sensor_ranges or {})
-        self.ranges: list[tuple[float, float]] = [tuple(ranges.get(n, (-0.5, 2.0))) for n in self.names]
+        self.ranges: list[tuple[float, float]] = [tuple(ranges.get(n, DEFAULT_RANGE)) for n in self.names]
         for name, (lo, hi) in zip(self.names, self.ranges):
             if not hi > lo:
                 raise ValueError(f"sensor range of {name}: the upper end must exceed the lower")

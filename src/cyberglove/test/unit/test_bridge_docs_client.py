@@ -1,0 +1,110 @@
+"""A raw-socket client written from docs/cyberglove.md alone, against the real server reading glove_sim.
+
+Only the documented facts are used: the `connect <seconds>` line, the `OK <json>` reply, the record
+header (magic C7 47, version, type, uint16 length, CRC-32 of version..payload), the sample, status and
+end layouts, little-endian throughout. Nothing of the package's bridge codec is imported.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import struct
+import zlib
+
+import pytest
+import yaml
+
+from bento_common.waiting import wait_for
+from cyberglove.bridge.server_cli import DEFAULTS, GloveServer
+from cyberglove.emulator.glove_sim import GloveSim
+from cyberglove.emulator.hand import HeldHand
+from cyberglove.joints import GLOVE_18_JOINT_NAMES
+
+CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
+
+
+def read_records(sock: socket.socket, until_type: int, limit: int = 10000) -> list:
+    """Records as (type, payload) until one of ``until_type``, following the documented framing."""
+    buffer = b""
+    records = []
+    while len(records) < limit:
+        start = buffer.find(b"\xc7\x47")
+        if start < 0 or len(buffer) - start < 6:
+            chunk = sock.recv(4096)
+            assert chunk, "the server closed the connection"
+            buffer += chunk
+            continue
+        buffer = buffer[start:]
+        version, kind, length = struct.unpack_from("<BBH", buffer, 2)
+        if version != 1 or length > 1024:
+            buffer = buffer[1:]
+            continue
+        if len(buffer) < 6 + length + 4:
+            buffer += sock.recv(4096)
+            continue
+        payload = buffer[6:6 + length]
+        (crc,) = struct.unpack_from("<I", buffer, 6 + length)
+        if crc != zlib.crc32(buffer[2:6 + length]):
+            buffer = buffer[1:]
+            continue
+        buffer = buffer[6 + length + 4:]
+        records.append((kind, payload))
+        if kind == until_type:
+            return records
+    raise AssertionError("no record of the awaited type")
+
+
+@pytest.fixture()
+def served_glove(tmp_path):
+    with open(os.path.join(CONFIG, "glove_sim.yaml")) as stream:
+        ranges = yaml.safe_load(stream)["sensor_ranges"]
+    glove = GloveSim(18, HeldHand(GLOVE_18_JOINT_NAMES), ranges, link=str(tmp_path / "glove"))
+    glove.start()
+    calibration = os.path.join(CONFIG, "calibration", "glove_sim.cal")
+    settings = dict(DEFAULTS, glove=glove.link, calibration=calibration,
+                    host="127.0.0.1", port=0, port_file=str(tmp_path / "port"))
+    server = GloveServer(settings)
+    server.start()
+    wait_for(lambda: server.feed.counts["samples"] > 0, "the server reading the glove")
+    port = int((tmp_path / "port").read_text())
+    yield glove, port
+    server.stop()
+    glove.close()
+
+
+def test_a_client_from_the_documentation_alone(served_glove) -> None:
+    glove, port = served_glove
+    glove.hand.set({"G_WristPitch": 0.3, "G_IndexMPJ": 1.0})
+    sock = socket.create_connection(("127.0.0.1", port), timeout=10)
+    sock.sendall(b"connect 0.5\n")
+    line = b""
+    while not line.endswith(b"\n"):
+        line += sock.recv(1)
+    assert line.startswith(b"OK ")
+    info = json.loads(line[3:])
+    assert info["protocol"] == "cyberglove-bridge" and info["version"] == 1
+    names = info["sensors"]
+    assert names == list(GLOVE_18_JOINT_NAMES) and info["rate"] == 25.0
+    records = read_records(sock, until_type=2)
+    seqs = [struct.unpack_from("<I", payload)[0] for _, payload in records]
+    assert seqs == list(range(len(records)))
+    kind, payload = records[0]
+    assert kind == 3 and payload[4] == 0 and payload[5:].decode("utf-8")
+    samples = [payload for kind, payload in records if kind == 1]
+    assert 8 <= len(samples) <= 16  # 0.5 s at 25 Hz
+    for payload in samples:
+        _seq, _index, _glove_time, _flags, n = struct.unpack_from("<IIdBB", payload)
+        assert n == 18 and len(payload) == 18 + 8 * n
+        values = struct.unpack_from(f"<{2 * n}f", payload, 18)
+        raw, angles = values[:n], values[n:]
+        assert all(0.0 <= v <= 1.0 for v in raw)
+        assert angles[names.index("G_WristPitch")] == pytest.approx(0.3, abs=0.012)  # one sensor count
+        assert angles[names.index("G_IndexMPJ")] == pytest.approx(1.0, abs=0.012)
+    indices = [struct.unpack_from("<IIdBB", p)[1] for p in samples]
+    assert all(b - a == 4 for a, b in zip(indices, indices[1:]))  # 100 Hz glove, 25 Hz records
+    end = records[-1][1]
+    _, reason, sent = struct.unpack("<IBI", end)
+    assert reason == 0 and sent == len(samples)
+    sock.close()
