@@ -19,4 +19,5 @@ install(DIRECTORY config launch
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/cyberglove_launch.test)
+  add_rostest(test/cyberglove_reconnect.test)
 endif()

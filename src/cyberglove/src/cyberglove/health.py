@@ -39,25 +39,29 @@ class StreamHealth:
     def statuses(self, now: float) -> list[Status]:
         rate = self.rate(now)
         last = self._arrivals[-1] if self._arrivals else None
-        status = Status(self.name, OK, f"streaming at {rate:.1f} Hz", self.hardware_id)
+        problems = []  # (level, text): every reason is named, the worst first
         if last is None or now - last > self.stale_timeout:
             if not self.connected:
-                status.escalate(ERROR, f"no glove data: {self.link_text}")
+                problems.append((ERROR, f"no glove data: {self.link_text}"))
             elif self.condition not in (None, GLOVE_OK):
-                status.escalate(ERROR, f"no glove data: {CONDITION_NAMES.get(self.condition, '?')}: "
-                                       f"{self.condition_text}")
+                problems.append((ERROR, f"no glove data: {CONDITION_NAMES.get(self.condition, '?')}: "
+                                        f"{self.condition_text}"))
             elif last is None:
-                status.escalate(ERROR, "connected, no glove data yet")
+                problems.append((ERROR, "connected, no glove data yet"))
             else:
-                status.escalate(STALE, f"no glove data for {now - last:.1f} s")
+                problems.append((STALE, f"no glove data for {now - last:.1f} s"))
         elif rate < 0.8 * self.expected_rate:
-            status.escalate(WARN, f"rate {rate:.1f} Hz, expected {self.expected_rate:g} Hz")
+            problems.append((WARN, f"rate {rate:.1f} Hz, expected {self.expected_rate:g} Hz"))
         for key, text in (("sample_errors", "sample errors"), ("missing", "records missing"),
                           ("corrupt", "corrupted records")):
             new = self.counts.get(key, 0) - self._reported.get(key, 0)
             if new > 0:
-                status.escalate(WARN, f"{new} {text} since the last report")
+                problems.append((WARN, f"{new} {text} since the last report"))
         self._reported = dict(self.counts)
+        problems.sort(key=lambda p: -p[0])
+        status = Status(self.name, OK, f"streaming at {rate:.1f} Hz", self.hardware_id)
+        if problems:
+            status.set(problems[0][0], "; ".join(text for _, text in problems))
         status.add("rate [Hz]", rate)
         status.add("expected rate [Hz]", self.expected_rate)
         status.add("link", self.link_text)

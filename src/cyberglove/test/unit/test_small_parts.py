@@ -47,6 +47,9 @@ def test_health_rules() -> None:
     for i in range(11):
         slow.sample(i * 0.1)
     assert slow.statuses(1.0)[0].level == WARN
+    slow.counts = {"sample_errors": 1}
+    message = slow.statuses(1.0)[0].message
+    assert "rate" in message and "1 sample errors" in message  # every reason is named
 
 
 def test_node_settings_report_every_problem() -> None:
