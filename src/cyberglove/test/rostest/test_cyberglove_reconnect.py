@@ -73,7 +73,8 @@ class CybergloveReconnectTest(unittest.TestCase):
         try:
             return self.diagnostics.wait_for(found, what, since=mark, timeout=60)
         except AssertionError as error:
-            seen = [(s.level, s.message) for a in self.diagnostics.items(mark) for s in [glove_status(a)] if s]
+            statuses = [glove_status(a) for a in self.diagnostics.items(mark)]
+            seen = [(s.level, s.message) for s in statuses if s is not None]
             raise AssertionError(f"{error}; glove statuses seen: {sorted(set(seen))}") from None
 
     def test_server_loss_and_return_and_glove_faults(self) -> None:
