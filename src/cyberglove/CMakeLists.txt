@@ -10,7 +10,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
-catkin_install_python(PROGRAMS nodes/cyberglove nodes/glove_sim scripts/cyberglove_server
+catkin_install_python(PROGRAMS nodes/${PROJECT_NAME} nodes/glove_sim scripts/${PROJECT_NAME}_server
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
@@ -18,6 +18,6 @@ install(DIRECTORY config launch
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  add_rostest(test/cyberglove_launch.test)
-  add_rostest(test/cyberglove_reconnect.test)
+  add_rostest(test/${PROJECT_NAME}_launch.test)
+  add_rostest(test/${PROJECT_NAME}_reconnect.test)
 endif()
