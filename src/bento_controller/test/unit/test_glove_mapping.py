@@ -142,3 +142,16 @@ def test_reconfigure_applies_valid_gains_and_keeps_the_rest() -> None:
     assert mapping.channels[0].scale == 0.5
     assert len(errors) == 1 and "slot 1 (hand)" in errors[0]
     assert config["ch1_max_rate"] == mapping.channels[1].max_rate == 2.0
+
+
+@pytest.mark.parametrize("rate, expected", [(100.0, 100), (25.0, 25)])
+def test_a_jittery_100_hz_glove_is_thinned_evenly_to_the_rate(rate: float, expected: int) -> None:
+    data = preset()
+    data["rate"] = rate
+    loop = GloveCommandLoop(GloveMapping.from_config(data, ARM))
+    jitter = [0.002, -0.002, 0.0, 0.001, -0.001]
+    sent = 0
+    for i in range(100):  # one second of glove samples 10 ms apart, +-2 ms of jitter
+        stamp = 100.0 + 0.01 * i + jitter[i % len(jitter)]
+        sent += loop.on_sample(NAMES, sample(0.1, 0.15), stamp=stamp, now=stamp + 0.001) is not None
+    assert sent == expected

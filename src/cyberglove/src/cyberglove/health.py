@@ -24,6 +24,7 @@ class StreamHealth:
         self.condition_text = ""
         self.session = ""
         self.counts: dict[str, int] = {}
+        self.clock_offset: float | None = None  # [s] local time minus glove time, as the stamps use it
         self._reported: dict[str, int] = {}
 
     def sample(self, now: float) -> None:
@@ -66,6 +67,7 @@ class StreamHealth:
         status.add("expected rate [Hz]", self.expected_rate)
         status.add("link", self.link_text)
         status.add("session", self.session or "-")
+        status.add("clock offset [s]", "-" if self.clock_offset is None else f"{self.clock_offset:.6f}")
         status.add("glove", CONDITION_NAMES.get(self.condition, "unknown") if self.condition is not None
                    else "unknown")
         for key in sorted(self.counts):

@@ -36,7 +36,9 @@ class GloveCommandLoop:
         self.last_error = ""
         self.last_fresh: float | None = None  # arrival time of the last fresh sample
         self._last_stamp: float | None = None
-        self._last_sent: float | None = None
+        self._next_due: float | None = None
+        self._previous: float | None = None  # the last sample's stamp
+        self._interval: float | None = None  # [s] the glove's sample interval (moving average)
         self.live = False
 
     def on_sample(self, names: Sequence[str], positions: Sequence[float], stamp: float,
@@ -47,8 +49,16 @@ class GloveCommandLoop:
             self.stale_samples += 1
             return None
         period = 1.0 / self.mapping.rate
-        # A little slack, so a 25 Hz glove stream commanding at 25 Hz is not thinned by jitter.
-        if self._last_sent is not None and stamp - self._last_sent < 0.8 * period:
+        if self._previous is not None and 0.0 < stamp - self._previous < 1.0:
+            delta = stamp - self._previous
+            # Seeded with the command period, so one short first interval does not set the slack.
+            self._interval = 0.9 * (self._interval or period) + 0.1 * delta
+        self._previous = stamp
+        # Due times advance by the command period on the glove's clock: a glove faster than the rate is
+        # thinned evenly (100 Hz to 25 Hz is every 4th sample), and half a glove interval of slack keeps
+        # the glove's jitter from skipping a sample that is due.
+        slack = 0.5 * min(period, self._interval or period)
+        if self._next_due is not None and stamp < self._next_due - slack:
             self.last_fresh = now
             return None
         dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
@@ -60,7 +70,9 @@ class GloveCommandLoop:
             return None
         self.last_fresh = now
         self._last_stamp = stamp
-        self._last_sent = stamp
+        self._next_due = stamp + period if self._next_due is None else self._next_due + period
+        if self._next_due <= stamp - slack:  # after a pause: restart the schedule
+            self._next_due = stamp + period
         self.live = True
         self.commands += 1
         return GloveCommand(self.mapping.joint_names, positions, stamp)
@@ -71,7 +83,7 @@ class GloveCommandLoop:
         went_stale = self.live and not fresh
         if went_stale:
             self.stalls += 1
-            self._last_sent = None
+            self._next_due = None
         self.live = fresh
         return went_stale
 

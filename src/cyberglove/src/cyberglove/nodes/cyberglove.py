@@ -111,6 +111,7 @@ class CybergloveNode:
     def publish_diagnostics(self) -> None:
         source = self.client or self.feed
         self.health.counts = dict(source.stats if self.client else source.counts)
+        self.health.clock_offset = self.clock.offset
         statuses = self.health.statuses(rospy.get_time())
         with contextlib.suppress(rospy.ROSException):
             self.diag_pub.publish(to_diagnostic_array(statuses, rospy.Time.now()))
