@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """cyberglove.launch sim:=true: both joint-state topics at 25 Hz with the G_* names, stamped from the
-glove clock, calibrated angles that follow the emulated hand, and diagnostics that say so."""
+glove clock, calibrated angles that follow the emulated hand, and diagnostics that say so. Also run
+against the node reading the emulated glove directly (~rate 100, ~session of the serial source)."""
 
 from __future__ import annotations
 
@@ -26,8 +27,10 @@ class CybergloveLaunchTest(unittest.TestCase):
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.diagnostics, queue_size=100)
         with open(rospy.get_param("~config")) as stream:
             cls.sim = yaml.safe_load(stream)
+        cls.rate = float(rospy.get_param("~rate", 25.0))
+        cls.session = rospy.get_param("~session", "cyberglove-bridge v1")
 
-    def test_both_topics_at_25_hz_with_glove_names(self) -> None:
+    def test_both_topics_at_the_rate_with_glove_names(self) -> None:
         for inbox in (self.raw, self.calibrated):
             first = inbox.wait_count(1, "a first joint state", timeout=60)[0]
             since = inbox.mark()
@@ -36,7 +39,7 @@ class CybergloveLaunchTest(unittest.TestCase):
             stamps = [m.header.stamp.to_sec() for m in batch]
             self.assertTrue(all(b > a for a, b in zip(stamps, stamps[1:])), "stamps must increase")
             rate = 50 / (stamps[-1] - stamps[0])
-            self.assertAlmostEqual(rate, 25.0, delta=2.5)
+            self.assertAlmostEqual(rate, self.rate, delta=0.1 * self.rate)
             now = rospy.get_time()
             self.assertLess(abs(now - stamps[-1]), 1.0, "stamps are mapped to ROS time")
 
@@ -63,7 +66,7 @@ class CybergloveLaunchTest(unittest.TestCase):
 
         status = self.diagnostics.wait_for(ok_stream, "an OK cyberglove diagnostics status", timeout=60)
         values = {kv.key: kv.value for kv in status.values}
-        self.assertIn("cyberglove-bridge v1", values["session"])
+        self.assertIn(self.session, values["session"])
         self.assertEqual(values["glove"], "ok")
 
 
