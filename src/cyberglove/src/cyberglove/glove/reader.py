@@ -132,7 +132,7 @@ class GloveReader:
             if byte[0] == protocol.NUL:
                 return
 
-    # -- port helpers -------------------------------------------------------------------------------------
+    # -- port access --------------------------------------------------------------------------------------
 
     def _read_exact(self, count: int) -> bytes:
         data = self._port.read(count)
