@@ -1,0 +1,123 @@
+"""Sample indices and stamps from the armband's sample clock rather than from arrival times.
+
+BLE delivers notifications in bursts (one or more per 7.5 ms connection event) and the host adds
+scheduling delay, so an arrival time is the sample's time plus a delay that is never negative.
+Sample k is stamped t0 + k / rate, with t0 following the lower envelope of (arrival - k / rate)
+over a sliding window; t0 moves by a bounded amount per second of data, quickly when data came
+earlier than predicted (which proves t0 late) and slowly otherwise, so jitter never makes stamps
+jump and a stall cannot save up a jump.
+"""
+
+from __future__ import annotations
+
+import collections
+
+
+class SampleClock:
+    def __init__(self, rate: float, window: float = 5.0, max_slew: float = 0.0005,
+                 catch_up_slew: float = 0.02) -> None:
+        if rate <= 0:
+            raise ValueError("rate must be positive")
+        self.rate = rate
+        self.window = window
+        self.max_slew = max_slew
+        self.catch_up_slew = catch_up_slew
+        self.t0: float | None = None
+        self._minima: collections.deque = collections.deque()
+        self._last_end = 0
+
+    def reset(self) -> None:
+        self.t0 = None
+        self._minima.clear()
+
+    def time_of(self, index: int) -> float:
+        if self.t0 is None:
+            raise RuntimeError("the sample clock has no anchor yet")
+        return self.t0 + index / self.rate
+
+    def update(self, end_index: int, arrival: float) -> None:
+        """Samples before `end_index` have arrived at `arrival`."""
+        anchor = arrival - end_index / self.rate
+        if self.t0 is None:
+            self.t0 = anchor
+            self._last_end = end_index
+        minima = self._minima
+        while minima and minima[-1][1] >= anchor:
+            minima.pop()
+        minima.append((arrival, anchor))
+        while minima[0][0] < arrival - self.window:
+            minima.popleft()
+        dt = max(0, end_index - self._last_end) / self.rate
+        self._last_end = end_index
+        error = minima[0][1] - self.t0
+        step = (self.catch_up_slew if error < 0 else self.max_slew) * dt
+        self.t0 += min(step, max(-step, error))
+
+
+class StreamCounter:
+    """A stream's global sample index across reconnections, its losses, and its stamps.
+
+    Loss is found two ways: exactly, from the order of the four raw-EMG characteristics (the
+    armband sends EmgData0..3 in turn, so a skipped handle is a lost notification), and, for what
+    the order cannot show, from time: data arriving later than the clock predicts by more than
+    `gap_threshold` is counted as the whole packets that fit in the delay.
+    """
+
+    def __init__(self, rate: float, samples_per_packet: int, gap_threshold: float = 0.25,
+                 window: float = 5.0, max_slew: float = 0.0005, catch_up_slew: float = 0.02) -> None:
+        self.samples_per_packet = samples_per_packet
+        self.gap_threshold = gap_threshold
+        self.clock = SampleClock(rate, window, max_slew, catch_up_slew)
+        self.next_index = 0
+        self.received = 0
+        self.lost = 0
+        self.gaps = 0
+        self._new_session = True
+        self._sequence: tuple | None = None
+        self._expected_position = 0
+
+    @property
+    def rate(self) -> float:
+        return self.clock.rate
+
+    def new_session(self, rate: float | None = None, samples_per_packet: int | None = None,
+                    sequence: tuple | None = None) -> None:
+        """A new connection: the index goes on, the clock is re-anchored at the next arrival."""
+        if rate is not None and rate != self.clock.rate:
+            c = self.clock
+            self.clock = SampleClock(rate, c.window, c.max_slew, c.catch_up_slew)
+        if samples_per_packet is not None:
+            self.samples_per_packet = samples_per_packet
+        self.clock.reset()
+        self._new_session = True
+        self._sequence = sequence
+        self._expected_position = 0
+
+    def push(self, count: int, arrival: float, tag: int | None = None) -> tuple[int, int]:
+        """Account for a packet of `count` samples; return (its first index, samples lost just before)."""
+        missed = 0
+        if self._sequence is not None and tag in self._sequence:
+            position = self._sequence.index(tag)
+            if not self._new_session:
+                missed = ((position - self._expected_position) % len(self._sequence)) * self.samples_per_packet
+            self._expected_position = (position + 1) % len(self._sequence)
+        clock = self.clock
+        if self._new_session or clock.t0 is None:
+            self._new_session = False
+        else:
+            late = arrival - clock.time_of(self.next_index + missed + count)
+            if late > self.gap_threshold:
+                period = len(self._sequence) if self._sequence else 1
+                block = self.samples_per_packet * period
+                missed += round(late * clock.rate / block) * block
+        first = self.next_index + missed
+        if missed:
+            self.lost += missed
+            self.gaps += 1
+        self.next_index = first + count
+        self.received += count
+        clock.update(self.next_index, arrival)
+        return first, missed
+
+    def stamp(self, index: int) -> float:
+        return self.clock.time_of(index)
