@@ -6,6 +6,18 @@ find_package(catkin REQUIRED COMPONENTS message_generation sensor_msgs std_msgs)
 catkin_python_setup()
 
 add_message_files(FILES EmgArray.msg MyoArm.msg)
+add_service_files(FILES InjectFault.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime sensor_msgs std_msgs)
+
+catkin_install_python(PROGRAMS nodes/myo_raw nodes/myo_sim
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/myo_raw.test)
+endif()

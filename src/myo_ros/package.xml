@@ -2,7 +2,7 @@
 <package format="3">
   <name>myo_ros</name>
   <version>0.1.0</version>
-  <description>Raw-data node for the Thalmic Myo armband over a BLED112 dongle (BGAPI over a serial port).</description>
+  <description>Raw-data node for the Thalmic Myo armband over a BLED112 dongle (BGAPI over a serial port), and an emulator of the dongle and armband on a pseudo-terminal.</description>
   <maintainer email="bento-lfd@users.noreply.github.com">Bento Arm LfD maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -11,8 +11,11 @@
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>bento_common</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

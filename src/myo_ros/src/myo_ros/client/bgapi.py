@@ -127,7 +127,7 @@ def gap_discover(mode: int = DISCOVER_GENERIC) -> bytes:
 
 def gap_connect_direct(address: bytes, address_type: int = 0, interval_min: int = 6, interval_max: int = 6,
                        timeout: int = 64, latency: int = 0) -> bytes:
-    """Connection interval in 1.25 ms units (6 = 7.5 ms, the shortest: 200 Hz EMG needs it), timeout in 10 ms."""
+    """Interval in 1.25 ms units (6 = 7.5 ms, the shortest: 200 Hz EMG needs it), timeout in 10 ms units."""
     if len(address) != 6:
         raise ValueError("a Bluetooth address has 6 bytes")
     return command(*GAP_CONNECT_DIRECT, struct.pack("<6sBHHHH", address, address_type, interval_min,
@@ -148,8 +148,8 @@ def attribute_write(connection: int, handle: int, value: bytes) -> bytes:
 
 def result_of(response: Packet) -> int:
     """The u16 result of a response: at offset 0, or after the connection byte for connection commands."""
-    offset = 1 if response.key in (CONNECTION_DISCONNECT, ATTCLIENT_READ_BY_HANDLE, ATTCLIENT_ATTRIBUTE_WRITE) \
-        else 0
+    with_connection = (CONNECTION_DISCONNECT, ATTCLIENT_READ_BY_HANDLE, ATTCLIENT_ATTRIBUTE_WRITE)
+    offset = 1 if response.key in with_connection else 0
     return struct.unpack_from("<H", response.payload, offset)[0]
 
 

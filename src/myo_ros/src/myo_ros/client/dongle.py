@@ -9,6 +9,7 @@ time to the event handler.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 from typing import Callable
@@ -19,13 +20,24 @@ from myo_ros.client import bgapi
 from myo_ros.client.bgapi import Packet
 
 READ_TIMEOUT = 0.05  # [s] how long one read blocks, so the reader notices stop() promptly
+BLED112_USB = (0x2458, 0x0001)  # Bluegiga vendor and product id
+
+
+def find_bled112() -> str:
+    """The device of the first BLED112 plugged in, or "" (a pseudo-terminal is never found)."""
+    from serial.tools.list_ports import comports
+
+    for port in sorted(comports(), key=lambda p: p.device):
+        if (port.vid, port.pid) == BLED112_USB:
+            return port.device
+    return ""
 
 
 class DongleError(RuntimeError):
     """The dongle cannot be used: the port failed, or a command was refused."""
 
 
-class DongleTimeout(DongleError):
+class DongleTimeoutError(DongleError):
     """The dongle did not answer in time (silent dongle, armband out of range)."""
 
 
@@ -74,10 +86,8 @@ class Dongle:
         if self._reader is not None and self._reader is not threading.current_thread():
             self._reader.join(timeout=2.0)
         if self._serial is not None:
-            try:
+            with contextlib.suppress(serial.SerialException, OSError):
                 self._serial.close()
-            except (serial.SerialException, OSError):
-                pass
         self._serial = None
         with self._cond:
             self.failure = self.failure or "closed"
@@ -90,7 +100,7 @@ class Dongle:
     # --- commands ------------------------------------------------------------------------------
 
     def command(self, packet: bytes, timeout: float, check: bool = True) -> Packet:
-        """Send one command and return its response; DongleTimeout when none comes within `timeout`."""
+        """Send one command and return its response; DongleTimeoutError when none comes within `timeout`."""
         key = (packet[2], packet[3])
         with self._cond:
             self._raise_if_failed()
@@ -104,7 +114,7 @@ class Dongle:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
                     self._awaiting = None
-                    raise DongleTimeout(f"no response to command {key} within {timeout:g} s")
+                    raise DongleTimeoutError(f"no response to command {key} within {timeout:g} s")
                 self._cond.wait(remaining)
             response, self._response, self._awaiting = self._response, None, None
         if check and bgapi.result_of(response):
@@ -126,7 +136,7 @@ class Dongle:
                     self._raise_if_failed()
                     remaining = deadline - time.monotonic()
                     if remaining <= 0:
-                        raise DongleTimeout(f"no {what} within {timeout:g} s")
+                        raise DongleTimeoutError(f"no {what} within {timeout:g} s")
                     self._cond.wait(remaining)
                 return expectation.packet
             finally:
@@ -192,5 +202,5 @@ class Dongle:
         if self.on_event is not None:
             try:
                 self.on_event(packet, arrival)
-            except Exception as error:  # noqa: BLE001 (a consumer's bug must not kill the reader unseen)
+            except Exception as error:  # a consumer's bug must not kill the reader unseen
                 self._fail(f"handling {packet} failed: {error!r}")

@@ -8,6 +8,7 @@ armband is told never to sleep (otherwise it disconnects after ~30 s lying still
 
 from __future__ import annotations
 
+import contextlib
 import struct
 import threading
 from dataclasses import dataclass
@@ -171,10 +172,8 @@ class MyoLink:
         """Tell the dongle to drop the link (best effort: the dongle may already be gone)."""
         if self.connection is None or not self.dongle.alive:
             return
-        try:
+        with contextlib.suppress(DongleError):
             self.dongle.command(bgapi.connection_disconnect(self._conn), self.timeouts.command, check=False)
-        except DongleError:
-            pass
         self.connection = None
 
     # --- events (reader thread) ----------------------------------------------------------------

@@ -99,7 +99,8 @@ class StreamCounter:
         if self._sequence is not None and tag in self._sequence:
             position = self._sequence.index(tag)
             if not self._new_session:
-                missed = ((position - self._expected_position) % len(self._sequence)) * self.samples_per_packet
+                skipped = (position - self._expected_position) % len(self._sequence)
+                missed = skipped * self.samples_per_packet
             self._expected_position = (position + 1) % len(self._sequence)
         clock = self.clock
         if self._new_session or clock.t0 is None:

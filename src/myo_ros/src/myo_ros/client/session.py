@@ -15,9 +15,8 @@ from dataclasses import dataclass, field
 from typing import Callable, Protocol
 
 from bento_common.diagnostics import ERROR, OK, WARN, Status
-
 from myo_ros.client import myohw
-from myo_ros.client.dongle import Dongle, DongleError, DongleTimeout
+from myo_ros.client.dongle import Dongle, DongleError, DongleTimeoutError
 from myo_ros.client.myo import Connection, MyoLink, Timeouts
 from myo_ros.client.sample_clock import StreamCounter
 
@@ -107,7 +106,7 @@ class MyoSession:
                 self._connect()
                 backoff = self.config.backoff_initial
                 self._watch()
-            except DongleTimeout as error:
+            except DongleTimeoutError as error:
                 self._set_state("error", f"the dongle on {self._port} does not answer: {error}")
             except (DongleError, ValueError) as error:
                 self._set_state("error", str(error))

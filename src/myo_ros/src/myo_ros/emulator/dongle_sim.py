@@ -31,7 +31,7 @@ from myo_ros.emulator.myo_model import (
     HIDDEN_EMG,
     IMU_DATA,
     MyoModel,
-    WriteRefused,
+    WriteRefusedError,
 )
 from myo_ros.emulator.signals import EMG_RATE, IMU_RATE
 
@@ -39,6 +39,7 @@ CONNECTION = 0
 SCAN_INTERVAL = 0.1  # [s] between advertisements while the host scans
 CONNECTED_FLAGS = 0x05  # connected | completed
 POSES = [1, 2, 3, 4, 5, 0]
+FAULTS = ("disconnect", "silent", "garbage", "garbage_rate", "classifier")
 
 
 class DongleSim:
@@ -125,7 +126,7 @@ class DongleSim:
                     return "classifier not enabled"
                 self._classifier(bytes([3, int(value) if value else 1, 1]), force_bytes=True)
                 return "pose event sent"
-        raise ValueError(f"fault must be disconnect, silent, garbage, garbage_rate or classifier, got {fault!r}")
+        raise ValueError(f"fault must be one of {', '.join(FAULTS)}, got {fault!r}")
 
     # --- the loop ----------------------------------------------------------------------------
 
@@ -219,7 +220,7 @@ class DongleSim:
 
     def _connect(self, body: bytes) -> None:
         address = body[:6]
-        interval_min, interval_max, timeout, latency = struct.unpack_from("<HHHH", body, 7)
+        _, interval_max, timeout, latency = struct.unpack_from("<HHHH", body, 7)
         if self.connected:
             self._send(codec.connect_direct_response(codec.WRONG_STATE, CONNECTION))
             return
@@ -254,7 +255,7 @@ class DongleSim:
         try:
             self.model.write(handle, value)
             result = codec.SUCCESS
-        except WriteRefused as refused:
+        except WriteRefusedError as refused:
             result = refused.args[0]
         self._send(codec.procedure_completed_event(connection, result, handle))
         if self._streaming() and not was_streaming:
@@ -349,7 +350,8 @@ class DongleSim:
 
     def _classifier(self, head: bytes, force_bytes: bool = False) -> None:
         payload = head + b"\x00\x00\x00" if (self.classifier_bytes == 6 or force_bytes) else head
-        self._send(codec.attribute_value_event(CONNECTION, CLASSIFIER_EVENT, codec.ATTRIBUTE_INDICATE, payload))
+        self._send(codec.attribute_value_event(CONNECTION, CLASSIFIER_EVENT, codec.ATTRIBUTE_INDICATE,
+                                               payload))
         self.sent["classifier"] += 1
 
     def _notify(self, handle: int, value: bytes) -> None:

@@ -10,7 +10,9 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass, field
 
-MYO_UUID = bytes([0x42, 0x48, 0x12, 0x4A, 0x7F, 0x2C, 0x48, 0x47, 0xB9, 0xDE, 0x04, 0xA9, 0x01, 0x00, 0x06, 0xD5])
+# The control service UUID d5060001-a904-deb9-4748-2c7f4a124842, least significant byte first.
+MYO_UUID = bytes([0x42, 0x48, 0x12, 0x4A, 0x7F, 0x2C, 0x48, 0x47,
+                  0xB9, 0xDE, 0x04, 0xA9, 0x01, 0x00, 0x06, 0xD5])
 
 # Value handles and their CCCDs.
 NAME, BATTERY_LEVEL, FIRMWARE_VERSION, COMMAND_CHAR = 0x03, 0x11, 0x17, 0x19
@@ -24,7 +26,7 @@ SET_MODE, LEGACY_PARAMETERS, VIBRATE, DEEP_SLEEP, SET_LEDS, SLEEP_MODE = 0x01, 0
 EMG_MODE_NAMES = {0: "none", 1: "preprocessed", 2: "filtered", 3: "raw"}
 
 
-class WriteRefused(Exception):
+class WriteRefusedError(Exception):
     """The write is not valid for this handle; the value is the ATT error code."""
 
 
@@ -70,20 +72,20 @@ class MyoModel:
         self.writes.append((handle, bytes(value)))
         if handle in CCCD_OF:
             if len(value) != 2:
-                raise WriteRefused(0x040D)  # invalid attribute value length
+                raise WriteRefusedError(0x040D)  # invalid attribute value length
             # pyomyo writes 01 10 to the battery CCCD; only the low bits mean anything.
             self.subscriptions[CCCD_OF[handle]] = value[0] & 0x03
             return
         if handle != COMMAND_CHAR:
-            raise WriteRefused(0x0403)  # write not permitted
+            raise WriteRefusedError(0x0403)  # write not permitted
         if len(value) < 2 or len(value) != 2 + value[1]:
-            raise WriteRefused(0x040D)
+            raise WriteRefusedError(0x040D)
         self._command(value[0], value[2:])
 
     def _command(self, opcode: int, body: bytes) -> None:
         if opcode == SET_MODE and len(body) == 3:
             if body[0] not in EMG_MODE_NAMES:
-                raise WriteRefused(0x0480)
+                raise WriteRefusedError(0x0480)
             self.emg_mode, self.imu_mode, self.classifier_mode = body
         elif opcode == LEGACY_PARAMETERS and self.legacy:
             self.legacy_streaming = True
@@ -98,7 +100,7 @@ class MyoModel:
         elif opcode == SET_MODE and self.legacy and len(body) == 2:
             pass  # firmware 0.x: 01 02 00 00, sent by Myo Connect before the parameters
         else:
-            raise WriteRefused(0x0480)  # application error: not a command this firmware knows
+            raise WriteRefusedError(0x0480)  # application error: not a command this firmware knows
 
     # --- what streams, at what rate -----------------------------------------------------------
 

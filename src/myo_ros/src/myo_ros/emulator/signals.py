@@ -39,7 +39,7 @@ def counter_imu(index: int) -> list[int]:
 
 
 def counter_imu_index(gyro_raw) -> int:
-    return int(round(gyro_raw[0])) + 32768 * int(round(gyro_raw[1]))
+    return round(gyro_raw[0]) + 32768 * round(gyro_raw[1])
 
 
 class SyntheticSource:

@@ -1,0 +1,116 @@
+"""The myo_raw node's and myo_sim's parameters: what they may hold, checked all at once.
+
+Parameters come from the preset YAML in config/ and from launch arguments; every wrong one is
+reported together, naming it, before anything opens the port.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from bento_common.validation import Problem, check
+
+from myo_ros.client.myo import Timeouts, parse_address
+from myo_ros.client.session import SessionConfig
+
+EMG_MODE_NAMES = ("raw", "filtered", "preprocessed")
+
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_TOPIC = {"type": "string", "minLength": 1}
+
+RAW_NODE_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "port": {"type": "string"},
+        "port_param": {"type": "string"},
+        "port_param_timeout": _POSITIVE,
+        "mac": {"type": "string"},
+        "emg_mode": {"enum": list(EMG_MODE_NAMES),
+                     "message": "{value!r} is not an EMG mode (raw, filtered or preprocessed)"},
+        "emg_topic": _TOPIC, "imu_topic": _TOPIC, "arm_topic": _TOPIC, "gest_topic": _TOPIC,
+        "vibrate_topic": _TOPIC,
+        "frame_id": {"type": "string"},
+        "command_timeout": _POSITIVE, "scan_timeout": _POSITIVE, "connect_timeout": _POSITIVE,
+        "attribute_timeout": _POSITIVE, "stall_timeout": _POSITIVE,
+        "backoff_initial": _POSITIVE, "backoff_max": _POSITIVE,
+        "gap_threshold": _POSITIVE, "clock_window": _POSITIVE,
+        "max_slew": {"type": "number", "minimum": 0}, "catch_up_slew": {"type": "number", "minimum": 0},
+        "min_rate_fraction": {"type": "number", "minimum": 0, "maximum": 1},
+        "low_battery": {"type": "integer", "minimum": 0, "maximum": 100},
+        "diagnostics_period": _POSITIVE,
+        "queue_size": {"type": "integer", "minimum": 1},
+    },
+}
+
+SIM_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "signal": {"enum": ["synthetic", "file", "counter"],
+                   "message": "{value!r} is not a signal (synthetic, file or counter)"},
+        "signal_file": {"type": "string"},
+        "address": {"type": "string"},
+        "name": {"type": "string", "minLength": 1, "maxLength": 8},
+        "firmware": {"type": "array", "items": {"type": "integer", "minimum": 0, "maximum": 65535},
+                     "minItems": 4, "maxItems": 4},
+        "battery": {"type": "integer", "minimum": 0, "maximum": 100},
+        "rssi": {"type": "integer", "minimum": -127, "maximum": 20},
+        "classifier_bytes": {"enum": [3, 6], "message": "classifier payloads have 3 or 6 bytes, not {value!r}"},
+        "pose_period": _POSITIVE, "battery_period": _POSITIVE, "sync_delay": _POSITIVE,
+        "other_devices": {"type": "integer", "minimum": 0, "maximum": 8},
+    },
+}
+
+
+def _address_rule(key: str):
+    def rule(data: Any):
+        value = data.get(key) if isinstance(data, dict) else None
+        if isinstance(value, str) and value:
+            try:
+                parse_address(value)
+            except ValueError as error:
+                yield Problem((key,), str(error))
+    return rule
+
+
+def _backoff_rule(data: Any):
+    if not isinstance(data, dict):
+        return
+    low, high = data.get("backoff_initial"), data.get("backoff_max")
+    if isinstance(low, (int, float)) and isinstance(high, (int, float)) and low > high:
+        yield Problem(("backoff_initial",), f"backoff_initial {low} is above backoff_max {high}")
+
+
+@dataclass
+class PublishOptions:
+    emg_topic: str = "myo_emg"
+    imu_topic: str = "myo_imu"
+    arm_topic: str = "myo_arm"
+    gest_topic: str = "myo_gest"
+    vibrate_topic: str = "~vibrate"
+    frame_id: str = "myo"
+    diagnostics_period: float = 1.0
+    queue_size: int = 100
+    port_param: str = ""
+    port_param_timeout: float = 30.0
+
+
+def raw_node_settings(params: Mapping[str, Any], source: str = "~") -> tuple[SessionConfig, PublishOptions]:
+    """A checked SessionConfig and PublishOptions from the node's private parameters."""
+    params = dict(params)
+    check(params, RAW_NODE_SCHEMA, [_address_rule("mac"), _backoff_rule], source, "myo_raw parameters")
+    options = PublishOptions(**{k: params[k] for k in PublishOptions.__dataclass_fields__ if k in params})
+    timeouts = Timeouts(**{name: params[f"{name}_timeout"] for name in Timeouts.__dataclass_fields__
+                           if f"{name}_timeout" in params})
+    session_keys = set(SessionConfig.__dataclass_fields__) - {"timeouts"}
+    config = SessionConfig(timeouts=timeouts, **{k: params[k] for k in session_keys if k in params})
+    return config, options
+
+
+def sim_settings(params: Mapping[str, Any], source: str = "~") -> dict:
+    """myo_sim's parameters, checked; keys as in SIM_SCHEMA."""
+    params = dict(params)
+    check(params, SIM_SCHEMA, [_address_rule("address")], source, "myo_sim parameters")
+    return params
