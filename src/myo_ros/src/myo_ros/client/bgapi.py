@@ -1,11 +1,12 @@
 """BGAPI framing (the BLED112's serial protocol) and the few commands and events a Myo needs.
 
 A packet is a 4-byte header (type, payload length, class, id) and the payload; the low 3 bits of the
-type byte extend the length. Type 0x00 is a BLE command or its response, 0x80 a BLE event; 0x08/0x88
-(Wi-Fi) are framed the same way and ignored. Multi-byte fields are little-endian.
+type byte extend the length. Type 0x00 is a BLE command or its response, 0x80 a BLE event (0x08/0x88
+are Wi-Fi modules'). Multi-byte fields are little-endian. Nothing the Myo sends needs more than 255
+payload bytes, so a type byte with length bits set is not a packet for this client.
 
 The byte stream carries no checksum, so the framer's only defence against garbage is the header: a
-byte that cannot start a packet is skipped, and a packet whose class/id/length is not one the dongle
+byte that cannot start a packet is skipped, and a header whose class/id/length is not one the dongle
 sends is dropped and the search restarts one byte later. Both are counted, never silently lost.
 """
 
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 
 COMMAND = 0x00
 EVENT = 0x80
-TYPES = (0x00, 0x80, 0x08, 0x88)
+TYPES = (0x00, 0x80)  # BLE; the Wi-Fi types 0x08/0x88 never come from a BLED112
 HEADER = 4
 # The BLED112 never sends more than this payload in one packet (an attribute value is at most 255).
 MAX_PAYLOAD = 2047
@@ -34,11 +35,14 @@ GAP_DISCOVER = (6, 2)
 GAP_CONNECT_DIRECT = (6, 3)
 GAP_END_PROCEDURE = (6, 4)
 
-# Smallest payload of each response/event the client decodes; shorter ones are malformed.
-MIN_PAYLOAD = {
-    (COMMAND, 3, 0): 3, (COMMAND, 4, 4): 3, (COMMAND, 4, 5): 3, (COMMAND, 6, 2): 2, (COMMAND, 6, 3): 3,
-    (COMMAND, 6, 4): 2,
-    (EVENT, 3, 0): 16, (EVENT, 3, 4): 3, (EVENT, 4, 1): 5, (EVENT, 4, 5): 5, (EVENT, 6, 0): 11,
+# Payload sizes (smallest, largest) of each response/event the client decodes. A header outside
+# these is not a packet for this client: it is judged as soon as its 4 bytes are in, so garbage
+# claiming a long payload cannot hold up the real packets behind it.
+PAYLOAD_SIZES = {
+    (COMMAND, 3, 0): (3, 3), (COMMAND, 4, 4): (3, 3), (COMMAND, 4, 5): (3, 3), (COMMAND, 6, 2): (2, 2),
+    (COMMAND, 6, 3): (3, 3), (COMMAND, 6, 4): (2, 2),
+    (EVENT, 3, 0): (16, 16), (EVENT, 3, 4): (3, 3), (EVENT, 4, 1): (5, 5), (EVENT, 4, 5): (5, 255),
+    (EVENT, 6, 0): (11, 11 + 31),  # advertising data is at most 31 bytes
 }
 DISCOVER_GENERIC = 1
 
@@ -87,22 +91,18 @@ class Framer:
                 del buf[:start]
             if len(buf) < HEADER:
                 return out
-            length = ((buf[0] & 0x07) << 8) | buf[1]
-            if len(buf) < HEADER + length:
-                return out
+            length = buf[1]
             kind = buf[0] & 0x80
-            key = (kind, buf[2], buf[3])
-            minimum = MIN_PAYLOAD.get(key)
-            if buf[0] & 0x08:  # Wi-Fi class packets: framed, never ours
-                del buf[:HEADER + length]
-                continue
-            if minimum is None or length < minimum:
+            sizes = PAYLOAD_SIZES.get((kind, buf[2], buf[3]))
+            if sizes is None or not sizes[0] <= length <= sizes[1]:
                 # Not a packet the dongle sends to this client: most likely a garbage byte that
                 # looked like a type byte. Drop one byte and look again.
                 self.malformed += 1
                 self.skipped_bytes += 1
                 del buf[:1]
                 continue
+            if len(buf) < HEADER + length:
+                return out
             out.append(Packet(kind, buf[2], buf[3], bytes(buf[HEADER:HEADER + length])))
             self.packets += 1
             del buf[:HEADER + length]

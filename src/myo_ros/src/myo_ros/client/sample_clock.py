@@ -11,6 +11,7 @@ jump and a stall cannot save up a jump.
 from __future__ import annotations
 
 import collections
+import math
 
 
 class SampleClock:
@@ -28,6 +29,10 @@ class SampleClock:
 
     def reset(self) -> None:
         self.t0 = None
+        self._minima.clear()
+
+    def forget_arrivals(self) -> None:
+        """A new stream: keep the time line (t0), judge it only by arrivals from now on."""
         self._minima.clear()
 
     def time_of(self, index: int) -> float:
@@ -60,7 +65,9 @@ class StreamCounter:
     Loss is found two ways: exactly, from the order of the four raw-EMG characteristics (the
     armband sends EmgData0..3 in turn, so a skipped handle is a lost notification), and, for what
     the order cannot show, from time: data arriving later than the clock predicts by more than
-    `gap_threshold` is counted as the whole packets that fit in the delay.
+    `gap_threshold` is counted as the whole packets that fit in the delay. After a reconnection
+    the index resumes where the elapsed time puts it, so index k always means time t0 + k / rate
+    and the samples missed while the link was down count as lost.
     """
 
     def __init__(self, rate: float, samples_per_packet: int, gap_threshold: float = 0.25,
@@ -88,7 +95,7 @@ class StreamCounter:
             self.clock = SampleClock(rate, c.window, c.max_slew, c.catch_up_slew)
         if samples_per_packet is not None:
             self.samples_per_packet = samples_per_packet
-        self.clock.reset()
+        self.clock.forget_arrivals()
         self._new_session = True
         self._sequence = sequence
         self._expected_position = 0
@@ -103,8 +110,12 @@ class StreamCounter:
                 missed = skipped * self.samples_per_packet
             self._expected_position = (position + 1) % len(self._sequence)
         clock = self.clock
-        if self._new_session or clock.t0 is None:
+        if self._new_session:
             self._new_session = False
+            if clock.t0 is not None:
+                # The stream restarted: the latest first index whose packet can have ended by now.
+                predicted_end = (arrival - clock.t0) * clock.rate
+                missed = max(0, math.floor(predicted_end - count) - self.next_index)
         else:
             late = arrival - clock.time_of(self.next_index + missed + count)
             if late > self.gap_threshold:

@@ -94,6 +94,8 @@ class DongleSim:
         return self
 
     def stop(self) -> None:
+        if self._stop.is_set():
+            return
         self._stop.set()
         self._thread.join(timeout=2.0)
         os.close(self._master)

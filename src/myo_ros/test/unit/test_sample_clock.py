@@ -1,0 +1,89 @@
+"""Stamps from the sample clock, and loss found from the EMG characteristics' order and from time."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from myo_ros.client.sample_clock import SampleClock, StreamCounter
+
+RAW = (0x2B, 0x2E, 0x31, 0x34)
+
+
+def test_stamps_follow_the_sample_clock_through_arrival_jitter():
+    rng = random.Random(3)
+    clock = SampleClock(200.0)
+    start = 1000.0
+    for n in range(2000):
+        end = 2 * (n + 1)
+        clock.update(end, start + end / 200.0 + 0.002 + rng.expovariate(1 / 0.004))
+    # The lower envelope: t0 sits at the start plus the smallest delay, not the mean one.
+    assert clock.time_of(0) == pytest.approx(start + 0.002, abs=0.001)
+
+
+def test_a_late_burst_does_not_move_the_stamps():
+    clock = SampleClock(200.0)
+    for n in range(400):
+        clock.update(2 * (n + 1), 10.0 + 2 * (n + 1) / 200.0)
+    before = clock.time_of(0)
+    clock.update(802, 10.0 + 802 / 200.0 + 0.2)  # one notification 200 ms late
+    assert clock.time_of(0) - before == pytest.approx(0.0, abs=0.0005 * 0.01 + 1e-12)
+
+
+def test_a_skipped_characteristic_is_two_lost_samples():
+    counter = StreamCounter(200.0, 2)
+    counter.new_session(sequence=RAW)
+    t = 0.0
+    firsts = []
+    for n, handle in enumerate([*RAW, RAW[0], RAW[2], RAW[3]]):  # RAW[1] of the second round lost
+        t = (n + 1) * 0.01 + (0.01 if n >= 5 else 0)
+        firsts.append(counter.push(2, t, handle))
+    assert [f for f, _ in firsts] == [0, 2, 4, 6, 8, 12, 14]
+    assert firsts[5][1] == 2
+    assert counter.lost == 2 and counter.gaps == 1 and counter.received == 14
+
+
+def test_a_long_silence_is_counted_in_whole_rounds():
+    counter = StreamCounter(200.0, 2, gap_threshold=0.25)
+    counter.new_session(sequence=RAW)
+    for n in range(40):
+        counter.push(2, (n + 1) * 0.01, RAW[n % 4])
+    # One second of notifications (100 of them, 25 rounds) never arrives; the order cannot tell.
+    first, missed = counter.push(2, 41 * 0.01 + 1.0, RAW[40 % 4])
+    assert missed == 200 and first == 80 + 200
+
+
+def test_without_an_order_loss_is_found_from_time_only():
+    counter = StreamCounter(50.0, 1, gap_threshold=0.25)
+    counter.new_session()
+    for n in range(100):
+        counter.push(1, (n + 1) / 50.0)
+    first, missed = counter.push(1, 101 / 50.0 + 0.5)
+    assert missed == 25 and first == 125
+    # Ordinary jitter is not loss.
+    _, missed = counter.push(1, 127 / 50.0 + 0.1)
+    assert missed == 0
+
+
+def test_after_a_reconnection_the_index_resumes_where_the_elapsed_time_puts_it():
+    counter = StreamCounter(50.0, 1)
+    counter.new_session()
+    for n in range(10):
+        counter.push(1, 5.0 + (n + 1) / 50.0)
+    counter.new_session()
+    first, missed = counter.push(1, 100.0 + 0.005)
+    assert first == round((100.0 - 5.0) * 50) - 1 and missed == first - 10
+    assert counter.lost == missed and counter.gaps == 1
+    # The clock takes the new stream's arrivals as they are.
+    assert counter.stamp(first) == pytest.approx(100.005 - 1 / 50.0, abs=1e-9)
+
+
+def test_a_quick_reconnection_loses_nothing_it_does_not_have_to():
+    counter = StreamCounter(50.0, 1)
+    counter.new_session()
+    for n in range(10):
+        counter.push(1, 5.0 + (n + 1) / 50.0)
+    counter.new_session()
+    first, missed = counter.push(1, 5.0 + 10.5 / 50.0)  # earlier than sample 10 could end
+    assert (first, missed) == (10, 0)
