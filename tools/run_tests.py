@@ -119,18 +119,23 @@ def noetic_core_suites() -> None:
         return
     venv = os.path.join(WORKSPACE, "build", "venv_noetic")
     requirements = os.path.join(WORKSPACE, "tools", "requirements-noetic.txt")
+    nodeps = os.path.join(WORKSPACE, "tools", "requirements-nodeps.txt")
     stamp = os.path.join(venv, "requirements.txt")
-    if read_text(stamp) != read_text(requirements):
+    if read_text(stamp) != read_text(requirements) + read_text(nodeps):
         shutil.rmtree(venv, ignore_errors=True)
         for step, command in (("noetic venv", [python38, "-m", "venv", venv]),
                               ("noetic pip", [os.path.join(venv, "bin", "python"), "-m", "pip", "install",
-                                              "-q", "--disable-pip-version-check", "-r", requirements])):
+                                              "-q", "--disable-pip-version-check", "-r", requirements]),
+                              ("noetic pip (no deps)", [os.path.join(venv, "bin", "python"), "-m", "pip",
+                                                        "install", "-q", "--disable-pip-version-check",
+                                                        "--no-deps", "-r", nodeps])):
             code, seconds, output = run(step, command, "noetic_venv.log")
             if code != 0:
                 print(output[-3000:])
                 write_junit(junit, "noetic_core", [(step, False, output, seconds)])
                 return
-        shutil.copyfile(requirements, stamp)
+        with open(stamp, "w") as out:
+            out.write(read_text(requirements) + read_text(nodeps))
     cores = sorted(glob.glob(os.path.join("src", "*", "src")))
     env_path = os.pathsep.join(os.path.join(WORKSPACE, core) for core in cores)
     command = ["env", f"PYTHONPATH={env_path}", os.path.join(venv, "bin", "python"), "-m", "pytest", "-q",

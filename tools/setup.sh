@@ -81,11 +81,13 @@ if [ ! -x "$venv/bin/python" ]; then
   "$ros_python" -m venv --system-site-packages "$venv" || die "could not create the venv (is python3-venv installed?)"
 fi
 touch "$venv/CATKIN_IGNORE"
-req_hash="$(sha256sum requirements.txt | cut -d' ' -f1)"
+req_hash="$(cat requirements.txt tools/requirements-nodeps.txt | sha256sum | cut -d' ' -f1)"
 if [ "$(cat "$venv/.requirements.sha256" 2>/dev/null)" != "$req_hash" ]; then
   log "venv: installing the pinned PyPI dependencies from requirements.txt"
   "$venv/bin/python" -m pip install -q --disable-pip-version-check -r requirements.txt \
     || die "pip could not install requirements.txt into $venv"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-deps -r tools/requirements-nodeps.txt \
+    || die "pip could not install tools/requirements-nodeps.txt into $venv"
   echo "$req_hash" > "$venv/.requirements.sha256"
 else
   log "venv: requirements.txt unchanged; nothing to install"

@@ -10,7 +10,6 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from bento_common.validation import Problem, check
-
 from myo_ros.client.myo import Timeouts, parse_address
 from myo_ros.client.session import SessionConfig
 
@@ -25,7 +24,6 @@ RAW_NODE_SCHEMA = {
     "properties": {
         "port": {"type": "string"},
         "port_param": {"type": "string"},
-        "port_param_timeout": _POSITIVE,
         "mac": {"type": "string"},
         "emg_mode": {"enum": list(EMG_MODE_NAMES),
                      "message": "{value!r} is not an EMG mode (raw, filtered or preprocessed)"},
@@ -57,7 +55,8 @@ SIM_SCHEMA = {
                      "minItems": 4, "maxItems": 4},
         "battery": {"type": "integer", "minimum": 0, "maximum": 100},
         "rssi": {"type": "integer", "minimum": -127, "maximum": 20},
-        "classifier_bytes": {"enum": [3, 6], "message": "classifier payloads have 3 or 6 bytes, not {value!r}"},
+        "classifier_bytes": {"enum": [3, 6],
+                             "message": "classifier payloads have 3 or 6 bytes, not {value!r}"},
         "pose_period": _POSITIVE, "battery_period": _POSITIVE, "sync_delay": _POSITIVE,
         "other_devices": {"type": "integer", "minimum": 0, "maximum": 8},
     },
@@ -93,8 +92,7 @@ class PublishOptions:
     frame_id: str = "myo"
     diagnostics_period: float = 1.0
     queue_size: int = 100
-    port_param: str = ""
-    port_param_timeout: float = 30.0
+    port_param: str = ""  # take the port from this parameter (myo_sim's ~device)
 
 
 def raw_node_settings(params: Mapping[str, Any], source: str = "~") -> tuple[SessionConfig, PublishOptions]:

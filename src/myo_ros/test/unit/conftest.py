@@ -6,8 +6,8 @@ Both are stopped after each test, whatever the test did.
 from __future__ import annotations
 
 import pytest
-from bento_common.waiting import Inbox
 
+from bento_common.waiting import Inbox
 from myo_ros.client.session import MyoSession, SessionConfig
 from myo_ros.emulator.dongle_sim import DongleSim
 from myo_ros.emulator.signals import make_source

@@ -85,7 +85,8 @@ def test_event_payloads():
     status = bgapi.connection_status(bgapi.Packet(
         0x80, 3, 0, bytes([0, 5]) + bytes(6) + bytes([0, 6, 0, 64, 0, 0, 0, 0xFF])))
     assert status.connected and status.interval == 6
-    assert bgapi.procedure_completed(bgapi.Packet(0x80, 4, 1, bytes([0, 0x01, 0x04, 0x19, 0]))) == (0, 0x0401, 0x19)
+    completed = bgapi.Packet(0x80, 4, 1, bytes([0, 0x01, 0x04, 0x19, 0]))
+    assert bgapi.procedure_completed(completed) == (0, 0x0401, 0x19)
 
 
 def test_bad_addresses_are_refused_with_the_expected_form():

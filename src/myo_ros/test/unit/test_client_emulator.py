@@ -9,14 +9,14 @@ from __future__ import annotations
 import time
 
 import pytest
+
 from bento_common.diagnostics import ERROR, OK
 from bento_common.waiting import wait_for
-
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleTimeoutError
 from myo_ros.client.myo import MyoLink, Timeouts
 from myo_ros.emulator.myo_model import MyoModel
-from myo_ros.emulator.signals import counter_index, counter_imu_index
+from myo_ros.emulator.signals import counter_imu_index, counter_index
 
 
 def consecutive(samples):
@@ -45,7 +45,7 @@ def test_raw_and_filtered_emg_arrive_at_200_hz_two_samples_per_notification(make
 
 def test_preprocessed_emg_arrives_at_50_hz_on_the_hidden_characteristic(make_sim, make_session, streaming):
     sim = make_sim()
-    session, rec = make_session(sim.device, "preprocessed")
+    _, rec = make_session(sim.device, "preprocessed")
     streaming(rec)
     samples = rec.emg.wait_count(60, "60 preprocessed samples")
     values = [s[1][0] + 1024 * s[1][1] for s in samples]
@@ -99,7 +99,7 @@ def test_a_given_address_skips_the_scan_and_a_wrong_one_times_out(make_sim, make
     streaming(rec)
     assert session.connection.rssi is None and session.connection.address == "E4:1C:0B:5D:27:C8"
     session.stop()
-    session, rec = make_session(sim.device, mac="E4:1C:0B:5D:27:C9", timeouts=Timeouts(connect=0.3))
+    _, rec = make_session(sim.device, mac="E4:1C:0B:5D:27:C9", timeouts=Timeouts(connect=0.3))
     state = rec.states.wait_message(lambda s: s[0] == "error", "an error for the absent address")
     assert "connection status" in state[1]
 
@@ -172,7 +172,7 @@ def test_a_dropped_link_reconnects_and_the_index_goes_on(make_sim, make_session,
 def test_an_unplugged_dongle_is_noticed_and_a_new_one_is_used(make_sim, make_session, streaming):
     first = make_sim()
     ports = [first.device]
-    session, rec = make_session(lambda: ports[-1], backoff_initial=0.1, backoff_max=0.2)
+    _, rec = make_session(lambda: ports[-1], backoff_initial=0.1, backoff_max=0.2)
     streaming(rec)
     mark = rec.states.mark()
     first.stop()

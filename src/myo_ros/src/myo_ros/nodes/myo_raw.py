@@ -11,12 +11,12 @@ from __future__ import annotations
 import contextlib
 
 import rospy
-from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import Imu
 from std_msgs.msg import UInt8
 
+from bento_common.diagnostics import to_diagnostic_array
+from bento_common.validation import ConfigError
 from myo_ros.client import myohw
 from myo_ros.client.dongle import DongleError, find_bled112
 from myo_ros.client.session import MyoSession

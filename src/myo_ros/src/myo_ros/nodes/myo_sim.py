@@ -9,8 +9,8 @@ dongle, sends garbage or a classifier event. ~session_start, ~session_first_emg 
 from __future__ import annotations
 
 import rospy
-from bento_common.validation import ConfigError
 
+from bento_common.validation import ConfigError
 from myo_ros.config import sim_settings
 from myo_ros.emulator.dongle_sim import DongleSim
 from myo_ros.emulator.myo_model import MyoModel
@@ -39,8 +39,9 @@ class MyoSimNode:
         rospy.on_shutdown(self.shutdown)
         self.sim.start()
         rospy.set_param("~device", self.sim.device)
-        rospy.loginfo("myo_sim: BLED112 with Myo %s (firmware %s) on %s", p.get("address", "FA:3A:9A:16:C4:12"),
-                      ".".join(str(v) for v in model.firmware), self.sim.device)
+        rospy.loginfo("myo_sim: BLED112 with Myo %s (firmware %s) on %s",
+                      p.get("address", "FA:3A:9A:16:C4:12"), ".".join(str(v) for v in model.firmware),
+                      self.sim.device)
 
     def on_fault(self, req) -> InjectFaultResponse:
         try:
