@@ -19,5 +19,7 @@ install(DIRECTORY config launch
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  add_rostest(test/myo_raw.test)
+  add_rostest(test/myo_raw.test ARGS emg_mode:=raw)
+  add_rostest(test/myo_raw.test ARGS emg_mode:=filtered)
+  add_rostest(test/myo_raw.test ARGS emg_mode:=preprocessed)
 endif()

@@ -3,7 +3,8 @@
 The device path is the parameter ~device once it is up (give it to myo_raw as ~port, or name the
 parameter in myo_raw's ~port_param). ~inject_fault (InjectFault) drops the link, silences the
 dongle, sends garbage or a classifier event. ~session_start, ~session_first_emg and
-~session_first_imu say when the current connection's first samples were taken, for benchmarks.
+~session_first_imu say when the current connection's first samples were taken, for benchmarks;
+~vibrations lists the vibration commands the armband received.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ class MyoSimNode:
             other_devices=p.get("other_devices", 1),
         )
         self._published_start = None
+        self._published_vibrations: list = []
         rospy.Service("~inject_fault", InjectFault, self.on_fault)
         rospy.Timer(rospy.Duration(0.2), lambda _: self.publish_session())
         rospy.on_shutdown(self.shutdown)
@@ -52,6 +54,10 @@ class MyoSimNode:
         return InjectFaultResponse(success=True, message=message)
 
     def publish_session(self) -> None:
+        vibrations = list(self.sim.model.vibrations)
+        if vibrations != self._published_vibrations:
+            rospy.set_param("~vibrations", vibrations)
+            self._published_vibrations = vibrations
         start = self.sim.session_start
         if start is not None and start != self._published_start:
             rospy.set_param("~session_first_emg", self.sim.session_first_emg)
