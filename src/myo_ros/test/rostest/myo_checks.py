@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 
 import rospy
-from bento_common.waiting import Inbox
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import Imu
 from std_msgs.msg import UInt8
 
+from bento_common.waiting import Inbox
 from myo_ros.msg import EmgArray, MyoArm
 
 RATES = {"raw": 200.0, "filtered": 200.0, "preprocessed": 50.0}
@@ -21,14 +21,16 @@ class Armband:
 
     def __init__(self, prefix: str = "/") -> None:
         self.prefix = prefix
-        self.emg, self.imu, self.arm, self.gest, self.diagnostics = Inbox(), Inbox(), Inbox(), Inbox(), Inbox()
+        self.emg, self.imu, self.arm, self.gest = Inbox(), Inbox(), Inbox(), Inbox()
+        self.diagnostics = Inbox()
         rospy.Subscriber(prefix + "myo_emg", EmgArray, self.emg, queue_size=2000)
         rospy.Subscriber(prefix + "myo_imu", Imu, self.imu, queue_size=500)
         rospy.Subscriber(prefix + "myo_arm", MyoArm, self.arm)
         rospy.Subscriber(prefix + "myo_gest", UInt8, self.gest)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self.diagnostics)
 
-    def status(self, since: int = 0, match=lambda s: True, what: str = "a myo_raw status", timeout: float = 30.0):
+    def status(self, since: int = 0, match=lambda s: True, what: str = "a myo_raw status",
+               timeout: float = 30.0):
         """The first myo_raw status of this armband's namespace for which `match` holds."""
         name = self.name()
 

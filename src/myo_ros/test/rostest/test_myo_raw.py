@@ -9,8 +9,9 @@ import unittest
 
 import rospy
 import rostest
-from bento_common.waiting import Inbox, wait_for
 from std_msgs.msg import UInt8
+
+from bento_common.waiting import Inbox, wait_for
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from myo_checks import Armband, check_emg, check_imu, values

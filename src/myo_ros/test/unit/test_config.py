@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 
 import pytest
-from bento_common.validation import ConfigError, read_yaml_mapping
 
+from bento_common.validation import ConfigError, read_yaml_mapping
 from myo_ros.config import raw_node_settings, sim_settings
 
 CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
@@ -26,8 +26,8 @@ def test_every_wrong_parameter_is_reported_together():
         raw_node_settings({"emg_mode": "hidden", "mac": "12:34", "command_timeout": 0,
                            "backoff_initial": 9.0, "backoff_max": 1.0, "emg_topik": "x"}, "/myo_raw")
     text = str(caught.value)
-    for fragment in ("emg_mode", "'hidden' is not an EMG mode", "mac", "FA:3A:9A:16:C4:12",
-                     "command_timeout", "backoff_initial 9.0 is above backoff_max 1.0", "emg_topik", "/myo_raw"):
+    for fragment in ("emg_mode", "'hidden' is not an EMG mode", "mac", "FA:3A:9A:16:C4:12", "command_timeout",
+                     "backoff_initial 9.0 is above backoff_max 1.0", "emg_topik", "/myo_raw"):
         assert fragment in text, fragment
 
 

@@ -11,8 +11,8 @@ import threading
 
 import pytest
 import serial
-from bento_common.waiting import Inbox
 
+from bento_common.waiting import Inbox
 from myo_ros.emulator.signals import counter_index
 
 pyomyo = pytest.importorskip("pyomyo")
@@ -77,7 +77,8 @@ def test_pyomyo_decodes_the_six_byte_classifier_payload(make_sim):
     threading.Thread(target=run_pyomyo, args=(sim.device, pyomyo.emg_mode.FILTERED, stop), kwargs=handlers,
                      daemon=True).start()
     try:
-        assert arm.wait_count(1, "arm sync in pyomyo") == [(pyomyo.Arm.RIGHT, pyomyo.XDirection.X_TOWARD_WRIST)]
+        right_arm = (pyomyo.Arm.RIGHT, pyomyo.XDirection.X_TOWARD_WRIST)
+        assert arm.wait_count(1, "arm sync in pyomyo") == [right_arm]
         assert poses.wait_count(2, "two poses in pyomyo") == [pyomyo.Pose.FIST, pyomyo.Pose.WAVE_IN]
     finally:
         stop.set()
