@@ -220,7 +220,8 @@ def run_node(duration: float, launch: PrivateLaunch) -> int:
     report("node", "EMG /myo_emg", emg, 2, elapsed)
     report("node", "IMU /myo_imu", imu, 1, elapsed)
     print(f"[node] myo_raw diagnostics: level {latest.get('level')}, "
-          f"lost EMG {latest.get('lost EMG samples')}, lost IMU {latest.get('lost IMU samples')}, connections {latest.get('connections')}, "
+          f"lost EMG {latest.get('lost EMG samples')}, lost IMU {latest.get('lost IMU samples')}, "
+          f"connections {latest.get('connections')}, "
           f"skipped bytes {latest.get('skipped bytes')}")
     for name, seconds in cpu.items():
         print(f"[node] {name} CPU {100.0 * seconds / elapsed:.1f}% of one core over {elapsed:.0f} s")
