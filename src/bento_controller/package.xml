@@ -17,6 +17,7 @@
   <depend>dynamic_reconfigure</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
+  <exec_depend>myo_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-serial</exec_depend>

@@ -15,14 +15,15 @@
   <arg name="sim_address" default="FA:3A:9A:16:C4:12" doc="the emulated armband's address"/>
   <arg name="output" default="screen"/>
 
-  <node if="$(arg sim)" pkg="myo_ros" type="myo_sim" name="myo_sim" output="$(arg output)">
+  <node if="$(arg sim)" pkg="myo_ros" type="myo_sim" name="myo_sim" output="$(arg output)" clear_params="true">
     <rosparam command="load" file="$(arg sim_config)"/>
     <param name="signal" value="$(arg signal)"/>
     <param name="signal_file" value="$(arg signal_file)"/>
     <param name="address" value="$(arg sim_address)"/>
   </node>
 
-  <node pkg="myo_ros" type="myo_raw" name="myo_raw" output="$(arg output)" required="true">
+  <node pkg="myo_ros" type="myo_raw" name="myo_raw" output="$(arg output)" required="true"
+        clear_params="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="port" value="$(arg port)"/>
     <param name="mac" value="$(arg mac)"/>

@@ -14,8 +14,9 @@ and per group (a pair of channel sets, e.g. biceps and triceps)::
     velocity_j = clip(scale_j * (out_plus - out_minus), -bound_j, bound_j)
 
 Batches are numpy arrays of shape (samples, channels), in volts, as the Trigno base station delivers
-them. Stateful filters carry their state from batch to batch, so splitting a stream into batches of any
-size gives the same result as processing it in one piece.
+them, or in a Myo's ADC units (one sample per message; see ``emg_sources``). Stateful filters carry
+their state from batch to batch, so splitting a stream into batches of any size gives the same result
+as processing it in one piece.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from bento_controller.mapping.emg_schema import (
     validate_filter,
     validate_mapping,
 )
+from bento_controller.mapping.emg_sources import EmgSource
 
 #: The thesis's exponential-average weight per EMG sample (2 kHz): a time constant of ~27 samples.
 DEFAULT_TAU = 0.037
@@ -299,6 +301,7 @@ class EmgMapping:
         filter_spec: Mapping[str, Any] | None = None,
         rate: float = DEFAULT_RATE,
         watchdog_timeout: float = DEFAULT_WATCHDOG_TIMEOUT,
+        source: EmgSource | None = None,
     ) -> None:
         _check_channels(channels)
         joint_names = [j.name for g in groups for j in g.joints]
@@ -315,6 +318,7 @@ class EmgMapping:
             raise ConfigError(f"watchdog_timeout must be > 0 s, got {watchdog_timeout!r}")
         self.channels = list(channels)
         self.groups = list(groups)
+        self.source = source or EmgSource()
         self.rate = float(rate)
         self.watchdog_timeout = float(watchdog_timeout)
         self.filter = make_filter(
@@ -344,13 +348,16 @@ class EmgMapping:
         filter_spec = config.get("filter", {"type": "exponential", "tau": DEFAULT_TAU})
         return cls(channels, groups, filter_spec=filter_spec,
                    rate=float(config.get("rate", DEFAULT_RATE)),
-                   watchdog_timeout=float(config.get("watchdog_timeout", DEFAULT_WATCHDOG_TIMEOUT)))
+                   watchdog_timeout=float(config.get("watchdog_timeout", DEFAULT_WATCHDOG_TIMEOUT)),
+                   source=EmgSource.from_config(config.get("source")))
 
     def to_config(self) -> dict[str, Any]:
         """The configuration dict of this mapping, with the current channel settings (for saving)."""
+        source = {} if self.source == EmgSource() else {"source": self.source.to_config()}
         return {
             "rate": self.rate,
             "watchdog_timeout": self.watchdog_timeout,
+            **source,
             "filter": self.filter.spec(),
             "channels": [c.to_config() for c in self.channels],
             "groups": [

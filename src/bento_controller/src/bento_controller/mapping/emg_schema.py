@@ -16,6 +16,8 @@ WHAT = "bento_trigno configuration"
 FILTER_TYPES = ("exponential", "window")
 COMBINE_MODES = ("mean", "max")
 SENSOR_MIN, SENSOR_MAX = 1, 16  # Trigno sensor numbers
+MYO_SENSOR_MAX = 8  # a Myo's pods
+SOURCE_TYPES = ("trigno", "myo")
 
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 _CHANNEL_NAMES = {
@@ -43,6 +45,17 @@ MAPPING_SCHEMA: dict[str, Any] = {
         "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
         "watchdog_timeout": {**_POSITIVE, "message": "must be > 0 s, got {value!r}"},
         "filter": FILTER_SCHEMA,
+        "source": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["type"],
+            "properties": {
+                "type": {"enum": list(SOURCE_TYPES),
+                         "message": "must be trigno or myo, got {value!r}"},
+                "topic": {"type": "string", "minLength": 1},
+                "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
+            },
+        },
         "channels": {
             "type": "array", "minItems": 1, "message": "at least one EMG channel is needed",
             "items": {
@@ -120,6 +133,18 @@ def _filter_rule(data: Any) -> Iterator[Problem]:
         yield Problem(("filter", *problem.path), problem.message)
 
 
+def _source_rule(data: Any) -> Iterator[Problem]:
+    source = data.get("source") if isinstance(data, Mapping) else None
+    if not (isinstance(source, Mapping) and source.get("type") == "myo"):
+        return
+    for index, channel in _entries(data, "channels"):
+        sensor = channel.get("sensor")
+        pod = isinstance(sensor, int) and not isinstance(sensor, bool)
+        if pod and not SENSOR_MIN <= sensor <= MYO_SENSOR_MAX:
+            yield Problem(("channels", index, "sensor"),
+                          f"must be a Myo pod {SENSOR_MIN}-{MYO_SENSOR_MAX} (source myo), got {sensor!r}")
+
+
 def _channel_rules(data: Any) -> Iterator[Problem]:
     seen: dict[str, int] = {}
     for index, channel in _entries(data, "channels"):
@@ -160,7 +185,7 @@ def _group_rules(data: Any) -> Iterator[Problem]:
                 driven[name] = f"groups[{index}]"
 
 
-MAPPING_RULES = (_filter_rule, _channel_rules, _group_rules)
+MAPPING_RULES = (_filter_rule, _source_rule, _channel_rules, _group_rules)
 
 
 def validate_mapping(config: Any, source: str | None = None) -> None:

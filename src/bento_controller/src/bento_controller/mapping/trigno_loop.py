@@ -17,6 +17,7 @@ import numpy as np
 from bento_common.diagnostics import OK, WARN, Status
 from bento_common.validation import ConfigError
 from bento_controller.mapping.emg_mapping import EmgMapping
+from bento_controller.mapping.emg_sources import myo_sample_as_batch
 
 _SLOT_PARAM = re.compile(r"^ch(\d+)_(gain|threshold|max)$")
 
@@ -87,6 +88,16 @@ class TrignoCommandLoop:
         self.newest_sample_time = float(stamp) + (int(samples) - 1) / float(rate)
         return True
 
+    def on_myo_sample(self, pods: Sequence[int], seq: int, stamp: float, arrival: float) -> bool:
+        """Apply one Myo EMG message (8 pods, its header's sequence number); False if it was rejected."""
+        try:
+            data, samples, pod_ids, first = myo_sample_as_batch(pods, seq)
+        except ValueError as error:
+            self.rejected += 1
+            self.last_error = str(error)
+            return False
+        return self.on_batch(data, samples, pod_ids, first, self.mapping.source.rate, stamp, arrival)
+
     def emg_age(self, now: float) -> float | None:
         """Seconds since the last accepted batch arrived (None before the first)."""
         return None if self.last_arrival is None else now - self.last_arrival
@@ -112,13 +123,15 @@ class TrignoCommandLoop:
     def status(self, now: float) -> Status:
         """The diagnostics entry at ``now``: WARN while EMG is missing or since batches were rejected."""
         age = self.emg_age(now)
+        source = self.mapping.source
         if self.live:
-            status = Status("bento_trigno: EMG mapping", OK, "proportional control active", "trigno")
+            status = Status("bento_trigno: EMG mapping", OK, "proportional control active", source.type)
         elif age is None:
-            status = Status("bento_trigno: EMG mapping", WARN, "waiting for EMG on /trigno/emg", "trigno")
+            status = Status("bento_trigno: EMG mapping", WARN, f"waiting for EMG on {source.topic}",
+                            source.type)
         else:
             status = Status("bento_trigno: EMG mapping", WARN, f"no EMG for {age:.1f} s: zero velocity",
-                            "trigno")
+                            source.type)
         rejected = self.rejected - self._rejected_at_last_status
         if rejected:
             status.level = max(status.level, WARN)

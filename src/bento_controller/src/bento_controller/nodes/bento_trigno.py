@@ -1,6 +1,7 @@
-"""bento_trigno: Delsys Trigno EMG (/trigno/emg) -> proportional Bento Arm joint velocities.
+"""bento_trigno: EMG (Delsys Trigno or Thalmic Myo) -> proportional Bento Arm joint velocities.
 
-Subscribes  /trigno/emg (delsys_trigno/EmgBatch)
+Subscribes  /trigno/emg (delsys_trigno/EmgBatch), or with the preset's source myo: /myo_emg
+            (myo_ros/EmgArray, one sample of the 8 pods per message)
 Publishes   /bento/joint_command (bento_controller/JointCommand, VELOCITY, at the preset's rate; zero
             when EMG stops arriving), ~processed (bento_controller/EmgProcessed), /diagnostics
 Services    ~save_config (std_srvs/Trigger): write the tuned gains/thresholds/maxima to ~save_file
@@ -24,6 +25,7 @@ from bento_common.validation import ConfigError
 from bento_controller.cfg import BentoTrignoConfig
 from bento_controller.exit_status import EXIT_BAD_CONFIG
 from bento_controller.mapping.emg_config import load_mapping, save_mapping
+from bento_controller.mapping.emg_sources import MYO
 from bento_controller.mapping.trigno_loop import (
     TrignoCommandLoop,
     apply_reconfigure,
@@ -32,6 +34,7 @@ from bento_controller.mapping.trigno_loop import (
 )
 from bento_controller.msg import EmgProcessed, JointCommand
 from delsys_trigno.msg import EmgBatch
+from myo_ros.msg import EmgArray
 
 
 class BentoTrignoNode:
@@ -58,15 +61,21 @@ class BentoTrignoNode:
             rospy.set_param("~" + name, value)
         self.reconfigure = Server(BentoTrignoConfig, self.on_reconfigure)
         self.save_service = rospy.Service("~save_config", Trigger, self.on_save)
-        self.emg_sub = rospy.Subscriber(
-            "/trigno/emg", numpy_msg(EmgBatch), self.on_emg, queue_size=50, tcp_nodelay=True
-        )
+        source = self.mapping.source
+        if source.type == MYO:
+            self.emg_sub = rospy.Subscriber(source.topic, EmgArray, self.on_myo_emg, queue_size=400,
+                                            tcp_nodelay=True)
+        else:
+            self.emg_sub = rospy.Subscriber(
+                source.topic, numpy_msg(EmgBatch), self.on_emg, queue_size=50, tcp_nodelay=True
+            )
         self.command_timer = rospy.Timer(rospy.Duration(1.0 / self.mapping.rate), self.on_command_tick)
         self.diagnostics_timer = rospy.Timer(rospy.Duration(1.0 / diagnostics_rate), self.on_diagnostics)
         rospy.on_shutdown(self.on_shutdown)
         rospy.loginfo(
-            "bento_trigno: %s -> %s at %.0f Hz, watchdog %.3f s (preset %s)",
+            "bento_trigno: %s on %s -> %s at %.0f Hz, watchdog %.3f s (preset %s)",
             ", ".join(self.mapping.channel_names),
+            source.topic,
             ", ".join(self.mapping.joint_names),
             self.mapping.rate,
             self.mapping.watchdog_timeout,
@@ -87,6 +96,14 @@ class BentoTrignoNode:
             error = self.loop.last_error
         if not accepted:
             rospy.logwarn_throttle(5.0, f"bento_trigno: rejected an EMG batch: {error}")
+
+    def on_myo_emg(self, msg: EmgArray) -> None:
+        with self.lock:
+            accepted = self.loop.on_myo_sample(msg.data, msg.header.seq, msg.header.stamp.to_sec(),
+                                               rospy.get_time())
+            error = self.loop.last_error
+        if not accepted:
+            rospy.logwarn_throttle(5.0, f"bento_trigno: rejected a Myo EMG sample: {error}")
 
     def on_command_tick(self, _event: rospy.timer.TimerEvent) -> None:
         with self.lock:
