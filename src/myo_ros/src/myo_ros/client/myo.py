@@ -172,7 +172,7 @@ class MyoLink:
         """Tell the dongle to drop the link (best effort: the dongle may already be gone)."""
         if self.connection is None or not self.dongle.alive:
             return
-        with contextlib.suppress(DongleError):
+        with self._lock, contextlib.suppress(DongleError):
             self.dongle.command(bgapi.connection_disconnect(self._conn), self.timeouts.command, check=False)
         self.connection = None
 

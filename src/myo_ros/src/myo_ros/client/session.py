@@ -20,6 +20,8 @@ from myo_ros.client.dongle import Dongle, DongleError, DongleTimeoutError
 from myo_ros.client.myo import Connection, MyoLink, Timeouts
 from myo_ros.client.sample_clock import StreamCounter
 
+RATE_WINDOW = 0.5  # [s] shortest interval a diagnostics rate is measured over
+
 
 @dataclass
 class SessionConfig:
@@ -70,6 +72,8 @@ class MyoSession:
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, name="myo session", daemon=True)
         self._rates_at: tuple | None = None
+        self._rates: tuple = (None, None)
+        self._status_lock = threading.Lock()
 
     def _counter(self, rate: float, per_packet: int) -> StreamCounter:
         c = self.config
@@ -194,13 +198,17 @@ class MyoSession:
     def statuses(self, name: str, now: float | None = None) -> list[Status]:
         """One Status for the armband; rates are measured since the previous call."""
         now = time.monotonic() if now is None else now
-        counts = (now, self.emg.received, self.imu_counter.received)
-        emg_rate = imu_rate = None
-        if self._rates_at is not None and now > self._rates_at[0]:
-            dt = now - self._rates_at[0]
-            emg_rate = (counts[1] - self._rates_at[1]) / dt
-            imu_rate = (counts[2] - self._rates_at[2]) / dt
-        self._rates_at = counts
+        with self._status_lock:
+            counts = (now, self.emg.received, self.imu_counter.received)
+            if self._rates_at is None:
+                self._rates_at = counts
+            elif now - self._rates_at[0] >= RATE_WINDOW:
+                # Callers may come close together (a state change and the timer): a rate is only
+                # measured over at least RATE_WINDOW, otherwise the previous one stands.
+                dt = now - self._rates_at[0]
+                self._rates = ((counts[1] - self._rates_at[1]) / dt, (counts[2] - self._rates_at[2]) / dt)
+                self._rates_at = counts
+            emg_rate, imu_rate = self._rates
         c = self.connection
         status = Status(name, hardware_id=(c.address if c else self.config.mac) or self._port or "BLED112")
         status.add("state", self.state).add("port", self._port or "-")
@@ -217,6 +225,8 @@ class MyoSession:
         if framer is not None:
             status.add("skipped bytes", framer.skipped_bytes)
         if self.state != "streaming":
+            with self._status_lock:  # a rate spanning an outage says nothing about the new link
+                self._rates, self._rates_at = (None, None), None
             return [status.set(ERROR, f"{self.state}: {self.last_error}" if self.last_error else self.state)]
         status.set(OK, "streaming")
         nominal = myohw.EMG_RATE[c.emg_mode] if c else 0.0
