@@ -40,3 +40,12 @@ def test_emg_control_brings_up_the_chain():
     nodes, params = load("emg_control.launch", "arm:=false", "host:=192.168.1.20")
     assert nodes == ["bento_trigno", "trigno"]
     assert params["/trigno/host"] == "192.168.1.20"
+
+
+def test_myo_control_brings_up_the_chain_on_a_myo():
+    nodes, params = load("myo_control.launch", "sim:=true")
+    assert nodes == ["bento_controller", "bento_trigno", "dynamixel_sim", "myo_raw", "myo_sim"]
+    assert params["/bento_trigno/config_file"].endswith("config/bento_myo.yaml")
+    nodes, params = load("myo_control.launch", "arm:=false", "port:=/dev/ttyACM0")
+    assert nodes == ["bento_trigno", "myo_raw"]
+    assert params["/myo_raw/port"] == "/dev/ttyACM0"
