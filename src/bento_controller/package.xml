@@ -18,6 +18,7 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
   <exec_depend>cyberglove</exec_depend>
+  <exec_depend>myo_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
