@@ -1,4 +1,9 @@
 from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
-setup(**generate_distutils_setup(packages=["acrl_lfd"], package_dir={"": "src"}))
+setup(
+    **generate_distutils_setup(
+        packages=["acrl_lfd", "acrl_lfd.learning", "acrl_lfd.lfd", "acrl_lfd.subject"],
+        package_dir={"": "src"},
+    )
+)

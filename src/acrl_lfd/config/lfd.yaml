@@ -1,12 +1,17 @@
 # The learning-from-demonstration pipeline: what the learners observe, the simulated arm they act on in
 # offline training, and how they are scored. Learner parameters (tile coding, step sizes) are presets in
-# presets.yaml; the virtual subject that synthesizes demonstrations is configured in subject.yaml.
-# Schema: docs/acrl_lfd.md.
+# learning.yaml; the virtual subject that synthesizes demonstrations is configured in subject.yaml.
+# Keys: docs/acrl_lfd.md; checked against acrl_lfd.schemas when loaded.
 
 learned_joints: [wrist_rotation, wrist_flexion, hand]
 elbow_joint: elbow_flexion
 # The arm whose joint limits bound the simulated plant (a file in bento_controller's config/).
 arm_config: bento_arm.yaml
+# The elbow's proportional EMG control (a file in bento_controller's config/). The learner's EMG features
+# are smoothed with its filter (tau = 0.037 per 2 kHz sample), and its group that drives elbow_joint gives
+# the biceps (positive side) and triceps (negative side) sensors: one home for both, so the features
+# always match the control that moved the elbow.
+proportional_control: bento_trigno.yaml
 
 topics:                                   # the record phase's topics, as they appear in a bag
   emg: /trigno/emg                        # delsys_trigno/EmgBatch
@@ -14,11 +19,6 @@ topics:                                   # the record phase's topics, as they a
   glove: /cyberglove/calibrated/joint_states   # sensor_msgs/JointState, 18 G_* joints [rad]
   joint_states: /bento/joint_states       # sensor_msgs/JointState [rad, rad/s]
   targets: /lfd/targets                   # sensor_msgs/JointState, demonstrated learned-joint angles [rad]
-
-emg:                                      # the thesis's placement (as in bento_trigno.yaml)
-  biceps_sensors: [1, 2]                  # Trigno sensor numbers over the biceps (averaged)
-  triceps_sensors: [3, 4]                 # Trigno sensor numbers over the triceps (averaged)
-  filter: {type: exponential, tau: 0.037} # per 2 kHz sample: s = (1 - tau) s + tau |x|
 
 # The demonstration mapping: how the training arm's glove and wrist IMU give the learned joints' target
 # angles, in the arm's joint frame (0 rad at servo tick 2048).

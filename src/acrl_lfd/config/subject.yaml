@@ -1,10 +1,11 @@
 # The virtual subject: a synthesized bicep-curl demonstration session, recorded with the record phase's
 # topics and types. During elbow flexion the training wrist supinates, the hand closes and the wrist
 # flexes; during extension it pronates, opens and extends. The elbow is moved by proportional EMG control
-# (bento_controller's bento_trigno mapping) through bento_controller's simulated MX servo; the
-# Bento's wrist and hand mirror the training arm by position control. A YAML file given to
-# synthesize_demonstration --config overrides the keys it holds; the common ones also have their own
-# options. Schema: docs/acrl_lfd.md.
+# (lfd.yaml's proportional_control, a bento_controller bento_trigno mapping) through bento_controller's
+# simulated MX servo; the Bento's wrist and hand mirror the training arm by position control. The arm
+# (joints, limits, speeds) is lfd.yaml's arm_config. A YAML file given to synthesize_demonstration
+# --config overrides the keys it holds; the common ones also have their own options.
+# Keys: docs/acrl_lfd.md; checked against acrl_lfd.schemas when loaded.
 
 session:
   duration: 150.0             # [s]
@@ -21,6 +22,9 @@ task:
   elbow_extended: -0.3        # elbow angle at rest [rad, joint frame]
   amplitude: 0.8              # elbow flexion per curl [rad]
   variability: 0.1            # trial-to-trial relative std of tempo, amplitude and postures
+  period_range: [0.5, 1.5]    # per-curl tempo and transition-length draws are truncated to these factors,
+  amplitude_range: [0.3, 1.7] # ... and amplitude draws to these, so a rare draw cannot make a curl vanish
+  posture_variation: 0.5      # posture extremes and transition onsets vary by this times variability
   # Target angles of the learned joints at the end of extension and at the end of flexion, and when
   # their transitions start and how long they take (fractions of the elbow movement's duration).
   postures:
@@ -61,13 +65,10 @@ sensors:
   emg_sensors: 16             # columns of every EMG batch; sensors without an electrode read 0
   emg_lsb: 0.000000336        # ADC resolution [V] (16 bits over +/- 11 mV)
   electrodes: [1, 2, 3, 4, 5] # sensors in use; 1-4 are the biceps/triceps of the mapping, 5 the wrist
+  upper_arm_roll: 0.1         # the still upper-arm sensors' orientation: roll = this x sensor number [rad]
   aux_rate: 148.148           # orientation samples [Hz]
   aux_frame_samples: 2        # per 13.5 ms frame
   glove_rate: 25.0            # [Hz]
   glove_resolution: 0.005     # calibrated glove angle resolution [rad] (8-bit sensors)
   joint_state_rate: 50.0      # /bento/joint_states [Hz]; positions come in encoder ticks
   joint_velocity_resolution: 0.0119381   # one Moving Speed unit (0.114 rpm) [rad/s]
-
-arm:
-  config: bento_arm.yaml          # joint limits and speeds, a file in bento_controller's config/
-  proportional_control: bento_trigno.yaml   # the elbow's EMG mapping, a file in bento_controller's config/

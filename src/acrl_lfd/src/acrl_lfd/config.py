@@ -1,23 +1,22 @@
-"""Loading the pipeline's YAML configuration (config/lfd.yaml, config/subject.yaml) and finding it.
+"""Finding and loading the pipeline's YAML configuration (config/lfd.yaml, config/subject.yaml), checked.
 
 Configuration files live in each package's ``config/`` directory. In a source checkout or a catkin devel
 space the Python package sits in ``<package>/src/<package>/``, so ``config/`` is two levels up; in an
 install space it is found through rospkg. Both are tried, in that order.
+
+A user file given with ``--config`` holds only the keys it changes; it is merged over the package's file
+and the result is checked against the file's schema (:mod:`acrl_lfd.schemas`) by
+``bento_common.validation``, so every problem is reported at once, naming the file and the key.
 """
 
 from __future__ import annotations
 
 import copy
-import math
 import os
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
-import yaml
-
-
-class ConfigError(ValueError):
-    """A configuration that cannot be used; the message names the offending key."""
-
+from acrl_lfd.schemas import FILES
+from bento_common.validation import ConfigError, check, read_yaml_mapping
 
 _SOURCE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -36,36 +35,32 @@ def package_config_path(package: str, filename: str) -> str:
     for path in candidates:
         if os.path.isfile(path):
             return path
-    raise ConfigError(
-        "cannot find {}/config/{} (looked in {})".format(package, filename, ", ".join(candidates))
-    )
+    raise ConfigError([f"no such file (looked in {', '.join(candidates)})"], f"{package}/config/{filename}")
 
 
-def load_yaml(path: str) -> dict[str, Any]:
-    """A YAML mapping from ``path``, with a clear error for a missing or malformed file."""
-    try:
-        with open(path) as stream:
-            data = yaml.safe_load(stream)
-    except OSError as error:
-        raise ConfigError(f"cannot read configuration {path}: {error}") from error
-    except yaml.YAMLError as error:
-        raise ConfigError(f"configuration {path} is not valid YAML: {error}") from error
-    if not isinstance(data, dict):
-        raise ConfigError(f"configuration {path} must be a mapping, got {type(data).__name__!r}")
-    return data
-
-
-def merge(base: Mapping[str, Any], override: Mapping[str, Any] | None) -> dict[str, Any]:
-    """``base`` with ``override`` merged in recursively; keys not in ``base`` are rejected."""
+def merge(
+    base: Mapping[str, Any], override: Mapping[str, Any] | None, source: str | None = None, where: str = ""
+) -> dict[str, Any]:
+    """``base`` with ``override`` merged in recursively; unknown keys are refused, naming ``source``."""
     result = copy.deepcopy(dict(base))
+    unknown = []
     for key, value in (override or {}).items():
+        path = f"{where}.{key}" if where else str(key)
         if key not in result:
-            raise ConfigError(f"unknown configuration key {key!r} (known: {sorted(result)})")
-        if isinstance(result[key], dict) and isinstance(value, Mapping):
-            result[key] = merge(result[key], value)
+            unknown.append(f"{path}: unknown key (known: {', '.join(sorted(map(str, result)))})")
+        elif isinstance(result[key], dict) and isinstance(value, Mapping):
+            result[key] = merge(result[key], value, source, path)
         else:
             result[key] = copy.deepcopy(value)
+    if unknown:
+        raise ConfigError(unknown, source)
     return result
+
+
+def check_config(filename: str, config: Mapping[str, Any], source: str | None = None) -> None:
+    """Raise a ConfigError listing every problem of ``config`` as the package's ``filename``."""
+    schema, rules = FILES[filename]
+    check(config, schema, rules, source=source or filename)
 
 
 def load_config(
@@ -73,33 +68,16 @@ def load_config(
 ) -> dict[str, Any]:
     """The package's ``filename`` (or the file at ``path``, merged over it) with ``override`` merged in.
 
-    A user file need only hold the keys it changes.
+    The result is checked; a ConfigError names the file(s), each offending key and what is wrong with it.
     """
-    config = load_yaml(package_config_path("acrl_lfd", filename))
+    default = package_config_path("acrl_lfd", filename)
+    config = read_yaml_mapping(default)
+    source = default
     if path is not None:
-        config = merge(config, load_yaml(path))
-    return merge(config, override)
-
-
-def number(value: Any, key: str, positive: bool = False, nonnegative: bool = False) -> float:
-    """``value`` as a finite float, or a ConfigError naming ``key``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{key} must be a number, got {value!r}")
-    result = float(value)
-    if not math.isfinite(result):
-        raise ConfigError(f"{key} must be finite, got {value!r}")
-    if positive and not result > 0:
-        raise ConfigError(f"{key} must be > 0, got {value!r}")
-    if nonnegative and not result >= 0:
-        raise ConfigError(f"{key} must be >= 0, got {value!r}")
-    return result
-
-
-def value_range(value: Any, key: str) -> list[float]:
-    """A ``[lo, hi]`` pair with lo < hi."""
-    if not isinstance(value, Sequence) or isinstance(value, str) or len(value) != 2:
-        raise ConfigError(f"{key} must be a [lo, hi] pair, got {value!r}")
-    lo, hi = number(value[0], key + "[0]"), number(value[1], key + "[1]")
-    if not hi > lo:
-        raise ConfigError(f"{key}: hi ({hi!r}) must be greater than lo ({lo!r})")
-    return [lo, hi]
+        config = merge(config, read_yaml_mapping(path), path)
+        source = f"{path} (merged over {default})"
+    if override:
+        source += " with the command line's options"
+        config = merge(config, override, "the command line's options")
+    check_config(filename, config, source)
+    return config

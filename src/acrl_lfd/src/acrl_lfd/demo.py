@@ -18,13 +18,13 @@ import sys
 import time
 from typing import Any
 
-from acrl_lfd.bags import BagError, write_session
-from acrl_lfd.config import ConfigError, load_config
-from acrl_lfd.evaluate import evaluate
-from acrl_lfd.policy import PolicyError
-from acrl_lfd.reporting import table, transfer_table
-from acrl_lfd.subject import VirtualSubject
-from acrl_lfd.train import train_and_report
+from acrl_lfd.config import load_config
+from acrl_lfd.lfd.bags import BagError
+from acrl_lfd.lfd.evaluation import evaluate
+from acrl_lfd.lfd.experiment import train_and_report
+from acrl_lfd.lfd.reporting import table, transfer_table
+from acrl_lfd.subject.recording import write_session
+from acrl_lfd.subject.virtual_subject import VirtualSubject
 
 #: The demonstration sessions: fixture file name and how the virtual subject makes it (see
 #: tests/bags/README.md, which gives the same sessions as synthesize_demonstration command lines).
@@ -79,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         result = run_demo(args.out, args.bags, args.runs, args.minutes, max(1, args.workers), args.quiet)
-    except (BagError, ConfigError, PolicyError, ValueError, OSError) as error:
+    except (BagError, ValueError, OSError) as error:  # ConfigError and PolicyError are ValueErrors
         print(f"demo: {error}", file=sys.stderr)
         return 2
     train = result["train"]

@@ -13,7 +13,7 @@ import os
 from functools import lru_cache
 from typing import Any
 
-from acrl_lfd.config import ConfigError
+from bento_common.validation import ConfigError
 
 _SEPARATOR = "\n" + "=" * 80 + "\n"
 
@@ -31,7 +31,8 @@ def _msg_file(package: str, name: str) -> str:
     for path in candidates:
         if os.path.isfile(path):
             return path
-    raise ConfigError(f"cannot find the definition of {package}/{name} (looked in {candidates})")
+    raise ConfigError([f"no such file (looked in {', '.join(candidates)})"], f"{package}/msg/{name}.msg",
+                      "message definition")
 
 
 @lru_cache(maxsize=None)

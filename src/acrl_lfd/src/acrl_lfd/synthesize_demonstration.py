@@ -15,9 +15,9 @@ import sys
 import time
 from typing import Any
 
-from acrl_lfd.bags import write_session
-from acrl_lfd.config import ConfigError, load_config
-from acrl_lfd.subject import VirtualSubject
+from acrl_lfd.config import load_config
+from acrl_lfd.subject.recording import write_session
+from acrl_lfd.subject.virtual_subject import VirtualSubject
 
 
 def subject_overrides(args: argparse.Namespace, base: dict[str, Any]) -> dict[str, Any]:
@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
         started = time.time()
         session = VirtualSubject(subject_config, lfd).synthesize()
         counts = write_session(session, args.output, lfd["topics"], compression=args.compression)
-    except (ConfigError, ValueError, OSError) as error:
+    except (ValueError, OSError) as error:  # ConfigError is a ValueError
         print(f"synthesize_demonstration: {error}", file=sys.stderr)
         return 2
     size = os.path.getsize(args.output)

@@ -8,10 +8,11 @@ import os
 import numpy as np
 import pytest
 
-from acrl_lfd.bags import BagError, read_streams, write_session
 from acrl_lfd.config import load_config
-from acrl_lfd.dataset import load_dataset
-from acrl_lfd.subject import VirtualSubject
+from acrl_lfd.lfd.bags import BagError, read_streams
+from acrl_lfd.lfd.dataset import load_dataset
+from acrl_lfd.subject.recording import write_session
+from acrl_lfd.subject.virtual_subject import VirtualSubject
 
 # Bag reading and writing go through rosbag and the generated message classes.
 pytestmark = pytest.mark.ros

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import ConfigError, load_config
-from acrl_lfd.features import (
+from acrl_lfd.lfd.features import (
     EmgFeatures,
     Normalizer,
     arm_joint_limits,
@@ -16,8 +16,8 @@ from acrl_lfd.features import (
     reactive_trajectory,
     reward,
 )
-from acrl_lfd.plant import JointPlant
-from acrl_lfd.training import hold_steps
+from acrl_lfd.lfd.offline_learning import hold_steps
+from acrl_lfd.lfd.plant import JointPlant
 
 
 def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():

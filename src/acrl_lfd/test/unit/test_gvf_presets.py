@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from acrl_lfd.gvf import Horde
-from acrl_lfd.learners import ACRL
-from acrl_lfd.presets import load_preset, preset_names
-from acrl_lfd.tiles import TileCoder
+from acrl_lfd.learning.acrl import ACRL
+from acrl_lfd.learning.presets import load_preset, preset_names
+from acrl_lfd.learning.td import Horde
+from acrl_lfd.learning.tiles import TileCoder
 
 
 def test_presets_carry_the_thesis_parameters():

@@ -8,10 +8,11 @@ import math
 import numpy as np
 import pytest
 
-from acrl_lfd.learners import ACRL, ACRLGroup, TDLambda, TDLambdaGroup
-from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import TileCoder
-from acrl_lfd.traces import ActiveTraces, repeat_chain
+from acrl_lfd.learning.acrl import ACRL, ACRLGroup
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.learning.td import TDLambda, TDLambdaGroup
+from acrl_lfd.learning.tiles import TileCoder
+from acrl_lfd.learning.traces import ActiveTraces, repeat_chain
 
 
 class DenseACRL:

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import load_config
-from acrl_lfd.dataset import load_dataset
-from acrl_lfd.evaluate import evaluate
-from acrl_lfd.features import Normalizer
-from acrl_lfd.policy import Policy, PolicyError
-from acrl_lfd.presets import load_preset
-from acrl_lfd.train import train_and_report
-from acrl_lfd.training import build_problem, play_policy, run_training
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.lfd.dataset import load_dataset
+from acrl_lfd.lfd.evaluation import evaluate
+from acrl_lfd.lfd.experiment import train_and_report
+from acrl_lfd.lfd.features import Normalizer
+from acrl_lfd.lfd.offline_learning import build_problem, play_policy, run_training
+from acrl_lfd.lfd.policy import Policy, PolicyError
 
 # Bag reading and writing go through rosbag and the generated message classes.
 pytestmark = pytest.mark.ros

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import load_config
-from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll
-from acrl_lfd.subject import ARM_JOINTS, VirtualSubject
+from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll
+from acrl_lfd.subject.virtual_subject import ARM_JOINTS, VirtualSubject
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import History, HistoryCoder, TileCoder, hash_indices, tiles3_coordinates
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.learning.tiles import History, HistoryCoder, TileCoder, hash_indices, tiles3_coordinates
 
 
 def _coder(name: str) -> TileCoder:
@@ -167,8 +167,8 @@ def test_hash_spreads_like_random():
 _CHILD = """
 import json, sys
 import numpy as np
-from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import TileCoder
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.learning.tiles import TileCoder
 c = TileCoder.from_config(load_preset("study1")["tiles"])
 pts = np.linspace(0.0, 1.0, 40).reshape(10, 4)
 print(json.dumps([c.active(p).tolist() for p in pts]))

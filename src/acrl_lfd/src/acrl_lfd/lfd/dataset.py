@@ -13,10 +13,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.bags import BagError, Streams, read_streams
-from acrl_lfd.config import number
-from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll
-from acrl_lfd.features import EmgFeatures
+from acrl_lfd.lfd.bags import BagError, Streams, read_streams
+from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll
+from acrl_lfd.lfd.features import EmgDifferential
 
 
 @dataclass
@@ -65,11 +64,14 @@ def _hold(sample_times: np.ndarray, values: np.ndarray, grid: np.ndarray, max_ga
 
 
 def align_streams(
-    streams: Streams, config: Mapping[str, Any], notes: list[str]
+    streams: Streams, config: Mapping[str, Any], emg: EmgDifferential, notes: list[str]
 ) -> dict[str, np.ndarray] | None:
-    """One bag's streams on the update grid, or None (with a note) if a required stream is missing."""
-    period = number(config["plant"]["update_period"], "plant.update_period", positive=True)
-    max_gap = number(config["alignment"]["max_gap"], "alignment.max_gap", positive=True)
+    """One bag's streams on the update grid, or None (with a note) if a required stream is missing.
+
+    A fresh copy of ``emg`` smooths each bag, so every bag's filter starts from rest.
+    """
+    period = float(config["plant"]["update_period"])
+    max_gap = float(config["alignment"]["max_gap"])
     path = streams.report.path
     topics = config["topics"]
     missing = []
@@ -84,7 +86,7 @@ def align_streams(
         notes.append("{}: not used, it lacks {}".format(path, ", ".join(missing)))
         return None
 
-    features = EmgFeatures.from_config(config)
+    features = EmgDifferential.from_settings(emg.settings())
     smoothed = features.smooth(streams.emg)
     differential = features.differential(smoothed)
 
@@ -150,11 +152,16 @@ def align_streams(
     }
 
 
-def load_dataset(paths: Sequence[str], config: Mapping[str, Any]) -> Dataset:
-    """Read and align one or more bags; raises BagError only if none of them gives usable data."""
-    period = number(config["plant"]["update_period"], "plant.update_period", positive=True)
+def load_dataset(
+    paths: Sequence[str], config: Mapping[str, Any], emg: EmgDifferential | None = None
+) -> Dataset:
+    """Read and align one or more bags; raises BagError only if none of them gives usable data.
+
+    ``emg`` is how the EMG is smoothed (default: as lfd.yaml's ``proportional_control`` mapping does).
+    """
+    period = float(config["plant"]["update_period"])
     joints = list(config["learned_joints"])
-    emg = config["emg"]
+    emg = emg if emg is not None else EmgDifferential.from_config(config)
     notes: list[str] = []
     parts = []
     # Only the glove joints the demonstration mapping reads (used when a bag has no /lfd/targets).
@@ -165,7 +172,7 @@ def load_dataset(paths: Sequence[str], config: Mapping[str, Any]) -> Dataset:
             streams = read_streams(
                 path,
                 config["topics"],
-                emg_sensors=list(emg["biceps_sensors"]) + list(emg["triceps_sensors"]),
+                emg_sensors=emg.sensors,
                 imu_sensor=int(config["demonstration"]["imu_sensor"]),
                 joint_names=[config["elbow_joint"]],
                 target_names=joints,
@@ -175,7 +182,7 @@ def load_dataset(paths: Sequence[str], config: Mapping[str, Any]) -> Dataset:
             notes.append(str(error))
             continue
         notes.extend(streams.report.lines())
-        part = align_streams(streams, config, notes)
+        part = align_streams(streams, config, emg, notes)
         if part is not None:
             parts.append(part)
     if not parts:

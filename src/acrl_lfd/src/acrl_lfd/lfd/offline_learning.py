@@ -1,6 +1,6 @@
 """Offline learning from demonstrations (the thesis's Phase II): ACRL learners on a simulated arm.
 
-The aligned demonstration is played through :class:`acrl_lfd.plant.JointPlant` over and over for a
+The aligned demonstration is played through :class:`acrl_lfd.lfd.plant.JointPlant` over and over for a
 simulated duration. At every update step each learned joint's ACRL learner sees its state
 ``<s_1, theta_e, dtheta_e, theta_j>`` and the reward ``-|theta*_j - theta_j|`` of the step that led there,
 learns, and (when its previous action has persisted long enough) samples a new velocity. The elbow is
@@ -24,13 +24,12 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.config import ConfigError, number
-from acrl_lfd.dataset import Dataset
-from acrl_lfd.features import Normalizer, reactive_trajectory, reward
-from acrl_lfd.learners import ACRLGroup
-from acrl_lfd.plant import JointPlant
-from acrl_lfd.policy import Policy, code_version
-from acrl_lfd.tiles import HistoryCoder, TileCoder
+from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.tiles import HistoryCoder, TileCoder
+from acrl_lfd.lfd.dataset import Dataset
+from acrl_lfd.lfd.features import Normalizer, reactive_trajectory, reward
+from acrl_lfd.lfd.plant import JointPlant
+from acrl_lfd.lfd.policy import Policy, code_version
 
 
 @dataclass
@@ -88,37 +87,31 @@ def build_problem(
     limits: Mapping[str, Sequence[float]],
     metadata: Mapping[str, Any] | None = None,
 ) -> Problem:
-    """A training problem from the configuration, the preset and aligned data."""
+    """A training problem from the (checked) configuration, the preset and aligned data."""
     plant, training = config["plant"], config["training"]
-    period = number(plant["update_period"], "plant.update_period", positive=True)
+    period = float(plant["update_period"])
     if abs(train.period - period) > 1e-12 or (test is not None and abs(test.period - period) > 1e-12):
-        raise ConfigError("datasets were aligned at another update period than plant.update_period")
+        raise ValueError("datasets were aligned at another update period than plant.update_period")
     joints = list(config["learned_joints"])
     total = round(
-        number(training["duration_minutes"], "training.duration_minutes", positive=True) * 60.0 / period
+        float(training["duration_minutes"]) * 60.0 / period
     )
     window = max(
-        1, round(number(training["window_minutes"], "training.window_minutes", positive=True) * 60.0 / period)
+        1, round(float(training["window_minutes"]) * 60.0 / period)
     )
     n_checks = int(training["test_checkpoints"])
     checkpoints = sorted(
         {0, total} | {round(total * (c + 1) / (n_checks + 1)) for c in range(max(n_checks, 0))}
     )
-    if training["test_action"] not in ("mean", "sample"):
-        raise ConfigError(
-            "training.test_action must be mean or sample, got {!r}".format(training["test_action"])
-        )
-    if plant["start"] not in ("target", "center"):
-        raise ConfigError("plant.start must be target or center, got {!r}".format(plant["start"]))
     ranges = [normalizer.lo_hi(j) for j in joints]
     return Problem(
         preset_name=preset_name,
         preset=dict(preset),
         joints=joints,
         period=period,
-        hold_steps=hold_steps(period, number(plant["action_period"], "plant.action_period", positive=True)),
-        bound=number(plant["velocity_bound"], "plant.velocity_bound", positive=True),
-        lag=number(plant["servo_lag"], "plant.servo_lag", nonnegative=True),
+        hold_steps=hold_steps(period, float(plant["action_period"])),
+        bound=float(plant["velocity_bound"]),
+        lag=float(plant["servo_lag"]),
         lower=np.array([limits[j][0] for j in joints], dtype=np.float64),
         upper=np.array([limits[j][1] for j in joints], dtype=np.float64),
         angle_lo=np.array([r[0] for r in ranges]),
@@ -134,7 +127,7 @@ def build_problem(
         trajectory_steps=max(
             1,
             round(
-                number(training["trajectory_seconds"], "training.trajectory_seconds", positive=True) / period
+                float(training["trajectory_seconds"]) / period
             ),
         ),
         test_action=training["test_action"],

@@ -18,9 +18,6 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.config import ConfigError, number
-from cyberglove.joints import GLOVE_18_JOINT_NAMES
-
 TWO_PI = 2.0 * math.pi
 
 
@@ -54,26 +51,16 @@ class DemonstrationMapping:
     JOINTS = ("wrist_rotation", "wrist_flexion", "hand")
 
     def __init__(self, config: Mapping[str, Any]) -> None:
-        where = "demonstration"
-        self.servo_center = number(config["servo_center_angle"], where + ".servo_center_angle")
+        """From lfd.yaml's ``demonstration`` section (checked by its schema when the file was loaded)."""
+        self.servo_center = float(config["servo_center_angle"])
         self.imu_sensor = int(config["imu_sensor"])
-        names = list(GLOVE_18_JOINT_NAMES)
-        pitch = config["wrist_pitch_joint"]
-        if pitch not in names:
-            raise ConfigError(f"{where}.wrist_pitch_joint {pitch!r} is not a glove joint")
-        self.pitch_joint = pitch
-        self.pitch_sign = number(config["wrist_pitch_sign"], where + ".wrist_pitch_sign")
-        fingers = list(config["finger_joints"])
-        unknown = [f for f in fingers if f not in names]
-        if unknown or not fingers:
-            raise ConfigError(f"{where}.finger_joints must be glove joints, got unknown {unknown}")
-        self.finger_joints = fingers
-        self.flexion_open = number(config["finger_flexion_open"], where + ".finger_flexion_open")
-        self.flexion_closed = number(config["finger_flexion_closed"], where + ".finger_flexion_closed")
-        if self.flexion_closed == self.flexion_open:
-            raise ConfigError(f"{where}: finger_flexion_closed must differ from finger_flexion_open")
-        self.hand_open = number(config["hand_open"], where + ".hand_open")
-        self.hand_closed = number(config["hand_closed"], where + ".hand_closed")
+        self.pitch_joint = str(config["wrist_pitch_joint"])
+        self.pitch_sign = float(config["wrist_pitch_sign"])
+        self.finger_joints = [str(f) for f in config["finger_joints"]]
+        self.flexion_open = float(config["finger_flexion_open"])
+        self.flexion_closed = float(config["finger_flexion_closed"])
+        self.hand_open = float(config["hand_open"])
+        self.hand_closed = float(config["hand_closed"])
 
     def wrist_rotation(self, roll: np.ndarray) -> np.ndarray:
         """2 pi - roll as a servo angle, in the joint frame."""

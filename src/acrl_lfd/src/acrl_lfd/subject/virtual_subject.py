@@ -23,27 +23,19 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from acrl_lfd.config import ConfigError, number, package_config_path
-from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll, roll_quaternion
-from acrl_lfd.features import arm_joint_limits
-from acrl_lfd.servo import JointServo
+from acrl_lfd.arm import arm_joint_limits
+from acrl_lfd.config import package_config_path
+from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll, roll_quaternion
+from acrl_lfd.subject.joint_servo import JointServo
+from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
 from bento_controller.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 LEARNED_JOINTS = DemonstrationMapping.JOINTS
-ARM_JOINTS = ("shoulder_rotation", "elbow_flexion", "wrist_rotation", "wrist_flexion", "hand")
 QUAT_CHANNELS = ("quat_w", "quat_x", "quat_y", "quat_z")
 _MEAN_ABS_OF_GAUSSIAN = math.sqrt(2.0 / math.pi)
-#: Draws of per-curl variation are truncated to these factors of the nominal value, so that a rare draw
-#: cannot make a curl vanish or the elbow hit its limit.
-_PERIOD_RANGE = (0.5, 1.5)
-_AMPLITUDE_RANGE = (0.3, 1.7)
-#: Posture extremes and transition onsets vary by half as much as tempo and amplitude.
-_POSTURE_VARIATION = 0.5
-#: Orientation of the still upper-arm sensors: a different roll per sensor [rad].
-_UPPER_ARM_ROLL = 0.1
 #: One servo encoder tick [rad]: /bento/joint_states positions are whole ticks.
 RAD_PER_TICK = float(ticks_to_rad(1) - ticks_to_rad(0))
 
@@ -68,13 +60,13 @@ class Session:
     target_times: np.ndarray
     targets: np.ndarray  # (n, 3) [rad], LEARNED_JOINTS
     joint_state_times: np.ndarray
-    joint_positions: np.ndarray  # (n, 5) [rad], ARM_JOINTS
+    joint_names: list[str]  # the arm's joints, in the order of its configuration
+    joint_positions: np.ndarray  # (n, joints) [rad]
     joint_velocities: np.ndarray  # (n, 5) [rad/s]
     truth: dict[str, np.ndarray] = field(default_factory=dict)  # noise-free task signals, for tests
 
     glove_names = GLOVE_18_JOINT_NAMES
     target_names = LEARNED_JOINTS
-    joint_names = ARM_JOINTS
 
 
 def _raised_cosine(u: np.ndarray) -> np.ndarray:
@@ -89,45 +81,48 @@ class Schedule:
     def __init__(
         self, task: Mapping[str, Any], duration: float, lead_in: float, rng: np.random.Generator
     ) -> None:
-        tempo = number(task["tempo"], "task.tempo", positive=True)
-        var = number(task["variability"], "task.variability", nonnegative=True)
+        tempo = float(task["tempo"])
+        period_range = tuple(task["period_range"])
+        amplitude_range = tuple(task["amplitude_range"])
+        posture_variation = float(task["posture_variation"])
+        var = float(task["variability"])
         fractions = [
-            number(task[k], "task." + k, positive=True)
+            float(task[k])
             for k in ("flexion", "top_hold", "extension", "bottom_hold")
         ]
         total = sum(fractions)
         self.fractions = [f / total for f in fractions]
-        self.extended = number(task["elbow_extended"], "task.elbow_extended")
-        amplitude = number(task["amplitude"], "task.amplitude", positive=True)
+        self.extended = float(task["elbow_extended"])
+        amplitude = float(task["amplitude"])
         starts, periods = [], []
         t = float(lead_in)
         while t < duration:
-            period = tempo * float(np.clip(1.0 + var * rng.standard_normal(), *_PERIOD_RANGE))
+            period = tempo * float(np.clip(1.0 + var * rng.standard_normal(), *period_range))
             starts.append(t)
             periods.append(period)
             t += period
         n = len(starts)
         self.starts = np.array(starts)
         self.periods = np.array(periods)
-        self.amplitudes = amplitude * np.clip(1.0 + var * rng.standard_normal(n), *_AMPLITUDE_RANGE)
+        self.amplitudes = amplitude * np.clip(1.0 + var * rng.standard_normal(n), *amplitude_range)
         self.postures: dict[str, dict[str, np.ndarray]] = {}
         for joint in LEARNED_JOINTS:
             spec = task["postures"][joint]
-            ext, flex = number(spec["extended"], "postures.ext"), number(spec["flexed"], "postures.flexed")
+            ext, flex = float(spec["extended"]), float(spec["flexed"])
             span = abs(flex - ext)
-            jitter = _POSTURE_VARIATION * var * span
+            jitter = posture_variation * var * span
             self.postures[joint] = {
                 # extended value before trial i (index i) and after the last (index n)
                 "extended": ext + jitter * rng.standard_normal(n + 1),
                 "flexed": flex + jitter * rng.standard_normal(n),
                 "delay": np.clip(
-                    number(spec["delay"], "postures.delay", nonnegative=True)
-                    + _POSTURE_VARIATION * var * rng.standard_normal(n),
+                    float(spec["delay"])
+                    + posture_variation * var * rng.standard_normal(n),
                     0.0,
                     None,
                 ),
-                "duration": number(spec["duration"], "postures.duration", positive=True)
-                * np.clip(1.0 + var * rng.standard_normal(n), *_PERIOD_RANGE),
+                "duration": float(spec["duration"])
+                * np.clip(1.0 + var * rng.standard_normal(n), *period_range),
             }
 
     def _trial(self, t: np.ndarray) -> np.ndarray:
@@ -212,7 +207,7 @@ def _glove_from_posture(
         glove[:, names.index(name)] = share * flexion
     for name, (opened, closed) in hand_model["other_joints"].items():
         if name not in names:
-            raise ConfigError(f"glove.other_joints: {name!r} is not a glove joint")
+            raise ConfigError([f"glove.other_joints: {name!r} is not a glove joint"])
         glove[:, names.index(name)] = opened + (closed - opened) * closure
     glove[:, names.index(mapping.pitch_joint)] = pitch / mapping.pitch_sign
     glove += noise * rng.standard_normal(glove.shape)
@@ -235,66 +230,69 @@ class VirtualSubject:
         self.config = config
         self.lfd = lfd_config
         self.mapping = DemonstrationMapping(lfd_config["demonstration"])
-        arm = config["arm"]
-        self.limits = arm_joint_limits(arm["config"], ARM_JOINTS)
-        arm_config = load_arm_config(package_config_path("bento_controller", arm["config"]))
+        self.elbow_joint = lfd_config["elbow_joint"]
+        arm_config = load_arm_config(package_config_path("bento_controller", lfd_config["arm_config"]))
         self.arm = {j.name: j for j in arm_config.joints}
-        self.control_path = package_config_path("bento_controller", arm["proportional_control"])
+        self.joint_names = [j.name for j in arm_config.joints]
+        missing = [j for j in (self.elbow_joint, *LEARNED_JOINTS) if j not in self.arm]
+        if missing:
+            raise ConfigError([f"has no joints {missing}"], lfd_config["arm_config"], "arm configuration")
+        self.limits = arm_joint_limits(lfd_config["arm_config"], self.joint_names)
+        self.control_path = package_config_path("bento_controller", lfd_config["proportional_control"])
 
     def synthesize(self, seed: int | None = None) -> Session:
         cfg = self.config
         session = cfg["session"]
-        duration = number(session["duration"], "session.duration", positive=True)
+        duration = float(session["duration"])
         seed = int(session["seed"] if seed is None else seed)
         rng = np.random.default_rng(seed)
         schedule = Schedule(
-            cfg["task"], duration, number(session["lead_in"], "session.lead_in", nonnegative=True), rng
+            cfg["task"], duration, float(session["lead_in"]), rng
         )
         sensors, noise = cfg["sensors"], cfg["noise"]
 
         # Training-wrist orientation (Trigno AUX, orientation mode) and the glove.
-        aux_rate = number(sensors["aux_rate"], "sensors.aux_rate", positive=True)
+        aux_rate = float(sensors["aux_rate"])
         aux_frame = int(sensors["aux_frame_samples"])
-        emg_rate = number(sensors["emg_rate"], "sensors.emg_rate", positive=True)
+        emg_rate = float(sensors["emg_rate"])
         frame = int(sensors["emg_frame_samples"])
         n_frames = math.floor(duration * emg_rate / frame)
         frame_dt = frame / emg_rate
         n_aux = n_frames * aux_frame
         aux_t = np.arange(n_aux) / aux_rate
         rot_true = schedule.posture("wrist_rotation", aux_t)
-        roll = self.mapping.roll_for(rot_true) + number(noise["roll"], "noise.roll") * rng.standard_normal(
+        roll = self.mapping.roll_for(rot_true) + float(noise["roll"]) * rng.standard_normal(
             n_aux
         )
-        wobble = number(noise["pitch_yaw"], "noise.pitch_yaw")
+        wobble = float(noise["pitch_yaw"])
         wrist_quat = roll_quaternion(
             roll, wobble * rng.standard_normal(n_aux), wobble * rng.standard_normal(n_aux)
         )
         electrodes = [int(s) for s in sensors["electrodes"]]
         imu_sensor = self.mapping.imu_sensor
         if imu_sensor not in electrodes:
-            raise ConfigError(f"sensors.electrodes must include the training-wrist IMU sensor {imu_sensor}")
+            raise ConfigError([f"sensors.electrodes must include the training-wrist IMU sensor {imu_sensor}"])
         aux_columns, aux_ids, aux_names = [], [], []
         for sensor in electrodes:
             if sensor == imu_sensor:
                 quat = wrist_quat
             else:  # the upper-arm sensors hold still, each at its own orientation
-                quat = roll_quaternion(
-                    np.full(n_aux, _UPPER_ARM_ROLL * sensor), np.zeros(n_aux), np.zeros(n_aux)
-                )
+                sensor_roll = float(sensors["upper_arm_roll"]) * sensor
+                quat = roll_quaternion(np.full(n_aux, sensor_roll), np.zeros(n_aux), np.zeros(n_aux))
             aux_columns.append(quat)
             aux_ids.extend([sensor] * 4)
             aux_names.extend(QUAT_CHANNELS)
         aux = np.concatenate(aux_columns, axis=1).astype(np.float32)
 
-        glove_rate = number(sensors["glove_rate"], "sensors.glove_rate", positive=True)
+        glove_rate = float(sensors["glove_rate"])
         glove_t = _sample_times(glove_rate, n_frames * frame_dt)
         pitch_true = schedule.posture("wrist_flexion", glove_t)
         hand_true = schedule.posture("hand", glove_t)
         glove = _glove_from_posture(
-            self.mapping, cfg["glove"], pitch_true, hand_true, number(noise["glove"], "noise.glove"), rng
+            self.mapping, cfg["glove"], pitch_true, hand_true, float(noise["glove"]), rng
         )
         glove = _quantize(
-            glove, number(sensors["glove_resolution"], "sensors.glove_resolution", positive=True)
+            glove, float(sensors["glove_resolution"])
         )
         # /lfd/targets: the demonstration mapping of each glove sample and the latest wrist roll.
         latest_aux = np.clip(np.searchsorted(aux_t, glove_t, side="right") - 1, 0, n_aux - 1)
@@ -305,19 +303,22 @@ class VirtualSubject:
         emg, elbow, elbow_vel, distal, distal_vel = self._control_loop(
             schedule, targets, glove_t, n_frames, frame, emg_rate, rng
         )
-        js_rate = number(sensors["joint_state_rate"], "sensors.joint_state_rate", positive=True)
+        js_rate = float(sensors["joint_state_rate"])
         js_t = _sample_times(js_rate, n_frames * frame_dt)
         frame_end = (np.arange(n_frames) + 1) * frame_dt
         idx = np.clip(np.searchsorted(frame_end, js_t, side="right") - 1, 0, n_frames - 1)
-        positions = np.zeros((js_t.size, len(ARM_JOINTS)))
+        positions = np.zeros((js_t.size, len(self.joint_names)))
         velocities = np.zeros_like(positions)
-        positions[:, 0] = float(np.clip(0.0, *self.limits["shoulder_rotation"]))
-        positions[:, 1], velocities[:, 1] = elbow[idx], elbow_vel[idx]
-        positions[:, 2:], velocities[:, 2:] = distal[idx], distal_vel[idx]
+        for column, name in enumerate(self.joint_names):  # joints the session does not move rest at 0
+            positions[:, column] = float(np.clip(0.0, *self.limits[name]))
+        elbow_column = self.joint_names.index(self.elbow_joint)
+        positions[:, elbow_column], velocities[:, elbow_column] = elbow[idx], elbow_vel[idx]
+        learned = [self.joint_names.index(name) for name in LEARNED_JOINTS]
+        positions[:, learned], velocities[:, learned] = distal[idx], distal_vel[idx]
         positions = _quantize(positions, RAD_PER_TICK)
         velocities = _quantize(
             velocities,
-            number(sensors["joint_velocity_resolution"], "sensors.joint_velocity_resolution", positive=True),
+            float(sensors["joint_velocity_resolution"]),
         )
 
         intended, intended_vel = schedule.elbow(glove_t)
@@ -346,6 +347,7 @@ class VirtualSubject:
             target_times=glove_t.copy(),
             targets=targets,
             joint_state_times=js_t,
+            joint_names=list(self.joint_names),
             joint_positions=positions,
             joint_velocities=velocities,
             truth=truth,
@@ -364,23 +366,24 @@ class VirtualSubject:
         """Frame by frame: the subject's EMG, the proportional mapping, the elbow and mirroring servos."""
         cfg, sensors = self.config, self.config["sensors"]
         control = cfg["subject_control"]
-        kp = number(control["feedback_gain"], "subject_control.feedback_gain", nonnegative=True)
-        tone = number(control["rest_tone"], "subject_control.rest_tone", nonnegative=True)
-        deadband = number(control["deadband"], "subject_control.deadband", nonnegative=True)
-        gain = number(sensors["gain"], "sensors.gain", positive=True)
-        lsb = number(sensors["emg_lsb"], "sensors.emg_lsb", positive=True)
-        baseline = number(cfg["noise"]["emg_baseline"], "noise.emg_baseline", nonnegative=True)
+        kp = float(control["feedback_gain"])
+        tone = float(control["rest_tone"])
+        deadband = float(control["deadband"])
+        gain = float(sensors["gain"])
+        lsb = float(sensors["emg_lsb"])
+        baseline = float(cfg["noise"]["emg_baseline"])
 
         nominal = load_mapping(self.control_path)
         arm_mapping = load_mapping(self.control_path)
         if sensors["retune_control"]:
             for k, channel in enumerate(arm_mapping.channels):
                 arm_mapping.set_channel(k, gain=channel.gain / gain)
-        groups = [g for g in nominal.groups if any(j.name == "elbow_flexion" for j in g.joints)]
+        groups = [g for g in nominal.groups if any(j.name == self.elbow_joint for j in g.joints)]
         if len(groups) != 1:
-            raise ConfigError("the proportional-control mapping must drive elbow_flexion from one group")
+            raise ConfigError([f"must drive {self.elbow_joint} from one group"], self.control_path,
+                              "proportional-control mapping")
         group = groups[0]
-        scale = next(j.scale for j in group.joints if j.name == "elbow_flexion")
+        scale = next(j.scale for j in group.joints if j.name == self.elbow_joint)
         channels = nominal.channels
         gains = np.array([c.gain for c in channels])
         thresholds = np.array([c.threshold for c in channels])
@@ -396,7 +399,7 @@ class VirtualSubject:
         electrodes = [sensor_ids.index(int(s)) for s in sensors["electrodes"]]
 
         start_angle = float(schedule.elbow(np.zeros(1))[0][0])
-        elbow = JointServo(self.arm["elbow_flexion"], start_angle)
+        elbow = JointServo(self.arm[self.elbow_joint], start_angle)
         distal_servos = [
             JointServo(self.arm[name], float(targets[0, k])) for k, name in enumerate(LEARNED_JOINTS)
         ]
@@ -438,7 +441,7 @@ class VirtualSubject:
             t_end = (k + 1) * dt
             if t_end >= next_command:
                 command = float(
-                    arm_mapping.joint_velocities()[1][arm_mapping.joint_names.index("elbow_flexion")]
+                    arm_mapping.joint_velocities()[1][arm_mapping.joint_names.index(self.elbow_joint)]
                 )
                 next_command += command_period
             elbow.command_velocity(command)

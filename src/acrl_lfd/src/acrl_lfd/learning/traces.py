@@ -1,4 +1,10 @@
-"""Sparse eligibility traces over an active set of features, for a group of independent linear learners.
+"""Sparse eligibility traces: the plain form of one learner, and the fast form of a group of learners.
+
+:class:`SparseTraces` is what the single-joint learners (:class:`~acrl_lfd.learning.acrl.ACRL`,
+:class:`~acrl_lfd.learning.td.TDLambda`) use: the traced features and their trace values, decayed,
+added to and culled in plain numpy, next to dense weight vectors. :class:`ActiveTraces` is the same
+bookkeeping tuned for :class:`~acrl_lfd.learning.acrl.ACRLGroup` and its TD sibling, which update
+several learners in the same numpy calls; the tests check the two against each other.
 
 With 1.2 million features a dense trace update costs milliseconds, yet only the features seen in the last few
 dozen steps carry a trace that matters: an entry decays by ``gamma * lambda`` every step and is dropped once
@@ -288,4 +294,70 @@ class ActiveTraces:
         out = np.zeros((self.rows, self.num_features))
         mine = np.flatnonzero(self.owner[: self.size] == learner)
         out[:, self.ids[mine] - self.offsets[learner]] = self.e[:, mine] * self.scale
+        return out
+
+
+class SparseTraces:
+    """Accumulating traces of ``rows`` vectors (e_v, e_mu, e_sigma, ...) on the features that carry one.
+
+    ``ids`` are the traced features (in order of arrival) and ``values[r, k]`` the trace of row ``r`` at
+    ``ids[k]``; every other feature's traces are zero. A feature leaves the set once all its traces are
+    below ``cutoff`` (checked by :meth:`cull`), so the cost of a step follows the features seen in the last
+    few dozen steps, not the length of the weight vectors.
+    """
+
+    def __init__(self, rows: int, num_features: int, cutoff: float) -> None:
+        if not cutoff > 0.0:
+            raise ValueError("the trace cutoff must be > 0")
+        self.rows, self.cutoff = int(rows), float(cutoff)
+        self.ids = np.zeros(0, dtype=np.intp)
+        self.values = np.zeros((self.rows, 0))
+        self._slot = np.full(int(num_features), -1, dtype=np.intp)  # feature -> column of values, or -1
+
+    @property
+    def size(self) -> int:
+        """How many features carry a trace."""
+        return int(self.ids.size)
+
+    def clear(self) -> None:
+        """All traces to zero (a new episode)."""
+        self._slot[self.ids] = -1
+        self.ids = np.zeros(0, dtype=np.intp)
+        self.values = np.zeros((self.rows, 0))
+
+    def decay(self, factor: float) -> None:
+        """e <- factor e, for every row."""
+        self.values *= factor
+
+    def add(self, x: np.ndarray, amounts: np.ndarray) -> None:
+        """e_r <- e_r + amounts[r] x for the binary features ``x`` (a repeated index counts twice)."""
+        new = np.unique(x[self._slot[x] < 0])
+        if new.size:
+            self._slot[new] = self.ids.size + np.arange(new.size)
+            self.ids = np.concatenate([self.ids, new])
+            self.values = np.concatenate([self.values, np.zeros((self.rows, new.size))], axis=1)
+        for row, amount in enumerate(amounts):
+            np.add.at(self.values[row], self._slot[x], amount)
+
+    def at(self, x: np.ndarray) -> np.ndarray:
+        """The traces (rows, len(x)) at the features ``x``, zero where a feature carries none."""
+        slots = self._slot[x]
+        out = np.zeros((self.rows, x.size))
+        inside = slots >= 0
+        out[:, inside] = self.values[:, slots[inside]]
+        return out
+
+    def cull(self) -> None:
+        """Drop the features whose traces are all below the cutoff (in norm over the rows)."""
+        keep = np.einsum("rk,rk->k", self.values, self.values) >= self.cutoff * self.cutoff
+        if keep.all():
+            return
+        self._slot[self.ids[~keep]] = -1
+        self.ids, self.values = self.ids[keep], self.values[:, keep]
+        self._slot[self.ids] = np.arange(self.ids.size)
+
+    def dense(self, num_features: int) -> np.ndarray:
+        """The traces as dense arrays (rows, num_features), for tests and inspection."""
+        out = np.zeros((self.rows, int(num_features)))
+        out[:, self.ids] = self.values
         return out

@@ -1,51 +1,37 @@
 """What a learner observes and is rewarded for: EMG features, the normalized state, the reward.
 
 The state of the learner for joint j is the thesis's ``<s_1, theta_e, dtheta_e, theta_j>``: the
-differential biceps - triceps EMG (rectified and smoothed exactly as the elbow's proportional control
-smooths it, by ``bento_controller.emg_mapping``), the elbow angle and velocity, and the joint's own
-angle, each mapped to [0, 1] by configured ranges. The reward is ``r_j = -|theta*_j - theta_j|`` [rad].
-The reactive baseline sees the target and moves toward it as fast as the velocity bound allows; it is
-what a learned policy has to beat by anticipating the target from the EMG and the elbow.
+differential biceps - triceps EMG, the elbow angle and velocity, and the joint's own angle, each mapped
+to [0, 1] by configured ranges. The EMG is rectified and smoothed exactly as the elbow's proportional
+control smooths it: the filter and the biceps/triceps sensors are read from that control's own mapping
+file (``proportional_control`` in lfd.yaml, a bento_controller ``bento_trigno.yaml``), so the learner
+sees the signal that moved the elbow and the two cannot disagree. The reward is
+``r_j = -|theta*_j - theta_j|`` [rad]. The reactive baseline sees the target and moves toward it as fast
+as the velocity bound allows; it is what a learned policy has to beat by anticipating the target from the
+EMG and the elbow.
 """
 
 from __future__ import annotations
 
-import os
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.config import ConfigError, package_config_path, value_range
-from bento_controller.config import load_arm_config
+from acrl_lfd.config import package_config_path
+from bento_common.validation import ConfigError
+from bento_controller.emg_config import load_mapping
 from bento_controller.emg_mapping import make_filter
-from bento_controller.units import ticks_to_rad
 
 #: The order of the signals in a learner's state vector.
 STATE_SIGNALS = ("emg_differential", "elbow_angle", "elbow_velocity", "joint_angle")
 
 
-def arm_joint_limits(arm_config: str, joints: Sequence[str]) -> dict[str, tuple[float, float]]:
-    """Each joint's [lo, hi] angle limits [rad] from a bento_controller arm configuration file.
+class EmgDifferential:
+    """Rectified, smoothed biceps and triceps EMG and their difference s_BI - s_TRI, from raw Trigno batches.
 
-    ``arm_config`` is a file name in bento_controller's config directory, or a path.
-    """
-    path = arm_config if os.path.isfile(arm_config) else package_config_path("bento_controller", arm_config)
-    arm = load_arm_config(path)
-    limits = {}
-    for name in joints:
-        if name not in arm.names:
-            raise ConfigError(f"arm configuration {path} has no joint {name!r} (it has {arm.names})")
-        joint = arm.joint(name)
-        ends = sorted(float(ticks_to_rad(t, joint.direction, joint.offset)) for t in (joint.min, joint.max))
-        limits[name] = (ends[0], ends[1])
-    return limits
-
-
-class EmgFeatures:
-    """Rectified, smoothed biceps and triceps EMG and their difference, from raw Trigno batches.
-
-    The filter is the one the elbow's proportional control uses, so the learner sees the signal that
-    moved the elbow. With several sensors over a muscle, the muscle's signal is their mean.
+    With several sensors over a muscle, the muscle's signal is their mean. Built from the proportional
+    control's mapping (:meth:`from_mapping_file`), or from the settings a policy file recorded
+    (:meth:`from_settings`).
     """
 
     def __init__(
@@ -57,14 +43,45 @@ class EmgFeatures:
         self.biceps = [int(s) for s in biceps_sensors]
         self.triceps = [int(s) for s in triceps_sensors]
         if not self.biceps or not self.triceps:
-            raise ConfigError("emg: biceps_sensors and triceps_sensors must each name at least one sensor")
+            raise ConfigError(["biceps and triceps must each have at least one sensor"])
         self.sensors = self.biceps + self.triceps
-        self.filter = make_filter(dict(filter_spec), len(self.sensors))
+        self.filter_spec = dict(filter_spec)
+        self.filter = make_filter(self.filter_spec, len(self.sensors))
 
     @classmethod
-    def from_config(cls, config: Mapping[str, Any]) -> EmgFeatures:
-        emg = config["emg"]
-        return cls(emg["biceps_sensors"], emg["triceps_sensors"], emg["filter"])
+    def from_mapping_file(cls, path: str, elbow_joint: str) -> EmgDifferential:
+        """The filter and the sensors of the group that drives ``elbow_joint`` in a bento_trigno mapping.
+
+        The group's positive side is the biceps (it flexes the elbow), its negative side the triceps.
+        """
+        mapping = load_mapping(path).to_config()
+        sensor_of = {c["name"]: int(c["sensor"]) for c in mapping["channels"]}
+        groups = [g for g in mapping["groups"] if any(j["name"] == elbow_joint for j in g["joints"])]
+        if len(groups) != 1:
+            raise ConfigError([f"no single group drives {elbow_joint!r} (found {len(groups)})"], path,
+                              "proportional-control mapping")
+        group = groups[0]
+        return cls(
+            [sensor_of[name] for name in group["positive"]],
+            [sensor_of[name] for name in group["negative"]],
+            mapping["filter"],
+        )
+
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any]) -> EmgDifferential:
+        """From lfd.yaml's ``proportional_control`` file and ``elbow_joint``."""
+        path = package_config_path("bento_controller", config["proportional_control"])
+        return cls.from_mapping_file(path, config["elbow_joint"])
+
+    @classmethod
+    def from_settings(cls, settings: Mapping[str, Any]) -> EmgDifferential:
+        """From :meth:`settings` (what a policy file records)."""
+        return cls(settings["biceps_sensors"], settings["triceps_sensors"], settings["filter"])
+
+    def settings(self) -> dict[str, Any]:
+        """The sensors and the filter, JSON-compatible."""
+        return {"biceps_sensors": list(self.biceps), "triceps_sensors": list(self.triceps),
+                "filter": dict(self.filter_spec)}
 
     def columns(self, sensor_ids: Sequence[int]) -> np.ndarray:
         """The batch columns of the biceps then triceps sensors."""
@@ -93,7 +110,10 @@ class Normalizer:
     """
 
     def __init__(self, ranges: Mapping[str, Sequence[float]]) -> None:
-        self.ranges = {name: value_range(r, f"normalization.{name}") for name, r in ranges.items()}
+        self.ranges = {name: (float(r[0]), float(r[1])) for name, r in ranges.items()}
+        for name, (lo, hi) in self.ranges.items():
+            if not hi > lo:
+                raise ConfigError([f"normalization.{name}: hi ({hi!r}) must be greater than lo ({lo!r})"])
 
     @classmethod
     def from_config(
@@ -103,9 +123,6 @@ class Normalizer:
     ) -> Normalizer:
         """Ranges for the elbow and every learned joint; ``null`` entries take the joint's limits."""
         norm = config["normalization"]
-        for key in STATE_SIGNALS:
-            if key not in norm:
-                raise ConfigError(f"normalization is missing {key!r}")
         ranges: dict[str, Sequence[float]] = {
             "emg_differential": norm["emg_differential"],
             "elbow_velocity": norm["elbow_velocity"],
@@ -146,7 +163,8 @@ def reactive_trajectory(targets: np.ndarray, plant: Any) -> np.ndarray:
     """Joint angles of the reactive baseline driving ``plant`` over a sequence of update steps.
 
     ``targets`` is (steps x joints); row k of the result is the angle at step k, before the step's
-    command acts (row 0 is the plant's current position). ``plant`` is a :class:`acrl_lfd.plant.JointPlant`.
+    command acts (row 0 is the plant's current position). ``plant`` is an
+    :class:`acrl_lfd.lfd.plant.JointPlant`.
     """
     targets = np.asarray(targets, dtype=np.float64)
     angles = np.empty_like(targets)
