@@ -6,22 +6,25 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
-from acrl_lfd.config import ConfigError, load_config
+from acrl_lfd.arm import arm_joint_limits
+from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.lfd.features import (
-    EmgFeatures,
+    EmgDifferential,
     Normalizer,
-    arm_joint_limits,
     reactive_command,
     reactive_trajectory,
     reward,
 )
 from acrl_lfd.lfd.offline_learning import hold_steps
 from acrl_lfd.lfd.plant import JointPlant
+from acrl_lfd.subject.virtual_subject import VirtualSubject
+from bento_common.validation import ConfigError
 
 
 def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():
-    features = EmgFeatures([1, 2], [3, 4], {"type": "exponential", "tau": 0.037})
+    features = EmgDifferential([1, 2], [3, 4], {"type": "exponential", "tau": 0.037})
     rng = np.random.default_rng(0)
     raw = rng.standard_normal((500, 4)) * np.array([2e-4, 2e-4, 5e-5, 5e-5])
     smoothed = features.smooth(raw)
@@ -35,6 +38,49 @@ def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():
     assert list(features.columns([4, 3, 2, 1, 5])) == [3, 2, 1, 0]
     with pytest.raises(ValueError, match="no column for sensors"):
         features.columns([1, 2, 3])
+
+
+def _bento_trigno():
+    path = package_config_path("bento_controller", "bento_trigno.yaml")
+    with open(path) as stream:
+        return path, yaml.safe_load(stream)
+
+
+def test_the_emg_filter_and_placement_are_the_proportional_controls_own():
+    """The learner's EMG features come from the elbow control's own file: nothing to keep equal."""
+    config = load_config("lfd.yaml")
+    features = EmgDifferential.from_config(config)
+    path, mapping = _bento_trigno()
+    sensor = {c["name"]: c["sensor"] for c in mapping["channels"]}
+    (elbow,) = [g for g in mapping["groups"] if any(j["name"] == config["elbow_joint"] for j in g["joints"])]
+    assert features.biceps == [sensor[n] for n in elbow["positive"]] == [1, 2]
+    assert features.triceps == [sensor[n] for n in elbow["negative"]] == [3, 4]
+    assert features.filter_spec == mapping["filter"] == {"type": "exponential", "tau": 0.037}
+    # the virtual subject drives the elbow with the same file
+    assert VirtualSubject(load_config("subject.yaml"), config).control_path == path
+
+
+def test_the_emg_features_follow_a_changed_mapping(tmp_path):
+    """Re-placing the electrodes or re-tuning the filter for the elbow changes what the learner sees."""
+    path, mapping = _bento_trigno()
+    mapping["filter"] = {"type": "exponential", "tau": 0.05}
+    for channel, sensor in zip(mapping["channels"], (7, 8, 5, 6)):
+        channel["sensor"] = sensor
+    moved = tmp_path / "bento_trigno.yaml"
+    moved.write_text(yaml.safe_dump(mapping))
+    features = EmgDifferential.from_mapping_file(str(moved), "elbow_flexion")
+    assert (features.biceps, features.triceps) == ([7, 8], [5, 6])
+    assert features.filter_spec["tau"] == 0.05
+    with pytest.raises(ValueError, match="no single group drives 'wrist_flexion'"):
+        EmgDifferential.from_mapping_file(path, "wrist_flexion")
+
+
+def test_lfd_yaml_cannot_set_the_emg_filter_or_placement_again(tmp_path):
+    user = tmp_path / "lfd.yaml"
+    user.write_text("emg: {biceps_sensors: [1, 2], triceps_sensors: [3, 4], filter: {type: exponential}}\n")
+    with pytest.raises(ConfigError) as caught:
+        load_config("lfd.yaml", str(user))
+    assert str(user) in str(caught.value) and "emg: unknown key" in str(caught.value)
 
 
 def test_normalizer_maps_ranges_to_unit_interval_and_clamps():

@@ -12,6 +12,7 @@ from acrl_lfd.learning.acrl import ACRL
 from acrl_lfd.learning.presets import load_preset, preset_names
 from acrl_lfd.learning.td import Horde
 from acrl_lfd.learning.tiles import TileCoder
+from bento_common.validation import ConfigError
 
 
 def test_presets_carry_the_thesis_parameters():
@@ -37,12 +38,43 @@ def test_presets_carry_the_thesis_parameters():
 def test_load_preset_from_a_user_file(tmp_path):
     path = tmp_path / "mine.yaml"
     path.write_text(
-        "tiny:\n  tiles: {num_signals: 1, levels: [{tilings: 2, resolution: 3}]}\n  td: {alpha: 0.1}\n"
+        "tiny:\n  tiles: {num_signals: 1, levels: [{tilings: 2, resolution: 3}]}\n"
+        "  td: {alpha: 0.1, gamma: 0.9, lambda: 0.5}\n"
     )
     assert load_preset("tiny", path)["tiles"]["num_signals"] == 1
     path.write_text("broken:\n  acrl: {}\n")
     with pytest.raises(ValueError, match="tiles"):
         load_preset("broken", path)
+
+
+def test_every_problem_of_a_presets_file_is_named_with_its_key(tmp_path):
+    path = tmp_path / "presets.yaml"
+    path.write_text(
+        "fast:\n"
+        "  tiles: {num_signals: 2, levels: [{tilings: 4, resolution: [3, 4, 5]}], offsets: diagonal}\n"
+        "  acrl: {alpha_v: 0.1, alpha_mu: -0.02, alpha_sigma_over_alpha_mu: 0.25, gamma: 1.5, lambda: 0.7,\n"
+        "         sigma_c: 1.0, sigma_min: 0.01, sigma_max: 0.001}\n"
+        "lonely:\n  tiles: {num_signals: 1, levels: [{tilings: 2, resolution: 3}]}\n"
+    )
+    with pytest.raises(ConfigError) as caught:
+        load_preset("fast", path)
+    assert caught.value.source == str(path)
+    assert caught.value.problems == [
+        "fast.tiles.levels[0].resolution: has 3 entries for 2 signals",
+        "fast.tiles.offsets: 'diagonal' is not one of 'uniform', 'asymmetric'",
+        "fast.acrl.alpha_mu: must be above 0, got -0.02",
+        "fast.acrl.gamma: must be at most 1, got 1.5",
+        "fast.acrl.sigma_max: must be above sigma_min (0.01), got 0.001",
+        "lonely: needs an 'acrl' or a 'td' section",
+    ]
+
+
+def test_the_packaged_configuration_files_pass_their_schemas():
+    from acrl_lfd.config import load_config
+
+    for name in ("lfd.yaml", "subject.yaml"):
+        assert load_config(name)
+    assert preset_names() == ["gvf", "study1", "study2"]
 
 
 def test_gvf_normalized_prediction_returns_to_signal_units():

@@ -91,8 +91,6 @@ def test_sparse_traces_match_dense(cutoff, tol, hashed):
     # arrays start small so that they grow while learning
     coder = TileCoder(2, [(10, 5), (10, 3)], memory_size=97 if hashed else None, hash_seed=3)
     sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=cutoff, seed=11, repeats=hashed, **_params())
-    if not hashed:
-        sparse.group._traces = ActiveTraces(3, 1, coder.size, cutoff, 8, repeats=False, capacity=16)
     dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **_params())
     states = list(_stream(coder, 400, 2))
     ids = coder.active(states[0])
@@ -116,29 +114,33 @@ def test_sparse_traces_match_dense(cutoff, tol, hashed):
     assert sparse.mu == pytest.approx(mu, abs=tol)
     assert sparse.sigma == pytest.approx(sigma, abs=tol)
     if cutoff > 1e-10:
-        traced = sparse.group._traces.dense_traces()
+        traced = sparse.traces.dense(coder.size)
         for mine, theirs in zip(traced, (dense.e_v, dense.e_mu, dense.e_sigma)):
             assert np.abs(mine - theirs).max() < 10 * cutoff
         assert sparse.num_traced < coder.size
 
 
-def test_sparse_traces_match_dense_through_rescaling():
-    """gamma lambda = 0.25: the shared trace scale reaches its limit every ~200 steps and is renormalized."""
+@pytest.mark.parametrize("capacity", [16, 1024])
+def test_the_fast_group_matches_dense_through_rescaling(capacity):
+    """gamma lambda = 0.25: the group's shared trace scale reaches its limit every ~200 steps and is
+    renormalized; its compact arrays start small, so that they grow while learning."""
     coder = TileCoder(2, [(6, 4)], memory_size=None)
     params = dict(alpha_v=0.2 / 7, alpha_mu=0.1 / 7, alpha_sigma=0.05 / 7, gamma=0.5, lambda_=0.5)
-    sparse = ACRL(coder.size, sigma_c=0.5, trace_cutoff=1e-300, seed=3, repeats=False, **params)
+    group = ACRLGroup(1, coder.size, sigma_c=0.5, trace_cutoff=1e-300, seed=3, repeats=False, **params)
+    group._traces = ActiveTraces(3, 1, coder.size, 1e-300, 8, repeats=False, capacity=capacity)
     dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **params)
     states = list(_stream(coder, 700, 5))
     ids = coder.active(states[0])
-    sparse.start(ids)
+    group.start(ids)
     for s in states[1:]:
         ids_next = coder.active(s)
-        a = sparse.act()
+        a = float(group.act()[0])
         r = -abs(s[0] - s[1])
-        assert sparse.update(r, ids_next) == pytest.approx(dense.update(ids, a, r, ids_next), abs=1e-10)
+        delta = dense.update(ids, a, r, ids_next)
+        assert group.update([r], ids_next)[0] == pytest.approx(delta, abs=1e-10)
         ids = ids_next
-    np.testing.assert_allclose(sparse.state_dict()["u_mu"], dense.u_mu, atol=1e-10)
-    np.testing.assert_allclose(sparse.group._traces.dense_traces()[1], dense.e_mu, atol=1e-12)
+    np.testing.assert_allclose(group.state_dict()["u_mu"][0], dense.u_mu, atol=1e-10)
+    np.testing.assert_allclose(group._traces.dense_traces()[1], dense.e_mu, atol=1e-12)
 
 
 @pytest.mark.parametrize("true_online", [False, True])

@@ -7,7 +7,7 @@ import pytest
 
 from acrl_lfd.config import load_config
 from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll
-from acrl_lfd.subject.virtual_subject import ARM_JOINTS, VirtualSubject
+from acrl_lfd.subject.virtual_subject import VirtualSubject
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 
@@ -40,7 +40,7 @@ def test_elbow_follows_the_intent_through_emg_control(session):
     truth = session.truth
     assert np.abs(truth["elbow"] - truth["intended_elbow"]).mean() < 0.05
     # It moved: the curls span most of the configured amplitude.
-    assert np.ptp(session.joint_positions[:, ARM_JOINTS.index("elbow_flexion")]) > 0.5
+    assert np.ptp(session.joint_positions[:, session.joint_names.index("elbow_flexion")]) > 0.5
     # The biceps is active when the elbow flexes, the triceps when it extends.
     emg_t = np.arange(session.emg.shape[0]) / session.emg_rate
     velocity = np.interp(emg_t, truth["time"], truth["intended_elbow_velocity"])
@@ -87,5 +87,5 @@ def test_same_seed_same_session_and_gain_scales_emg(configs):
     ratio = np.abs(c.emg[:, :4]).mean() / np.abs(a.emg[:, :4]).mean()
     assert 0.4 < ratio < 0.6
     # The re-tuned control moves the elbow the same way on the other day.
-    elbow = ARM_JOINTS.index("elbow_flexion")
+    elbow = a.joint_names.index("elbow_flexion")
     assert np.abs(c.joint_positions[:, elbow] - a.joint_positions[:, elbow]).mean() < 0.05
