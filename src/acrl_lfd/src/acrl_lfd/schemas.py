@@ -97,7 +97,9 @@ def _ranges_increase(data: Any) -> Iterator[Problem]:
 
 
 def _elbow_is_not_learned(data: Any) -> Iterator[Problem]:
-    if isinstance(data, dict) and data.get("elbow_joint") in (data.get("learned_joints") or []):
+    learned = data.get("learned_joints") if isinstance(data, dict) else None
+    elbow = data.get("elbow_joint") if isinstance(data, dict) else None
+    if isinstance(learned, list) and isinstance(elbow, str) and elbow in learned:
         yield Problem(("elbow_joint",), f"{data['elbow_joint']!r} is also a learned joint")
 
 

@@ -88,11 +88,12 @@ def _per_joint(metadata: Any) -> Iterator[Problem]:
     """Every joint has its learner, its normalization and its limits; the state signals are normalized."""
     if not isinstance(metadata, dict) or not isinstance(metadata.get("joints"), list):
         return
-    joints = metadata["joints"]
+    joints = [j for j in metadata["joints"] if isinstance(j, str)]
     learners = metadata.get("learners")
     if isinstance(learners, dict) and isinstance(learners.get("learners"), int) \
             and learners["learners"] != len(joints):
-        yield Problem(("learners", "learners"), f"{learners['learners']} learners for {len(joints)} joints")
+        yield Problem(("learners", "learners"),
+                      f"{learners['learners']} learners for {len(metadata['joints'])} joints")
     for key, needed in (("normalization", [*_STATE_SIGNALS, *joints]), ("joint_limits", joints)):
         table = metadata.get(key)
         if isinstance(table, dict):
@@ -100,8 +101,9 @@ def _per_joint(metadata: Any) -> Iterator[Problem]:
             if missing:
                 yield Problem((key,), f"lacks {', '.join(missing)}")
     errors = metadata.get("final_test_error")
-    if isinstance(errors, list) and len(errors) != len(joints):
-        yield Problem(("final_test_error",), f"has {len(errors)} entries for {len(joints)} joints")
+    if isinstance(errors, list) and len(errors) != len(metadata["joints"]):
+        yield Problem(("final_test_error",),
+                      f"has {len(errors)} entries for {len(metadata['joints'])} joints")
 
 
 def _config_rules(metadata: Any) -> Iterator[Problem]:
