@@ -3,9 +3,10 @@
 
 Times, per update of all three learned joints:
 
-* ``group``: the package's fast path, :class:`acrl_lfd.learners.ACRLGroup` (three learners in the same numpy
-  calls) fed by batch tile coding (:class:`acrl_lfd.tiles.HistoryCoder` for the history preset);
-* ``single``: three separate :class:`acrl_lfd.learners.ACRL` learners, each coded with ``TileCoder.active``;
+* ``group``: the package's fast path, :class:`acrl_lfd.learning.acrl.ACRLGroup` (three learners in the same
+  numpy calls) fed by batch tile coding (:class:`acrl_lfd.learning.tiles.HistoryCoder` for history presets);
+* ``single``: three separate :class:`acrl_lfd.learning.acrl.ACRL` learners (the algorithm as written), each
+  coded with ``TileCoder.active``;
 * ``reference``: a straightforward implementation written here: pure-Python tile coding in the tiles3 style
   (loops over lags, tilings and signals; the same bounded grid and hash) and dense numpy traces and weights.
 
@@ -33,9 +34,9 @@ try:
 except ImportError:  # run from a source checkout without the workspace sourced
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src" / "acrl_lfd" / "src"))
 
-from acrl_lfd.learners import ACRL, ACRLGroup
-from acrl_lfd.presets import load_preset
-from acrl_lfd.tiles import History, HistoryCoder, TileCoder
+from acrl_lfd.learning.acrl import ACRL, ACRLGroup
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.learning.tiles import History, HistoryCoder, TileCoder
 
 JOINTS = 3
 UPDATE_PERIOD = 0.04  # s, the learning update period

@@ -21,13 +21,21 @@ from pathlib import Path
 
 import numpy as np
 
+from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
-from acrl_lfd.dataset import load_dataset
-from acrl_lfd.features import Normalizer, arm_joint_limits, reward
-from acrl_lfd.plant import JointPlant
-from acrl_lfd.policy import Policy
-from acrl_lfd.presets import load_preset
-from acrl_lfd.training import Problem, build_problem, make_plant, play_policy, reactive_baseline, run_training
+from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.lfd.dataset import load_dataset
+from acrl_lfd.lfd.features import Normalizer, reward
+from acrl_lfd.lfd.offline_learning import (
+    Problem,
+    build_problem,
+    make_plant,
+    play_policy,
+    reactive_baseline,
+    run_training,
+)
+from acrl_lfd.lfd.plant import JointPlant
+from acrl_lfd.lfd.policy import Policy
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 

@@ -422,3 +422,25 @@ def test_repeat_chain_counts_every_occurrence():
         np.add.at(want, positions, values)
         np.testing.assert_allclose(got, want)
     assert repeat_chain(np.array([4, 1, 6]), marks) == []
+
+
+@pytest.mark.parametrize("preset", ["study1", "study2"])
+def test_the_plain_learner_and_a_group_of_one_take_the_same_actions(preset):
+    """ACRL (the algorithm as written) and ACRLGroup (the fast path) are one algorithm: same seed, same run"""
+    config = load_preset(preset)
+    coder = TileCoder(4, [(8, 4)], memory_size=509, hash_seed=1)
+    plain = ACRL.for_coder(config["acrl"], coder, seed=7)
+    group = ACRLGroup.for_coder(config["acrl"], coder, 1, seed=7)
+    states = list(_stream(coder, 400, 8))
+    plain.start(coder.active(states[0]))
+    group.start(coder.active(states[0]))
+    for k, s in enumerate(states[1:]):
+        if k % 2 == 0:  # an action persists for two updates, as in training
+            assert plain.act() == pytest.approx(float(group.act()[0]), abs=1e-12)
+        x = coder.active(s)
+        r = -abs(s[3] - 0.5)
+        assert plain.update(r, x) == pytest.approx(float(group.update([r], x)[0]), abs=1e-12)
+    assert plain.config() == {k: v for k, v in group.config().items() if k != "learners"}
+    for key, value in plain.state_dict().items():
+        np.testing.assert_allclose(group.state_dict()[key][0], value, atol=1e-12)
+    assert plain.num_traced == group.num_traced
