@@ -1,6 +1,7 @@
 # Learning presets (tile coder + learner parameters) from the thesis's two studies and its GVFs.
-# Loaded with acrl_lfd.presets.load_preset(name). Step sizes are numerators: the code divides them by the
-# number of active features m of the preset's tile coder (m = tilings x history + 1 bias).
+# Loaded with acrl_lfd.learning.presets.load_preset(name), which checks the whole file against
+# acrl_lfd.schemas. Step sizes are numerators: the code divides them by the number of active features m
+# of the preset's tile coder (m = tilings x history + 1 bias).
 #
 # tiles:   num_signals      normalized input signals per learner (each in [0, 1], clamped)
 #          levels           one entry per resolution level: tilings, and resolution (int, or one per signal)
