@@ -38,22 +38,18 @@ def package_config_path(package: str, filename: str) -> str:
     raise ConfigError([f"no such file (looked in {', '.join(candidates)})"], f"{package}/config/{filename}")
 
 
-def merge(
-    base: Mapping[str, Any], override: Mapping[str, Any] | None, source: str | None = None, where: str = ""
-) -> dict[str, Any]:
-    """``base`` with ``override`` merged in recursively; unknown keys are refused, naming ``source``."""
+def merge(base: Mapping[str, Any], override: Mapping[str, Any] | None) -> dict[str, Any]:
+    """``base`` with ``override`` merged in recursively (mappings key by key, anything else replaced).
+
+    Keys that ``base`` does not have are kept, so that the schema reports them as unknown together with
+    every other problem of the file.
+    """
     result = copy.deepcopy(dict(base))
-    unknown = []
     for key, value in (override or {}).items():
-        path = f"{where}.{key}" if where else str(key)
-        if key not in result:
-            unknown.append(f"{path}: unknown key (known: {', '.join(sorted(map(str, result)))})")
-        elif isinstance(result[key], dict) and isinstance(value, Mapping):
-            result[key] = merge(result[key], value, source, path)
+        if isinstance(result.get(key), dict) and isinstance(value, Mapping):
+            result[key] = merge(result[key], value)
         else:
             result[key] = copy.deepcopy(value)
-    if unknown:
-        raise ConfigError(unknown, source)
     return result
 
 
@@ -74,10 +70,10 @@ def load_config(
     config = read_yaml_mapping(default)
     source = default
     if path is not None:
-        config = merge(config, read_yaml_mapping(path), path)
+        config = merge(config, read_yaml_mapping(path))
         source = f"{path} (merged over {default})"
     if override:
         source += " with the command line's options"
-        config = merge(config, override, "the command line's options")
+        config = merge(config, override)
     check_config(filename, config, source)
     return config

@@ -185,7 +185,7 @@ def _electrodes_exist(data: Any) -> Iterator[Problem]:
     if not isinstance(sensors, dict) or not isinstance(sensors.get("emg_sensors"), int):
         return
     for index, sensor in enumerate(sensors.get("electrodes") or []):
-        if isinstance(sensor, int) and sensor > sensors["emg_sensors"]:
+        if isinstance(sensor, int) and sensors["emg_sensors"] < sensor <= 16:  # above 16: the schema says
             yield Problem(("sensors", "electrodes", index),
                           f"sensor {sensor} is not among the {sensors['emg_sensors']} emg_sensors")
 
