@@ -5,9 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acrl_lfd.config import load_config
+from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll
+from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.virtual_subject import VirtualSubject
+from bento_controller.config import load_arm_config
+from bento_controller.units import rad_s_per_unit, speed_to_units
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 
@@ -89,3 +92,33 @@ def test_same_seed_same_session_and_gain_scales_emg(configs):
     # The re-tuned control moves the elbow the same way on the other day.
     elbow = a.joint_names.index("elbow_flexion")
     assert np.abs(c.joint_positions[:, elbow] - a.joint_positions[:, elbow]).mean() < 0.05
+
+
+def test_the_subjects_arm_follows_the_drivers_command_semantics():
+    """VELOCITY: the limit at |v| (capped at max_velocity); 0 holds where it is, at the default speed."""
+    arm_config = load_arm_config(package_config_path("bento_controller", "bento_arm.yaml"))
+    elbow = arm_config.joint("elbow_flexion")
+    arm = SimulatedArm(arm_config, ["elbow_flexion", "hand"], {"elbow_flexion": 0.0, "hand": 0.5})
+    servo = arm.servos["elbow_flexion"]
+    unit = rad_s_per_unit(servo.table)
+    arm.command({"elbow_flexion": 0.5}, {}, now=0.0)
+    arm.advance(0.0, 0.0135)
+    assert servo.goal_position == elbow.max and servo.goal_speed == round(0.5 / unit)
+    assert arm.velocity("elbow_flexion") == pytest.approx(0.5, rel=0.02)
+    arm.command({"elbow_flexion": -50.0}, {}, now=0.02)
+    arm.advance(0.02, 0.0135)
+    assert servo.goal_position == elbow.min
+    assert servo.goal_speed == speed_to_units(elbow.max_velocity, unit, 1023)
+    arm.command({"elbow_flexion": 0.0}, {}, now=0.04)
+    arm.advance(0.04, 0.0135)
+    assert servo.goal_position == servo.present_position
+    assert servo.goal_speed == speed_to_units(elbow.default_speed, unit, 1023)
+    hand = arm_config.joint("hand")
+    arm.command({}, {"hand": 0.6}, now=0.06)
+    arm.advance(0.06, 0.0135)
+    assert arm.servos["hand"].goal_speed == speed_to_units(hand.default_speed, unit, 1023)
+    # a VELOCITY command older than the driver's watchdog is replaced by a hold
+    arm.command({"elbow_flexion": 0.5}, {}, now=1.0)
+    arm.advance(1.0 + arm_config.bus.watchdog_timeout + 0.01, 0.0135)
+    assert abs(servo.goal_position - servo.present_position) <= 1
+    assert servo.goal_speed == speed_to_units(elbow.default_speed, unit, 1023)

@@ -1,63 +1,84 @@
-"""A Bento joint of the virtual subject's arm: bento_controller's simulated MX servo, in joint units.
+"""The virtual subject's Bento: bento_controller's simulated MX servos, commanded by the driver's own code.
 
-The Bento driver runs its servos in joint mode. A VELOCITY command sets the goal to the joint limit in
-the command's direction at that speed (0 holds the present position); a POSITION command sets a goal at
-a given speed. This adapter issues exactly those register writes to ``bento_controller.servo_model``'s
-``SimulatedServo`` and reads its position back in radians, so the synthesized elbow moves the way the
-emulated arm does.
+The Bento driver turns every JointCommand into per-servo goals with ``bento_controller.commands``'s
+``CommandState`` (VELOCITY: the limit in the command's direction at |v|, 0 holds the present position;
+POSITION: the clamped target at the joint's default speed) and writes them to the servos every bus cycle.
+This arm submits its commands to the same ``CommandState`` and writes the goals it gives to
+``bento_controller.servo_model``'s ``SimulatedServo``, so the synthesized elbow moves exactly as the
+driver would move it, and a change of the driver's command semantics reaches the subject too.
 """
 
 from __future__ import annotations
 
-from bento_controller.config import JointConfig
+from typing import Mapping, Sequence
+
+from bento_controller import control_table
+from bento_controller.commands import POSITION, VELOCITY, CommandState
+from bento_controller.config import ArmConfig
 from bento_controller.servo_model import SimulatedServo
-from bento_controller.units import rad_s_per_unit, rad_to_ticks, speed_to_units, ticks_to_rad
+from bento_controller.units import rad_s_per_unit, rad_to_ticks, ticks_to_rad
 
 
-class JointServo:
-    """One joint of an arm configuration driven through a simulated servo."""
+class SimulatedArm:
+    """The joints ``names`` of an arm configuration on simulated servos, starting at ``start`` [rad].
 
-    def __init__(self, joint: JointConfig, position: float) -> None:
-        self.joint = joint
-        start = min(max(rad_to_ticks(position, joint.direction, joint.offset), joint.min), joint.max)
-        self.servo = SimulatedServo(
-            joint.model, servo_id=joint.id, min_position=joint.min, max_position=joint.max, position=start
+    Joints of the configuration that are not simulated report no position, so the command state never
+    gives them a goal.
+    """
+
+    def __init__(self, arm: ArmConfig, names: Sequence[str], start: Mapping[str, float]) -> None:
+        self.arm = arm
+        self.index = {name: k for k, name in enumerate(arm.names)}
+        self.servos: dict[str, SimulatedServo] = {}
+        for name in names:
+            joint = arm.joint(name)
+            ticks = min(max(rad_to_ticks(start[name], joint.direction, joint.offset), joint.min), joint.max)
+            servo = SimulatedServo(
+                joint.model, servo_id=joint.id, protocol=arm.bus.protocol, min_position=joint.min,
+                max_position=joint.max, position=ticks,
+            )
+            servo.set_torque(True)
+            self.servos[name] = servo
+        # The speed unit and goal-speed ceiling the driver's bus loop gives its command state.
+        reference = control_table.get_table(arm.joints[0].model, arm.bus.protocol)
+        max_units = (
+            control_table.P1_MAX_MOVING_SPEED
+            if arm.bus.protocol == control_table.PROTOCOL_1
+            else int(reference["velocity_limit"].default or control_table.P1_MAX_MOVING_SPEED)
         )
-        self.servo.set_torque(True)
-        self._unit = rad_s_per_unit(self.servo.table)
-        self._max_units = int(joint.max_velocity / self._unit)
-        self._velocity = 0.0
+        self.commands = CommandState(arm, rad_s_per_unit(reference), max_units, arm.bus.watchdog_timeout)
+        self._velocity = dict.fromkeys(self.servos, 0.0)
 
-    @property
-    def position(self) -> float:
+    def position(self, name: str) -> float:
         """Joint angle [rad] (the servo's continuous position, before encoder rounding)."""
-        return float(ticks_to_rad(self.servo.position, self.joint.direction, self.joint.offset))
+        joint = self.arm.joint(name)
+        return float(ticks_to_rad(self.servos[name].position, joint.direction, joint.offset))
 
-    @property
-    def velocity(self) -> float:
+    def velocity(self, name: str) -> float:
         """Joint velocity over the last advance [rad/s]."""
-        return self._velocity
+        return self._velocity[name]
 
-    def command_velocity(self, velocity: float) -> None:
-        """Move toward the limit in the direction of ``velocity`` at |velocity|; 0 holds."""
-        units = speed_to_units(velocity, self._unit, self._max_units)
-        if velocity == 0.0:
-            self.servo.set_goal(self.servo.present_position, self._max_units)
-            return
-        increasing = (velocity > 0) == (self.joint.direction > 0)
-        self.servo.set_goal(self.joint.max if increasing else self.joint.min, units)
+    def _present(self) -> list:
+        present: list = [None] * len(self.arm.names)
+        for name, servo in self.servos.items():
+            present[self.index[name]] = servo.present_position
+        return present
 
-    def command_position(self, goal: float, speed: float) -> None:
-        """Go to ``goal`` [rad] (clamped to the limits) at ``speed`` [rad/s]."""
-        ticks = min(
-            max(rad_to_ticks(goal, self.joint.direction, self.joint.offset), self.joint.min), self.joint.max
-        )
-        self.servo.set_goal(ticks, speed_to_units(speed, self._unit, self._max_units))
+    def command(self, velocities: Mapping[str, float], positions: Mapping[str, float], now: float) -> None:
+        """One JointCommand: VELOCITY [rad/s] for the joints in ``velocities``, POSITION [rad] for others."""
+        names = [*velocities, *positions]
+        modes = [VELOCITY] * len(velocities) + [POSITION] * len(positions)
+        values_v = [float(v) for v in velocities.values()] + [0.0] * len(positions)
+        values_p = [0.0] * len(velocities) + [float(p) for p in positions.values()]
+        self.commands.submit(names, modes, values_p, values_v, now, self._present())
 
-    def advance(self, dt: float) -> float:
-        """Move for ``dt`` seconds; returns the new joint angle [rad]."""
-        before = self.position
-        self.servo.advance(dt)
-        after = self.position
-        self._velocity = (after - before) / dt
-        return after
+    def advance(self, now: float, dt: float) -> None:
+        """Write the command state's goals to the servos, as a bus cycle does, then move them ``dt`` s."""
+        targets = self.commands.targets(now, self._present())
+        for name, servo in self.servos.items():
+            target = targets[self.index[name]]
+            if target is not None:
+                servo.set_goal(*target)
+            before = self.position(name)
+            servo.advance(dt)
+            self._velocity[name] = (self.position(name) - before) / dt

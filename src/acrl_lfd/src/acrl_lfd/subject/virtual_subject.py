@@ -26,7 +26,7 @@ import numpy as np
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import package_config_path
 from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll, roll_quaternion
-from acrl_lfd.subject.joint_servo import JointServo
+from acrl_lfd.subject.joint_servo import SimulatedArm
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
 from bento_controller.emg_config import load_mapping
@@ -231,10 +231,9 @@ class VirtualSubject:
         self.lfd = lfd_config
         self.mapping = DemonstrationMapping(lfd_config["demonstration"])
         self.elbow_joint = lfd_config["elbow_joint"]
-        arm_config = load_arm_config(package_config_path("bento_controller", lfd_config["arm_config"]))
-        self.arm = {j.name: j for j in arm_config.joints}
-        self.joint_names = [j.name for j in arm_config.joints]
-        missing = [j for j in (self.elbow_joint, *LEARNED_JOINTS) if j not in self.arm]
+        self.arm = load_arm_config(package_config_path("bento_controller", lfd_config["arm_config"]))
+        self.joint_names = list(self.arm.names)
+        missing = [j for j in (self.elbow_joint, *LEARNED_JOINTS) if j not in self.joint_names]
         if missing:
             raise ConfigError([f"has no joints {missing}"], lfd_config["arm_config"], "arm configuration")
         self.limits = arm_joint_limits(lfd_config["arm_config"], self.joint_names)
@@ -399,11 +398,10 @@ class VirtualSubject:
         electrodes = [sensor_ids.index(int(s)) for s in sensors["electrodes"]]
 
         start_angle = float(schedule.elbow(np.zeros(1))[0][0])
-        elbow = JointServo(self.arm[self.elbow_joint], start_angle)
-        distal_servos = [
-            JointServo(self.arm[name], float(targets[0, k])) for k, name in enumerate(LEARNED_JOINTS)
-        ]
-        distal_speed = [self.arm[name].default_speed for name in LEARNED_JOINTS]
+        elbow_name = self.elbow_joint
+        start = {name: float(targets[0, k]) for k, name in enumerate(LEARNED_JOINTS)}
+        start[elbow_name] = start_angle
+        arm = SimulatedArm(self.arm, [elbow_name, *LEARNED_JOINTS], start)
 
         dt = frame / emg_rate
         n_sensors = len(sensor_ids)
@@ -416,13 +414,12 @@ class VirtualSubject:
         distal_vel = np.empty_like(distal_out)
         command_period = 1.0 / arm_mapping.rate
         next_command = 0.0
-        command = 0.0
         mid = (np.arange(n_frames) + 0.5) * dt
         intent, intent_vel = schedule.elbow(mid)
         target_index = np.clip(np.searchsorted(target_t, mid, side="right") - 1, 0, len(target_t) - 1)
         row = np.zeros((frame, n_sensors))
         for k in range(n_frames):
-            drive = (intent_vel[k] + kp * (intent[k] - elbow.position)) / scale
+            drive = (intent_vel[k] + kp * (intent[k] - arm.position(elbow_name))) / scale
             drive = min(max(drive, -1.0), 1.0)
             std = rest_std.copy()
             if drive > deadband:
@@ -438,17 +435,15 @@ class VirtualSubject:
             quantized = np.round(row / lsb) * lsb
             emg[rows] = quantized
             arm_mapping.update(quantized[:, columns])
-            t_end = (k + 1) * dt
-            if t_end >= next_command:
-                command = float(
-                    arm_mapping.joint_velocities()[1][arm_mapping.joint_names.index(self.elbow_joint)]
-                )
+            now, t_end = k * dt, (k + 1) * dt
+            if t_end >= next_command:  # bento_trigno publishes its VELOCITY command at its rate
+                command = float(arm_mapping.joint_velocities()[1][arm_mapping.joint_names.index(elbow_name)])
+                arm.command({elbow_name: command}, {}, now)
                 next_command += command_period
-            elbow.command_velocity(command)
-            elbow_out[k] = elbow.advance(dt)
-            elbow_vel[k] = elbow.velocity
-            for j, servo in enumerate(distal_servos):
-                servo.command_position(targets[target_index[k], j], distal_speed[j])
-                distal_out[k, j] = servo.advance(dt)
-                distal_vel[k, j] = servo.velocity
+            # the record phase mirrors the training arm on the Bento's wrist and hand by POSITION commands
+            arm.command({}, {name: targets[target_index[k], j] for j, name in enumerate(LEARNED_JOINTS)}, now)
+            arm.advance(now, dt)
+            elbow_out[k], elbow_vel[k] = arm.position(elbow_name), arm.velocity(elbow_name)
+            for j, name in enumerate(LEARNED_JOINTS):
+                distal_out[k, j], distal_vel[k, j] = arm.position(name), arm.velocity(name)
         return emg, elbow_out, elbow_vel, distal_out, distal_vel
