@@ -1,10 +1,10 @@
 """The virtual subject's Bento: bento_controller's simulated MX servos, commanded by the driver's own code.
 
-The Bento driver turns every JointCommand into per-servo goals with ``bento_controller.commands``'s
+The Bento driver turns every JointCommand into per-servo goals with ``bento_controller.driver.commands``'s
 ``CommandState`` (VELOCITY: the limit in the command's direction at |v|, 0 holds the present position;
 POSITION: the clamped target at the joint's default speed) and writes them to the servos every bus cycle.
 This arm submits its commands to the same ``CommandState`` and writes the goals it gives to
-``bento_controller.servo_model``'s ``SimulatedServo``, so the synthesized elbow moves exactly as the
+``bento_controller.emulator.servo_model``'s ``SimulatedServo``, so the synthesized elbow moves exactly as the
 driver would move it, and a change of the driver's command semantics reaches the subject too.
 """
 
@@ -13,9 +13,9 @@ from __future__ import annotations
 from typing import Mapping, Sequence
 
 from bento_controller import control_table
-from bento_controller.commands import POSITION, VELOCITY, CommandState
 from bento_controller.config import ArmConfig
-from bento_controller.servo_model import SimulatedServo
+from bento_controller.driver.commands import POSITION, VELOCITY, CommandState
+from bento_controller.emulator.servo_model import SimulatedServo
 from bento_controller.units import rad_s_per_unit, rad_to_ticks, ticks_to_rad
 
 

@@ -3,9 +3,9 @@
 The subject curls the training arm: during elbow flexion the wrist supinates, the hand closes and the
 wrist flexes; during extension the wrist pronates, the hand opens and the wrist extends. Each curl varies
 in tempo, amplitude and posture. The subject drives the Bento's elbow with biceps/triceps EMG through the
-same proportional mapping the arm uses (``bento_controller.emg_mapping``): it knows roughly what effort
-gives what speed (feedforward) and corrects what it sees (feedback on the elbow angle). The Bento's wrist
-and hand mirror the training arm by position control, as in the record phase.
+same proportional mapping the arm uses (``bento_controller.mapping.emg_mapping``): it knows roughly what
+effort gives what speed (feedforward) and corrects what it sees (feedback on the elbow angle). The Bento's
+wrist and hand mirror the training arm by position control, as in the record phase.
 
 Everything is computed as numpy arrays (:class:`Session`); writing them as a bag is :mod:`acrl_lfd.bags`'s
 job. The output depends only on the configuration and the seed.
@@ -29,7 +29,7 @@ from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_
 from acrl_lfd.subject.joint_servo import SimulatedArm
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_controller.emg_config import load_mapping
+from bento_controller.mapping.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
