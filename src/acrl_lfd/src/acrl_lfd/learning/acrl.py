@@ -290,7 +290,7 @@ class ACRL:
             kwargs["seed"] = seed
         learner = cls(**kwargs)
         for key in ("w", "u_mu", "u_sigma"):
-            setattr(learner, key, weight_vector(arrays, key, learner.num_features))
+            getattr(learner, key)[:] = weight_vector(arrays, key, learner.num_features)
         return learner
 
 

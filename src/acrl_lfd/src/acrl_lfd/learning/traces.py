@@ -331,13 +331,13 @@ class SparseTraces:
 
     def add(self, x: np.ndarray, amounts: np.ndarray) -> None:
         """e_r <- e_r + amounts[r] x for the binary features ``x`` (a repeated index counts twice)."""
-        new = np.unique(x[self._slot[x] < 0])
+        features, counts = np.unique(x, return_counts=True)
+        new = features[self._slot[features] < 0]
         if new.size:
             self._slot[new] = self.ids.size + np.arange(new.size)
             self.ids = np.concatenate([self.ids, new])
             self.values = np.concatenate([self.values, np.zeros((self.rows, new.size))], axis=1)
-        for row, amount in enumerate(amounts):
-            np.add.at(self.values[row], self._slot[x], amount)
+        self.values[:, self._slot[features]] += np.outer(amounts, counts)
 
     def at(self, x: np.ndarray) -> np.ndarray:
         """The traces (rows, len(x)) at the features ``x``, zero where a feature carries none."""

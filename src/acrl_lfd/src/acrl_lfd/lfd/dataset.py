@@ -29,6 +29,7 @@ class Dataset:
     elbow_angle: np.ndarray  # (n,) [rad]
     elbow_velocity: np.ndarray  # (n,) [rad/s]
     targets: np.ndarray  # (n, joints) theta* [rad]
+    emg: dict[str, Any] = field(default_factory=dict)  # EmgDifferential settings the EMG was smoothed with
     sources: list[str] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
@@ -202,6 +203,7 @@ def load_dataset(
         elbow_angle=np.concatenate([p["elbow_angle"] for p in parts]),
         elbow_velocity=np.concatenate([p["elbow_velocity"] for p in parts]),
         targets=np.concatenate([p["targets"] for p in parts], axis=0),
+        emg=emg.settings(),
         sources=list(paths),
         notes=notes,
     )

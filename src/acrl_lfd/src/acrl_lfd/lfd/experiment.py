@@ -6,7 +6,6 @@ the tables and files :mod:`acrl_lfd.lfd.reporting`'s, the figures :mod:`acrl_lfd
 
 from __future__ import annotations
 
-import copy
 import os
 import sys
 import time
@@ -54,10 +53,6 @@ def train_and_report(
     preset_name = str(training["preset"])
     preset = load_preset(preset_name)
     metadata = {
-        "config": copy.deepcopy(config),
-        "emg": emg.settings(),
-        "normalization": normalizer.to_dict(),
-        "joint_limits": {j: list(limits[j]) for j in joints},
         "training_bags": [os.path.basename(p) for p in train_bags],
         "test_bag": None if test_bag is None else os.path.basename(test_bag),
     }

@@ -16,6 +16,7 @@ precomputed, the plant works in place on small arrays, and nothing is looked up 
 
 from __future__ import annotations
 
+import copy
 import math
 import multiprocessing
 import time
@@ -103,6 +104,15 @@ def build_problem(
     checkpoints = sorted(
         {0, total} | {round(total * (c + 1) / (n_checks + 1)) for c in range(max(n_checks, 0))}
     )
+    if test is not None and test.emg != train.emg:
+        raise ValueError("the training and test data were smoothed with other EMG settings")
+    # what a policy file needs to be used again, from what this problem is made of
+    recorded = {
+        "config": copy.deepcopy(dict(config)),
+        "emg": dict(train.emg),
+        "normalization": normalizer.to_dict(),
+        "joint_limits": {j: [float(v) for v in limits[j]] for j in joints},
+    }
     ranges = [normalizer.lo_hi(j) for j in joints]
     return Problem(
         preset_name=preset_name,
@@ -131,7 +141,7 @@ def build_problem(
             ),
         ),
         test_action=training["test_action"],
-        metadata=dict(metadata or {}),
+        metadata={**recorded, **(metadata or {})},
     )
 
 
