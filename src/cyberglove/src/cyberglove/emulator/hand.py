@@ -90,7 +90,7 @@ class SubjectHand(RecordedHand):
     @classmethod
     def synthesize(cls, names: Sequence[str], seed: int = 0) -> SubjectHand:
         from acrl_lfd.config import load_config
-        from acrl_lfd.subject import VirtualSubject
+        from acrl_lfd.subject.virtual_subject import VirtualSubject
 
         session = VirtualSubject(load_config("subject.yaml"), load_config("lfd.yaml")).synthesize(seed)
         columns = {n: session.glove[:, i].tolist() for i, n in enumerate(session.glove_names)}
