@@ -149,6 +149,24 @@ def test_tracker_counts_lost_frames_but_not_a_delivered_backlog() -> None:
     assert tracker.stamp(215 * FRAME) == pytest.approx(t + 215 * frame, abs=1e-3)
 
 
+def test_a_late_wake_up_after_lost_frames_does_not_shift_the_gap() -> None:
+    """The read that ends the wait for a gap can come late (the computer was busy): the least late
+    of the held reads measures the gap, so it is still a whole number of frames and exact."""
+    tracker = SHIPPED.tracker(RATE, FRAME)
+    t = 10.0
+    frame = FRAME / RATE
+    for k in range(100):
+        tracker.push(FRAME, t + (k + 1) * frame)
+    # Frames 100-139 were never sent. Four reads come on time and are held (40.5 ms < gap_confirm);
+    # the fifth, which ends the wait, comes 9 ms late (more than half a frame).
+    for k in range(141, 145):
+        assert tracker.push(FRAME, t + k * frame + 0.0002) == []
+    released = tracker.push(FRAME, t + 145 * frame + 0.009)
+    assert released[0] == (140 * FRAME, 40 * FRAME)
+    assert [first for first, _ in released] == [(140 + i) * FRAME for i in range(5)]
+    assert tracker.dropped == 40 * FRAME
+
+
 def test_a_backlog_trickling_in_faster_than_real_time_is_not_a_gap() -> None:
     tracker = SHIPPED.tracker(RATE, FRAME)
     frame = FRAME / RATE

@@ -210,13 +210,14 @@ class StreamTracker:
                 return []
             return self._release(self._session_gap())
         late = clock.residual(self.next_index + self.held, arrival)
-        self._late = late
+        # Delays only ever add to a read's lateness: the least late of the held reads measures the gap.
+        self._late = late if len(self._held) == 1 else min(self._late, late)
         if late <= self.gap_threshold:
             return self._release(0)
         span = arrival - self._held[0][1]
         if span < self.gap_confirm or (span < MAX_HOLD and self._catching_up(span)):
             return []
-        return self._release(self._missing(late))
+        return self._release(self._missing(self._late))
 
     def _catching_up(self, span: float) -> bool:
         """Late reads arriving faster than real time are a backlog being delivered, not a gap.
