@@ -5,12 +5,14 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs message_generation senso
 
 catkin_python_setup()
 
-add_message_files(FILES EmgFeatures.msg GvfPredictions.msg LearnerStep.msg)
+add_message_files(FILES EmgFeatures.msg GvfPredictions.msg LearnerStep.msg SceneState.msg VisionObject.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_msgs)
 
 catkin_install_python(PROGRAMS scripts/demo scripts/evaluate scripts/synthesize_demonstration scripts/train
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS nodes/vision_features nodes/camera_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -22,6 +22,9 @@
   <exec_depend>cyberglove</exec_depend>
   <exec_depend>genpy</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>cv_bridge</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>bento_common</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>
