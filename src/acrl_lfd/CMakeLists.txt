@@ -15,7 +15,9 @@ catkin_install_python(PROGRAMS scripts/demo scripts/evaluate scripts/synthesize_
 catkin_install_python(PROGRAMS nodes/vision_features nodes/camera_sim
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  add_rostest(test/vision_features.test)
 endif()

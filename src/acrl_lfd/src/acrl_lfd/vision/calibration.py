@@ -2,12 +2,12 @@
 
 Every labelled frame shows one object (or "none") on the task's plain background. The object's pixels
 are those far in colour from the background, which is read from each frame's border; frames labelled
-"none" show what the background alone gives each range. Of the object's pixels, those near its
-dominant hue (the hue histogram's peak, weighted by saturation) are its colour; shadows, highlights
-and printed features such as a smiley's eyes fall away. The range is the central ``coverage`` of
-their hue, saturation and value, widened by a margin; the pixel threshold sits between the fraction the range covers in the object's
-own frames and the most it covers in any other frame (geometric midpoint), so the decision is as far
-from both as it can be.
+"none" show what the background alone gives each range. Of the object's pixels, those near its dominant
+hue (the hue histogram's peak, weighted by saturation) are its colour; shadows, highlights and printed
+features such as a smiley's eyes fall away. The range is the central ``coverage`` of their hue,
+saturation and value, widened by a margin; the pixel threshold sits between the fraction the range
+covers in the object's own frames and the most it covers in any other frame (geometric midpoint), so the
+decision is as far from both as it can be.
 """
 
 from __future__ import annotations
