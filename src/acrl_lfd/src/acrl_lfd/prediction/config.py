@@ -1,0 +1,267 @@
+"""A GVF file: the state signals, where each comes from, and the GVFs that predict from them.
+
+Signals are of three kinds, by the message they come from:
+
+* ``joint_state``: a joint's ``position`` or ``velocity`` in a ``sensor_msgs/JointState`` topic (the
+  arm's ``/bento/joint_states``, the demonstrated ``/lfd/targets``);
+* ``object``: the object signal (``id``) of ``acrl_lfd/VisionObject`` (``/vision/object``);
+* ``emg_differential``: ``s_a - s_b`` of two Myo pods (``myo_ros/EmgArray``, numbered from 1), each
+  rectified and smoothed per sample as ``s = (1 - tau) s + tau |x|``.
+
+Each has a ``range`` mapped to [0, 1] for the tile coder (null: the joint's limits). A GVF names its
+cumulant (a signal, in its own units) and its state signals, and gives ``gamma`` per update or a
+``timescale`` in seconds (``gamma = 1 - update_period / timescale``).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+from typing import Any, Iterator, Mapping
+
+from bento_common.validation import Problem, check, read_yaml_mapping
+
+KINDS = ("joint_state", "object", "emg_differential")
+#: How predict scores a run when the file has no ``evaluation`` section: windows [s], the NRMSE under
+#: which a window counts as accurate, and how little of a return may be cut off by the recording's end.
+EVALUATION_DEFAULTS = {"window": 60.0, "accurate_nrmse": 0.3, "return_tolerance": 0.01}
+
+_RANGE = {
+    "anyOf": [{"type": "null"}, {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"}}],
+    "message": "{value!r} is not null or a [lo, hi] pair",
+}
+
+SCHEMA: dict = {
+    "type": "object",
+    "required": ["update_period", "preset", "signals", "gvfs"],
+    "additionalProperties": False,
+    "properties": {
+        "update_period": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 10.0},
+        "preset": {"type": "string", "minLength": 1},
+        "arm_config": {"type": "string", "minLength": 1},
+        "evaluation": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "window": {"type": "number", "exclusiveMinimum": 0.0},
+                "accurate_nrmse": {"type": "number", "exclusiveMinimum": 0.0},
+                "return_tolerance": {"type": "number", "exclusiveMinimum": 0.0, "exclusiveMaximum": 1.0},
+            },
+        },
+        "signals": {
+            "type": "object",
+            "minProperties": 1,
+            "additionalProperties": {
+                "type": "object",
+                "required": ["kind", "topic"],
+                "additionalProperties": False,
+                "properties": {
+                    "kind": {"enum": list(KINDS)},
+                    "topic": {
+                        "type": "string",
+                        "pattern": "^/",
+                        "message": "topic {value!r} must start with /",
+                    },
+                    "joint": {"type": "string", "minLength": 1},
+                    "field": {"enum": ["position", "velocity"]},
+                    "channels": {
+                        "type": "array",
+                        "minItems": 2,
+                        "maxItems": 2,
+                        "items": {"type": "integer", "minimum": 1, "maximum": 64},
+                    },
+                    "tau": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 1.0},
+                    "range": _RANGE,
+                },
+            },
+        },
+        "gvfs": {
+            "type": "array",
+            "minItems": 1,
+            "items": {
+                "type": "object",
+                "required": ["name", "cumulant", "lambda", "alpha", "signals"],
+                "additionalProperties": False,
+                "properties": {
+                    "name": {"type": "string", "minLength": 1},
+                    "cumulant": {"type": "string", "minLength": 1},
+                    "gamma": {"type": "number", "minimum": 0.0, "exclusiveMaximum": 1.0},
+                    "timescale": {"type": "number", "exclusiveMinimum": 0.0},
+                    "lambda": {"type": "number", "minimum": 0.0, "maximum": 1.0},
+                    "alpha": {"type": "number", "exclusiveMinimum": 0.0},
+                    "signals": {"type": "array", "minItems": 1, "items": {"type": "string"}},
+                },
+            },
+        },
+    },
+}
+
+
+def _signals(data: Any) -> dict:
+    signals = data.get("signals") if isinstance(data, dict) else None
+    return signals if isinstance(signals, dict) else {}
+
+
+def _gvfs(data: Any) -> Iterator[tuple]:
+    gvfs = data.get("gvfs") if isinstance(data, dict) else None
+    for index, gvf in enumerate(gvfs if isinstance(gvfs, list) else []):
+        if isinstance(gvf, dict):
+            yield index, gvf
+
+
+def _kind_fields(data: Any) -> Iterator[Problem]:
+    needs = {"joint_state": ("joint", "field"), "emg_differential": ("channels", "tau"), "object": ()}
+    for name, spec in _signals(data).items():
+        if not isinstance(spec, dict) or spec.get("kind") not in needs:
+            continue
+        for key in needs[spec["kind"]]:
+            if key not in spec:
+                yield Problem(("signals", name), f"a {spec['kind']} signal needs {key!r}")
+        if spec.get("range") is None and spec["kind"] != "joint_state" and "range" in spec:
+            yield Problem(
+                ("signals", name, "range"), "only joint_state signals can take the joint's limits (null)"
+            )
+        if "range" not in spec:
+            yield Problem(("signals", name), "missing 'range' (null: the joint's limits)")
+        pair = spec.get("range")
+        if (
+            isinstance(pair, list)
+            and len(pair) == 2
+            and all(isinstance(v, (int, float)) for v in pair)
+            and not pair[0] < pair[1]
+        ):
+            yield Problem(("signals", name, "range"), f"lo {pair[0]} is not below hi {pair[1]}")
+
+
+def _gvf_references(data: Any) -> Iterator[Problem]:
+    known = set(_signals(data))
+    seen: dict = {}
+    for index, gvf in _gvfs(data):
+        name = gvf.get("name")
+        if isinstance(name, str):
+            if name in seen:
+                yield Problem(
+                    ("gvfs", index, "name"), f"name {name!r} is used twice (also gvfs[{seen[name]}])"
+                )
+            seen.setdefault(name, index)
+        cumulant = gvf.get("cumulant")
+        if isinstance(cumulant, str) and cumulant not in known:
+            yield Problem(("gvfs", index, "cumulant"), f"no signal {cumulant!r}")
+        for k, signal in enumerate(gvf.get("signals") or []):
+            if isinstance(signal, str) and signal not in known:
+                yield Problem(("gvfs", index, "signals", k), f"no signal {signal!r}")
+        if ("gamma" in gvf) == ("timescale" in gvf):
+            yield Problem(("gvfs", index), "give exactly one of gamma and timescale")
+
+
+RULES = (_kind_fields, _gvf_references)
+
+
+@dataclass(frozen=True)
+class SignalSpec:
+    name: str
+    kind: str
+    topic: str
+    joint: str = ""
+    field: str = "position"
+    channels: tuple = ()
+    tau: float = 0.0
+    range: tuple | None = None  # None until resolved from the joint limits
+
+
+@dataclass(frozen=True)
+class GvfSpec:
+    name: str
+    cumulant: str
+    gamma: float
+    lambda_: float
+    alpha: float  # numerator: divided by the number of active features
+    signals: tuple
+
+    def group_key(self) -> tuple:
+        """GVFs with equal keys share one tile coder and one learner group."""
+        return (self.signals, self.gamma, self.lambda_, self.alpha)
+
+
+@dataclass(frozen=True)
+class HordeSpec:
+    update_period: float
+    preset: str
+    signals: dict  # name -> SignalSpec
+    gvfs: tuple
+    arm_config: str = "bento_arm.yaml"
+    evaluation: dict = field(default_factory=lambda: dict(EVALUATION_DEFAULTS))
+
+    def topics(self) -> dict:
+        """topic -> kind of every topic the signals read."""
+        return {s.topic: s.kind for s in self.signals.values()}
+
+    def without(self, signal: str, suffix: str | None = None) -> HordeSpec:
+        """This Horde plus a copy, named ``<name>/no_<signal>``, of every GVF that uses ``signal``."""
+        if signal not in self.signals:
+            raise KeyError(f"no signal {signal!r}; known: {', '.join(self.signals)}")
+        suffix = suffix or f"/no_{signal}"
+        extra = [
+            replace(g, name=g.name + suffix, signals=tuple(s for s in g.signals if s != signal))
+            for g in self.gvfs
+            if signal in g.signals and len(g.signals) > 1
+        ]
+        return replace(self, gvfs=(*self.gvfs, *extra))
+
+
+def parse_horde_spec(
+    data: Mapping[str, Any], source: str | None = None, joint_limits: Mapping[str, tuple] | None = None
+) -> HordeSpec:
+    """A checked :class:`HordeSpec`; ``range: null`` signals take ``joint_limits[joint]``."""
+    check(data, SCHEMA, RULES, source=source, what="GVF configuration")
+    period = float(data["update_period"])
+    signals = {}
+    for name, s in data["signals"].items():
+        rng = s.get("range")
+        if rng is None:
+            if joint_limits is None or s["joint"] not in joint_limits:
+                raise ValueError(
+                    f"{source or 'GVF configuration'}: signals.{name}: range null needs the limits "
+                    f"of joint {s['joint']!r}"
+                )
+            rng = joint_limits[s["joint"]]
+        signals[name] = SignalSpec(
+            name,
+            s["kind"],
+            s["topic"],
+            s.get("joint", ""),
+            s.get("field", "position"),
+            tuple(int(c) for c in s.get("channels", ())),
+            float(s.get("tau", 0.0)),
+            (float(rng[0]), float(rng[1])),
+        )
+    gvfs = []
+    for g in data["gvfs"]:
+        gamma = float(g["gamma"]) if "gamma" in g else 1.0 - period / float(g["timescale"])
+        if not 0.0 <= gamma < 1.0:
+            raise ValueError(
+                f"{source or 'GVF configuration'}: gvf {g['name']!r}: timescale {g['timescale']} s "
+                f"is shorter than the update period {period} s"
+            )
+        gvfs.append(
+            GvfSpec(
+                g["name"], g["cumulant"], gamma, float(g["lambda"]), float(g["alpha"]), tuple(g["signals"])
+            )
+        )
+    evaluation = {**EVALUATION_DEFAULTS, **(data.get("evaluation") or {})}
+    return HordeSpec(
+        period, data["preset"], signals, tuple(gvfs), data.get("arm_config", "bento_arm.yaml"), evaluation
+    )
+
+
+def load_horde_spec(path: str | os.PathLike, joint_limits: Mapping[str, tuple] | None = None) -> HordeSpec:
+    """The GVF file at ``path``; ``range: null`` takes ``joint_limits`` or the arm file's limits."""
+    data = read_yaml_mapping(path, "GVF configuration")
+    if joint_limits is None and any(
+        isinstance(s, dict) and s.get("range", 0) is None for s in (data.get("signals") or {}).values()
+    ):
+        from acrl_lfd.arm import arm_joint_limits
+
+        joints = [s.get("joint") for s in data["signals"].values() if isinstance(s, dict) and s.get("joint")]
+        joint_limits = arm_joint_limits(str(data.get("arm_config", "bento_arm.yaml")), sorted(set(joints)))
+    return parse_horde_spec(data, str(path), joint_limits)
