@@ -12,7 +12,7 @@ catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_ms
 
 catkin_install_python(PROGRAMS scripts/demo scripts/evaluate scripts/synthesize_demonstration scripts/train
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS nodes/vision_features nodes/camera_sim
+catkin_install_python(PROGRAMS nodes/vision_features nodes/camera_sim nodes/gvf
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -34,7 +34,7 @@ myo:                                # the Myo armband on the residual limb: raw 
   rate: 200.0                       # [Hz]
   pods: 8
   sources: {3: 1, 8: 3}             # pod: the subject's EMG sensor it picks up (biceps 1, triceps 3)
-  volts_per_count: 5.0e-6           # [V per raw count]; counts are clipped to -128..127
+  volts_per_count: 1.5e-5           # [V per raw count]; counts are clipped to -128..127
   crosstalk: 0.15                   # every other pod: this share of the mean of the source pods
   noise: 1.0                        # electrode noise of every pod [counts std]
 

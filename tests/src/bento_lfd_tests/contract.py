@@ -11,7 +11,7 @@ import math
 import rospy
 from std_msgs.msg import Header
 
-from acrl_lfd.msg import EmgFeatures, GvfPredictions, LearnerStep
+from acrl_lfd.msg import EmgFeatures, GvfPredictions, LearnerStep, SceneState, VisionObject
 from bento_controller.msg import EmgProcessed, JointCommand, MotorState, MotorStateArray
 from delsys_trigno.msg import AuxBatch, EmgBatch
 from myo_ros.msg import EmgArray, MyoArm
@@ -28,6 +28,8 @@ RELAY_NODES = {
     "acrl_lfd/LearnerStep": "relay_learner_step",
     "acrl_lfd/GvfPredictions": "relay_gvf_predictions",
     "acrl_lfd/EmgFeatures": "relay_emg_features",
+    "acrl_lfd/VisionObject": "relay_vision_object",
+    "acrl_lfd/SceneState": "relay_scene_state",
 }
 
 
@@ -78,6 +80,11 @@ def sample_messages() -> dict:
             header=_header(9), name=["biceps_mav", "triceps_mav", "biceps_minus_triceps"],
             value=[0.004, 0.001, 0.003], normalized=[0.4, 0.1, 0.65],
         ),
+        "acrl_lfd/VisionObject": VisionObject(
+            header=_header(11), object="red_sponge", id=2, name=["blue_ball", "red_sponge", "yellow_ball"],
+            fraction=[0.001, 0.125, 0.0],
+        ),
+        "acrl_lfd/SceneState": SceneState(header=_header(12), object="yellow_ball", id=3, approach=0.75),
     }
 
 
