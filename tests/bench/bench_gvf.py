@@ -43,7 +43,9 @@ def spec_with(count: int):
     with open(CONFIG) as f:
         data = yaml.safe_load(f)
     gvfs = data["gvfs"]
-    data["gvfs"] = [dict(gvfs[k % len(gvfs)], name=f"{gvfs[k % len(gvfs)]['name']}_{k}") for k in range(count)]
+    data["gvfs"] = [
+        dict(gvfs[k % len(gvfs)], name=f"{gvfs[k % len(gvfs)]['name']}_{k}") for k in range(count)
+    ]
     limits = {s.joint: s.range for s in base.signals.values() if s.joint}
     return parse_horde_spec(data, str(CONFIG), limits)
 
@@ -59,10 +61,16 @@ def run(count: int, steps: int) -> tuple:
         t = k * period
         phase = 2 * np.pi * t / 6.0
         obj = 1 + (int(t // 6.0) % 3)
-        board.on_joint_state("/bento/joint_states", t, ["elbow_flexion"], [0.2 + 0.4 * np.sin(phase)],
-                             [0.4 * np.cos(phase)])
-        board.on_joint_state("/lfd/targets", t, list(TARGETS),
-                             [0.3 * obj * np.sin(phase), 0.2 * np.sin(phase + 1), 0.5 + 0.4 * np.sin(phase)], [])
+        board.on_joint_state(
+            "/bento/joint_states", t, ["elbow_flexion"], [0.2 + 0.4 * np.sin(phase)], [0.4 * np.cos(phase)]
+        )
+        board.on_joint_state(
+            "/lfd/targets",
+            t,
+            list(TARGETS),
+            [0.3 * obj * np.sin(phase), 0.2 * np.sin(phase + 1), 0.5 + 0.4 * np.sin(phase)],
+            [],
+        )
         board.on_object("/vision/object", t, obj)
         board.on_emg("/myo_emg", t, rng.normal(0, 20, (2, 8)))
         start = time.perf_counter()
@@ -70,7 +78,7 @@ def run(count: int, steps: int) -> tuple:
         horde.normalized()
         times[k] = time.perf_counter() - start
     groups = len(horde.groups)
-    return times[steps // 10:], groups  # the first tenth warms up the traces
+    return times[steps // 10 :], groups  # the first tenth warms up the traces
 
 
 def main() -> int:
@@ -83,10 +91,12 @@ def main() -> int:
         steps = args.steps if count <= 100 else max(300, args.steps // 4)
         times, groups = run(count, steps)
         ms = times * 1e3
-        print(f"{count:5d} GVFs ({groups} coding/update): median {np.median(ms):.2f} ms, "
-              f"p99 {np.percentile(ms, 99):.2f} ms, max {ms.max():.2f} ms per update "
-              f"= {100 * np.median(times) / BUDGET:.1f}% of the budget (median), "
-              f"{1e3 * np.median(times) / count:.3f} ms per GVF")
+        print(
+            f"{count:5d} GVFs ({groups} coding/update): median {np.median(ms):.2f} ms, "
+            f"p99 {np.percentile(ms, 99):.2f} ms, max {ms.max():.2f} ms per update "
+            f"= {100 * np.median(times) / BUDGET:.1f}% of the budget (median), "
+            f"{1e3 * np.median(times) / count:.3f} ms per GVF"
+        )
     return 0
 
 

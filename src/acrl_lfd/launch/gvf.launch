@@ -8,7 +8,7 @@
        bag's own /vision/object answers are moved to /recorded/vision/object.
        Without sim, the nodes read the live topics (remap the camera with image:=...). -->
   <arg name="sim" default="false"/>
-  <arg name="bag" default="$(find bento_lfd_tests)/bags/objects_train.bag" doc="session played with sim:=true"/>
+  <arg name="bag" default="$(find acrl_lfd)/../../tests/bags/objects_train.bag" doc="session played with sim:=true"/>
   <arg name="rate" default="1.0" doc="playback speed factor with sim:=true"/>
   <arg name="start" default="0.0" doc="start this many seconds into the bag"/>
   <arg name="image" default="/camera/image_raw" doc="the camera's sensor_msgs/Image topic"/>

@@ -33,7 +33,9 @@ class TestGvfLaunch(unittest.TestCase):
         cls.start = first.header.stamp.to_sec()
         cls.predictions.wait_for(
             lambda m: m and m[-1].header.stamp.to_sec() > cls.start + LISTEN,
-            f"{LISTEN:.0f} s of predictions", LISTEN * 4 + 60.0)
+            f"{LISTEN:.0f} s of predictions",
+            LISTEN * 4 + 60.0,
+        )
 
     def test_predictions_carry_every_gvf_with_its_discount(self) -> None:
         msg = self.predictions.items()[-1]
@@ -51,8 +53,11 @@ class TestGvfLaunch(unittest.TestCase):
 
     def test_live_frames_are_classified_as_in_the_recording(self) -> None:
         recorded = {m.header.stamp.to_nsec(): m.object for m in self.recorded.items()}
-        matched = [(m.object, recorded[m.header.stamp.to_nsec()]) for m in self.live.items()
-                   if m.header.stamp.to_nsec() in recorded]
+        matched = [
+            (m.object, recorded[m.header.stamp.to_nsec()])
+            for m in self.live.items()
+            if m.header.stamp.to_nsec() in recorded
+        ]
         self.assertGreater(len(matched), 100)
         self.assertEqual([pair for pair in matched if pair[0] != pair[1]], [])
         self.assertEqual({live for live, _ in matched}, {"none", "blue_ball", "red_sponge", "yellow_ball"})
@@ -71,9 +76,12 @@ class TestGvfLaunch(unittest.TestCase):
         scored = grid < grid[-1] - 5.0  # the last 5 s lack their future
         at = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, len(t) - 1)
         error = p[at][scored] - truth[scored]
-        nrmse = np.sqrt((error ** 2).mean(axis=0)) / truth[scored].std(axis=0)
-        rospy.loginfo("gvf_launch_test: NRMSE over %.0f s of the held-out session: %s", grid[-1] - grid[0],
-                      dict(zip(TARGETS, nrmse.round(3))))
+        nrmse = np.sqrt((error**2).mean(axis=0)) / truth[scored].std(axis=0)
+        rospy.loginfo(
+            "gvf_launch_test: NRMSE over %.0f s of the held-out session: %s",
+            grid[-1] - grid[0],
+            dict(zip(TARGETS, nrmse.round(3))),
+        )
         self.assertTrue((nrmse < NRMSE_BOUND).all(), f"NRMSE {nrmse} not all under {NRMSE_BOUND}")
 
 

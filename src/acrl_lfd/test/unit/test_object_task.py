@@ -22,9 +22,13 @@ from bento_common.validation import ConfigError, read_yaml_mapping  # noqa: E402
 
 pytestmark = pytest.mark.ros
 OBJECTS = ["blue_ball", "red_sponge", "yellow_ball"]
-TYPES = {"/myo_emg": "myo_ros/EmgArray", "/bento/joint_states": "sensor_msgs/JointState",
-         "/lfd/targets": "sensor_msgs/JointState", "/camera_sim/scene": "acrl_lfd/SceneState",
-         "/vision/object": "acrl_lfd/VisionObject"}
+TYPES = {
+    "/myo_emg": "myo_ros/EmgArray",
+    "/bento/joint_states": "sensor_msgs/JointState",
+    "/lfd/targets": "sensor_msgs/JointState",
+    "/camera_sim/scene": "acrl_lfd/SceneState",
+    "/vision/object": "acrl_lfd/VisionObject",
+}
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +51,14 @@ def session(subject):
 def bag_path(tmp_path_factory, session, task):
     path = str(tmp_path_factory.mktemp("objects") / "objects.bag")
     scene = CameraScene.from_file(width=160, height=120)
-    result = write_object_session(session, path, task["topics"], scene,
-                                  load_vision_config(package_config_path("acrl_lfd", "vision.yaml")), 5)
+    result = write_object_session(
+        session,
+        path,
+        task["topics"],
+        scene,
+        load_vision_config(package_config_path("acrl_lfd", "vision.yaml")),
+        5,
+    )
     assert result["misclassified"] == 0
     return path
 
@@ -69,7 +79,7 @@ def test_trials_come_in_blocks_that_show_every_object_once(session):
     objects = session.trial_objects
     assert len(objects) >= 6
     for k in range(0, len(objects) - 2, 3):
-        assert sorted(objects[k:k + 3]) == OBJECTS
+        assert sorted(objects[k : k + 3]) == OBJECTS
 
 
 def test_the_grasp_posture_depends_on_the_object(session, subject, task):
@@ -95,7 +105,9 @@ def test_the_camera_sees_the_object_from_before_the_reach_to_the_end_of_the_retu
         start, period = schedule.starts[i], schedule.periods[i]
         if start + period > t[-1]:
             break
-        assert (objects[(t >= start - before + 0.01) & (t < start + (f_flex + f_top + f_ext) * period)] == obj).all()
+        assert (
+            objects[(t >= start - before + 0.01) & (t < start + (f_flex + f_top + f_ext) * period)] == obj
+        ).all()
         rest = (t >= start + (f_flex + f_top + f_ext) * period) & (t < start + period - before)
         assert rest.any() and (objects[rest] == "none").all()
     assert session.scene_approach.min() == 0.0 and session.scene_approach.max() > 0.9
@@ -132,8 +144,19 @@ def test_predict_learns_over_the_bag_and_writes_its_scores(bag_path, tmp_path, c
     path = tmp_path / "gvf.yaml"
     path.write_text(yaml.safe_dump(config))
     out = tmp_path / "out"
-    code = predict.main([bag_path, "--config", str(path), "--without", "object", "--out", str(out),
-                         "--save-weights", str(tmp_path / "w")])
+    code = predict.main(
+        [
+            bag_path,
+            "--config",
+            str(path),
+            "--without",
+            "object",
+            "--out",
+            str(out),
+            "--save-weights",
+            str(tmp_path / "w"),
+        ]
+    )
     assert code == 0
     text = capsys.readouterr().out
     assert "wrist_rotation/no_object" in text and "accurate after" in text

@@ -44,7 +44,9 @@ def test_every_frame_of_the_test_session_is_classified_as_what_it_shows(recordin
     for state in scene:
         detection = detector.detect(camera.render(state.object, state.approach, rng), "rgb8")
         if detection.object != state.object or detection.id != state.id:
-            wrong.append((state.header.stamp.to_sec(), state.object, round(state.approach, 2), detection.object))
+            wrong.append(
+                (state.header.stamp.to_sec(), state.object, round(state.approach, 2), detection.object)
+            )
     assert wrong == []
 
 
