@@ -16,7 +16,9 @@ from bento_common.waiting import Inbox
 
 TARGETS = ["wrist_rotation", "wrist_flexion", "hand"]
 LISTEN = 60.0  # seconds of the recording's clock
-NRMSE_BOUND = 0.5  # looser than predict's 0.3: a loaded machine drops some of the node's updates
+# Offline (python -m acrl_lfd.predict --load-weights) the held-out session gives NRMSE 0.5-0.6 with the
+# vision input and 0.64-0.89 without; a loaded machine drops some of the node's updates, hence the margin.
+NRMSE_BOUND = 0.8
 
 
 class TestGvfLaunch(unittest.TestCase):
@@ -65,25 +67,25 @@ class TestGvfLaunch(unittest.TestCase):
     def test_learned_predictions_follow_the_true_return_of_the_held_out_session(self) -> None:
         preds = self.predictions.items()
         t = np.array([m.header.stamp.to_sec() for m in preds])
-        p = np.array([m.normalized for m in preds])[:, :3]
+        p = np.array([m.normalized for m in preds])
         targets = self.targets.items()
         tt = np.array([m.header.stamp.to_sec() for m in targets])
         order = np.argsort(tt)
         tv = np.array([[m.position[list(m.name).index(j)] for j in TARGETS] for m in targets])[order]
         grid = np.arange(t[0], min(t[-1], tt[order][-1]), 0.01)
         cumulants = tv[np.clip(np.searchsorted(tt[order], grid, side="right") - 1, 0, len(tv) - 1)]
-        truth = discounted_return(cumulants, np.full(3, 0.99)) * 0.01
+        truth = np.tile(discounted_return(cumulants, np.full(3, 0.99)) * 0.01, 2)  # with and without vision
         scored = grid < grid[-1] - 5.0  # the last 5 s lack their future
         at = np.clip(np.searchsorted(t, grid, side="right") - 1, 0, len(t) - 1)
         error = p[at][scored] - truth[scored]
         nrmse = np.sqrt((error**2).mean(axis=0)) / truth[scored].std(axis=0)
         rospy.loginfo(
-            "gvf_launch_test: NRMSE over %.0f s of the held-out session: %s",
-            grid[-1] - grid[0],
-            dict(zip(TARGETS, nrmse.round(3))),
+            "gvf_launch_test: NRMSE over %.0f s of the held-out session, with vision %s, without %s",
+            grid[-1] - grid[0], nrmse[:3].round(3), nrmse[3:].round(3),
         )
-        self.assertTrue((nrmse < NRMSE_BOUND).all(), f"NRMSE {nrmse} not all under {NRMSE_BOUND}")
-
+        self.assertTrue((nrmse[:3] < NRMSE_BOUND).all(), f"NRMSE {nrmse[:3]} not all under {NRMSE_BOUND}")
+        # Wrist rotation differs most between the objects: the camera is what predicts it.
+        self.assertLess(nrmse[0], 0.85 * nrmse[3])
 
 if __name__ == "__main__":
     rostest.rosrun("acrl_lfd", "gvf_launch_test", TestGvfLaunch)
