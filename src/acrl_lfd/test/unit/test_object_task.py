@@ -38,7 +38,7 @@ def task():
 
 @pytest.fixture(scope="module")
 def subject(task):
-    override = {**task["subject"], "session": {**task["subject"]["session"], "duration": 40.0, "seed": 5}}
+    override = {**task["subject"], "session": {**task["subject"]["session"], "duration": 30.0, "seed": 5}}
     return ObjectTaskSubject(load_config("subject.yaml", override=override), load_config("lfd.yaml"), task)
 
 
@@ -134,7 +134,7 @@ def test_the_bag_holds_every_stream_and_is_readable_by_rosbags(bag_path, session
     assert counts["/myo_emg"] == len(session.myo_time)
     assert counts["/camera_sim/scene"] == counts["/vision/object"] == len(session.scene_time)
     assert counts["/lfd/targets"] == len(session.session.target_times)
-    assert os.path.getsize(bag_path) < 40.0 * 12_000  # about 12 kB a second
+    assert os.path.getsize(bag_path) < 30.0 * 12_000  # about 12 kB a second
 
 
 def test_predict_learns_over_the_bag_and_writes_its_scores(bag_path, tmp_path, capsys):
