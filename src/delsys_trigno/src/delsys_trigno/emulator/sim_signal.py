@@ -15,26 +15,16 @@ from typing import Dict, Iterable, Mapping
 import numpy as np
 from scipy import signal as sps
 
+from bento_common.validation import read_yaml_mapping
+from delsys_trigno.config import preset_path
 from delsys_trigno.protocol import EMG_RANGE_VOLTS, SENSOR_COUNT
 
 AuxBlock = Dict[
     str, np.ndarray
 ]  # "acc" (n,16,3) g, "gyro" (n,16,3) deg/s, "mag" (n,16,3) uT, "quat" (n,16,4)
 
-DEFAULTS = {
-    "band_hz": [20.0, 450.0],
-    "filter_order": 4,
-    "rest_rms": 5.0e-6,
-    "active_rms": 3.0e-3,
-    "activation": {},
-    "profile": [],
-    "profile_period": 0.0,
-    "acc_noise": 0.005,
-    "gyro_noise": 0.5,
-    "mag_field": [20.0, 0.0, -40.0],
-    "roll": {"sensors": [], "amplitude_deg": 0.0, "period": 4.0, "offset_deg": 0.0},
-    "seed": 0,
-}
+# The synthetic signal's defaults are those of the shipped emulator preset (one home for them).
+DEFAULTS = read_yaml_mapping(preset_path("trigno_sim.yaml"), "trigno_sim preset")["synthetic"]
 
 
 def _levels(mapping: Mapping) -> dict[int, float]:
@@ -138,6 +128,10 @@ class SyntheticSignal:
         return angle, rate
 
     # -- blocks --------------------------------------------------------------------------------
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        """Continue at these sample indices: the base station acquired on while nobody was connected."""
+        self._emg_index = int(emg_index)
+
     def emg(self, n: int) -> np.ndarray:
         t = self._emg_index / self.emg_rate
         self._emg_index += n
@@ -190,6 +184,9 @@ class FileSignal(SyntheticSignal):
         self._emg = np.zeros((len(emg), SENSOR_COUNT))
         self._emg[:, : emg.shape[1]] = np.clip(emg, -EMG_RANGE_VOLTS, EMG_RANGE_VOLTS)
         self._aux_index = 0
+
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        self._emg_index, self._aux_index = int(emg_index), int(aux_index)
 
     def emg(self, n: int) -> np.ndarray:
         rows = np.arange(self._emg_index, self._emg_index + n) % len(self._emg)
@@ -249,6 +246,9 @@ class CounterSignal:
 
     def set_roll(self, sensor: int, radians: float | None) -> None:
         return None
+
+    def seek(self, emg_index: int, aux_index: int) -> None:
+        self._emg_index, self._aux_index = int(emg_index), int(aux_index)
 
     def emg(self, n: int) -> np.ndarray:
         idx = np.arange(self._emg_index, self._emg_index + n)
