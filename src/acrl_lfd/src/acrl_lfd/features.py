@@ -17,7 +17,7 @@ import numpy as np
 
 from acrl_lfd.config import ConfigError, package_config_path, value_range
 from bento_controller.config import load_arm_config
-from bento_controller.emg_mapping import make_filter
+from bento_controller.mapping.emg_mapping import make_filter
 from bento_controller.units import ticks_to_rad
 
 #: The order of the signals in a learner's state vector.

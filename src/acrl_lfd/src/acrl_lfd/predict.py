@@ -22,9 +22,9 @@ import time
 
 import numpy as np
 
+from acrl_lfd.bags import BagError
 from acrl_lfd.config import package_config_path
 from acrl_lfd.files import atomic_output
-from acrl_lfd.lfd.bags import BagError
 from acrl_lfd.prediction.config import load_horde_spec
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.plots import nrmse_figure, prediction_figure

@@ -10,7 +10,7 @@ emulated arm does.
 from __future__ import annotations
 
 from bento_controller.config import JointConfig
-from bento_controller.servo_model import SimulatedServo
+from bento_controller.emulator.servo_model import SimulatedServo
 from bento_controller.units import rad_s_per_unit, rad_to_ticks, speed_to_units, ticks_to_rad
 
 

@@ -28,7 +28,7 @@ from acrl_lfd.demonstration import DemonstrationMapping, quaternion_roll, roll_q
 from acrl_lfd.features import arm_joint_limits
 from acrl_lfd.servo import JointServo
 from bento_controller.config import load_arm_config
-from bento_controller.emg_config import load_mapping
+from bento_controller.mapping.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
@@ -247,9 +247,7 @@ class VirtualSubject:
         duration = number(session["duration"], "session.duration", positive=True)
         seed = int(session["seed"] if seed is None else seed)
         rng = np.random.default_rng(seed)
-        schedule = Schedule(
-            cfg["task"], duration, number(session["lead_in"], "session.lead_in", nonnegative=True), rng
-        )
+        schedule = self._schedule(duration, rng)
         sensors, noise = cfg["sensors"], cfg["noise"]
 
         # Training-wrist orientation (Trigno AUX, orientation mode) and the glove.
@@ -350,6 +348,11 @@ class VirtualSubject:
             joint_velocities=velocities,
             truth=truth,
         )
+
+    def _schedule(self, duration: float, rng: np.random.Generator) -> Schedule:
+        """The session's trials; a task whose trials differ (acrl_lfd.object_task) overrides this."""
+        lead_in = number(self.config["session"]["lead_in"], "session.lead_in", nonnegative=True)
+        return Schedule(self.config["task"], duration, lead_in, rng)
 
     def _control_loop(
         self,

@@ -18,8 +18,8 @@ import time
 
 from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.emulator.camera import CameraScene
-from acrl_lfd.subject.object_recording import write_object_session
-from acrl_lfd.subject.object_task import ObjectTaskSubject, check_task
+from acrl_lfd.object_recording import write_object_session
+from acrl_lfd.object_task import ObjectTaskSubject, check_task
 from acrl_lfd.vision.config import load_vision_config
 from bento_common.validation import read_yaml_mapping
 

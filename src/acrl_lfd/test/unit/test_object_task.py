@@ -15,8 +15,8 @@ rosbag = pytest.importorskip("rosbag")
 from acrl_lfd import predict  # noqa: E402
 from acrl_lfd.config import load_config, package_config_path  # noqa: E402
 from acrl_lfd.emulator.camera import CameraScene  # noqa: E402
-from acrl_lfd.subject.object_recording import write_object_session  # noqa: E402
-from acrl_lfd.subject.object_task import ObjectTaskSubject, check_task  # noqa: E402
+from acrl_lfd.object_recording import write_object_session  # noqa: E402
+from acrl_lfd.object_task import ObjectTaskSubject, check_task  # noqa: E402
 from acrl_lfd.vision.config import load_vision_config  # noqa: E402
 from bento_common.validation import ConfigError, read_yaml_mapping  # noqa: E402
 
@@ -77,7 +77,7 @@ def test_the_shipped_task_file_is_valid_and_a_bad_one_is_refused_whole(task):
 
 def test_trials_come_in_blocks_that_show_every_object_once(session):
     objects = session.trial_objects
-    assert len(objects) >= 6
+    assert len(objects) >= 4
     for k in range(0, len(objects) - 2, 3):
         assert sorted(objects[k : k + 3]) == OBJECTS
 

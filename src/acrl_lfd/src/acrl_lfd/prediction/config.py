@@ -260,7 +260,7 @@ def load_horde_spec(path: str | os.PathLike, joint_limits: Mapping[str, tuple] |
     if joint_limits is None and any(
         isinstance(s, dict) and s.get("range", 0) is None for s in (data.get("signals") or {}).values()
     ):
-        from acrl_lfd.arm import arm_joint_limits
+        from acrl_lfd.features import arm_joint_limits
 
         joints = [s.get("joint") for s in data["signals"].values() if isinstance(s, dict) and s.get("joint")]
         joint_limits = arm_joint_limits(str(data.get("arm_config", "bento_arm.yaml")), sorted(set(joints)))

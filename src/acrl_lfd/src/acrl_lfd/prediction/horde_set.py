@@ -1,8 +1,8 @@
 """The GVFs of a file as Hordes: one per set of state signals and parameters, stepped together.
 
 GVFs that read the same signals with the same gamma, lambda and alpha are one
-:class:`~acrl_lfd.learning.td.Horde` (one tile coding per update for all of them, one
-:class:`~acrl_lfd.learning.td.TDLambdaGroup`); the tile coder is the preset's with its ``num_signals``
+:class:`~acrl_lfd.gvf.Horde` (one tile coding per update for all of them, one
+:class:`~acrl_lfd.learners.TDLambdaGroup`); the tile coder is the preset's with its ``num_signals``
 set to the group's. Weights are saved as npz (arrays only) beside a JSON of everything else, so a
 file can be loaded without pickle.
 """
@@ -17,10 +17,10 @@ from typing import Any, Mapping
 import numpy as np
 
 from acrl_lfd.files import atomic_output
-from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.learning.td import Horde
+from acrl_lfd.gvf import Horde
 from acrl_lfd.prediction.config import GvfSpec, HordeSpec
 from acrl_lfd.prediction.signals import SignalBoard
+from acrl_lfd.presets import load_preset
 
 FORMAT = "acrl_lfd.gvf_weights/1"
 

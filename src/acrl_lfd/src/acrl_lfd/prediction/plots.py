@@ -6,7 +6,7 @@ from typing import Sequence
 
 import numpy as np
 
-from acrl_lfd.lfd.plots import _pyplot, _save
+from acrl_lfd.plots import _pyplot, _save
 from acrl_lfd.prediction.returns import Evaluation
 
 

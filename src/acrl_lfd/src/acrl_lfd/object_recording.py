@@ -16,7 +16,7 @@ import numpy as np
 from acrl_lfd.emulator.camera import CameraScene
 from acrl_lfd.files import atomic_output
 from acrl_lfd.messages import message_class
-from acrl_lfd.subject.object_task import ObjectSession
+from acrl_lfd.object_task import ObjectSession
 from acrl_lfd.vision.config import VisionConfig
 from acrl_lfd.vision.objects import ObjectDetector
 

@@ -18,7 +18,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from acrl_lfd.subject.virtual_subject import LEARNED_JOINTS, Schedule, Session, VirtualSubject
+from acrl_lfd.subject import LEARNED_JOINTS, Schedule, Session, VirtualSubject
 from bento_common.validation import ConfigError, check
 
 NONE = "none"
