@@ -21,7 +21,7 @@
 
   <param if="$(arg sim)" name="/use_sim_time" value="true"/>
   <node if="$(arg sim)" pkg="rosbag" type="play" name="session_player" required="true"
-        args="--clock --quiet -r $(arg rate) -s $(arg start) $(arg bag)">
+        args="--clock --hz=200 --quiet -r $(arg rate) -s $(arg start) $(arg bag)">
     <remap from="/vision/object" to="/recorded/vision/object"/>
   </node>
   <include if="$(arg vision)" file="$(find acrl_lfd)/launch/vision.launch">

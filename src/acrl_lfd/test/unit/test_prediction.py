@@ -231,6 +231,7 @@ def test_the_runner_pauses_on_stale_signals_and_resumes(spec):
     assert not runner.step(0.0) and runner.status(0.0).level == STALE
     fill(board, 1.0)
     assert runner.step(1.1) and runner.step(1.2)
+    assert not runner.step(1.2)  # the clock did not move: no second update at the same time
     runner.took(0.001)
     assert runner.status(1.2).level == OK
     board.on_joint_state("/lfd/targets", 1.9, TARGETS, [0.1, 0.2, 0.5], [])

@@ -43,6 +43,8 @@ class GvfRunner:
             self._paused = True
             self.paused_because = "waiting for " + ", ".join(stale)
             return False
+        if self._update_times and now <= self._update_times[-1]:
+            return False  # no time has passed (a coarse simulated clock ticked the timer twice)
         self._paused = False
         self.paused_because = ""
         updated = self.horde.update(self.board)
