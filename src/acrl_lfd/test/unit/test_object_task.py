@@ -15,8 +15,8 @@ rosbag = pytest.importorskip("rosbag")
 from acrl_lfd import predict  # noqa: E402
 from acrl_lfd.config import load_config, package_config_path  # noqa: E402
 from acrl_lfd.emulator.camera import CameraScene  # noqa: E402
-from acrl_lfd.object_recording import write_object_session  # noqa: E402
-from acrl_lfd.object_task import ObjectTaskSubject, check_task  # noqa: E402
+from acrl_lfd.subject.object_recording import write_object_session  # noqa: E402
+from acrl_lfd.subject.object_task import ObjectTaskSubject, check_task  # noqa: E402
 from acrl_lfd.vision.config import load_vision_config  # noqa: E402
 from bento_common.validation import ConfigError, read_yaml_mapping  # noqa: E402
 
