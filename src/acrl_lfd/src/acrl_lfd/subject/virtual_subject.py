@@ -245,9 +245,7 @@ class VirtualSubject:
         duration = float(session["duration"])
         seed = int(session["seed"] if seed is None else seed)
         rng = np.random.default_rng(seed)
-        schedule = Schedule(
-            cfg["task"], duration, float(session["lead_in"]), rng
-        )
+        schedule = self._schedule(duration, rng)
         sensors, noise = cfg["sensors"], cfg["noise"]
 
         # Training-wrist orientation (Trigno AUX, orientation mode) and the glove.
@@ -351,6 +349,10 @@ class VirtualSubject:
             joint_velocities=velocities,
             truth=truth,
         )
+
+    def _schedule(self, duration: float, rng: np.random.Generator) -> Schedule:
+        """The session's trials; a task whose trials differ (acrl_lfd.subject.object_task) overrides this."""
+        return Schedule(self.config["task"], duration, float(self.config["session"]["lead_in"]), rng)
 
     def _control_loop(
         self,
