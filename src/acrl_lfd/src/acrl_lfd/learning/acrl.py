@@ -46,6 +46,16 @@ _REQUIRED = ("alpha_v", "alpha_mu", "alpha_sigma_over_alpha_mu", "gamma", "lambd
 _OPTIONAL = ("sigma_max", "trace_cutoff", "trace_cull_interval")
 
 
+# The settings a learner is rebuilt from (``from_arrays``), under the names its files use.
+HYPERPARAMETERS = ("num_features", "alpha_v", "alpha_mu", "alpha_sigma", "gamma", "lambda", "sigma_c",
+                   "sigma_min", "sigma_max", "trace_cutoff", "cull_interval", "repeats", "seed")
+
+
+def hyperparameters(learner: Any) -> dict:
+    """The :data:`HYPERPARAMETERS` of an ``ACRL`` or ``ACRLGroup`` (``lambda`` is ``lambda_`` in Python)."""
+    return {name: getattr(learner, "lambda_" if name == "lambda" else name) for name in HYPERPARAMETERS}
+
+
 def acrl_parameters(config: Mapping[str, Any], num_active: int) -> dict:
     """Constructor arguments from a preset's ``acrl`` mapping: its step sizes are numerators over m."""
     c = preset_section(config, "acrl", _REQUIRED, _OPTIONAL)
@@ -143,21 +153,7 @@ class ACRL:
 
     def config(self) -> dict:
         """Hyperparameters (step sizes as used) as a JSON-compatible mapping, for :meth:`from_arrays`."""
-        return {
-            "num_features": self.num_features,
-            "alpha_v": self.alpha_v,
-            "alpha_mu": self.alpha_mu,
-            "alpha_sigma": self.alpha_sigma,
-            "gamma": self.gamma,
-            "lambda": self.lambda_,
-            "sigma_c": self.sigma_c,
-            "sigma_min": self.sigma_min,
-            "sigma_max": self.sigma_max,
-            "trace_cutoff": self.trace_cutoff,
-            "cull_interval": self.cull_interval,
-            "repeats": self.repeats,
-            "seed": self.seed,
-        }
+        return hyperparameters(self)
 
     # -- the policy ---------------------------------------------------------------------------------------
 
@@ -375,22 +371,7 @@ class ACRLGroup(LearnerGroup):
 
     def config(self) -> dict:
         """Hyperparameters (step sizes as used) as a JSON-compatible mapping, for :meth:`from_arrays`."""
-        return {
-            "learners": self.learners,
-            "num_features": self.num_features,
-            "alpha_v": self.alpha_v,
-            "alpha_mu": self.alpha_mu,
-            "alpha_sigma": self.alpha_sigma,
-            "gamma": self.gamma,
-            "lambda": self.lambda_,
-            "sigma_c": self.sigma_c,
-            "sigma_min": self.sigma_min,
-            "sigma_max": self.sigma_max,
-            "trace_cutoff": self.trace_cutoff,
-            "cull_interval": self.cull_interval,
-            "repeats": self.repeats,
-            "seed": self.seed,
-        }
+        return {"learners": self.learners, **hyperparameters(self)}
 
     # -- policy -------------------------------------------------------------------------------------------
 
