@@ -25,7 +25,6 @@
   <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>cv_bridge</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
-  <exec_depend>bento_common</exec_depend>
   <exec_depend>myo_ros</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <test_depend>rostest</test_depend>

@@ -3,23 +3,13 @@ not hide in both), and the mapping needs neither."""
 
 from __future__ import annotations
 
-import ast
 import pathlib
 
 import pytest
 
-CORE = pathlib.Path(__file__).resolve().parents[2] / "src" / "bento_controller"
+from bento_common.layout import room_violations, rospy_outside_nodes
 
-
-def imported(room: str) -> set[str]:
-    names = set()
-    for path in (CORE / room).glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and node.module:
-                names.add(node.module)
-            elif isinstance(node, ast.Import):
-                names.update(alias.name for alias in node.names)
-    return names
+CORE = str(pathlib.Path(__file__).resolve().parents[2] / "src" / "bento_controller")
 
 
 @pytest.mark.parametrize("room, forbidden", [
@@ -28,6 +18,8 @@ def imported(room: str) -> set[str]:
     ("mapping", ("bento_controller.driver", "bento_controller.emulator", "bento_controller.nodes")),
 ])
 def test_rooms_keep_to_themselves(room: str, forbidden: tuple) -> None:
-    names = imported(room)
-    assert names, room
-    assert sorted(n for n in names if n.startswith(forbidden)) == []
+    assert room_violations(CORE, room, forbidden) == []
+
+
+def test_only_nodes_import_rospy() -> None:
+    assert rospy_outside_nodes(CORE) == []
