@@ -5,10 +5,7 @@ arm holds; the returned server resumes them."""
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 import unittest
 
 import rospy
@@ -17,6 +14,7 @@ from sensor_msgs.msg import JointState
 
 from bento_common.waiting import Inbox, wait_for
 from bento_controller.msg import JointCommand
+from cyberglove.bridge.server_process import ServerProcess
 
 FINGERS = ("G_IndexMPJ", "G_IndexPIJ", "G_MiddleMPJ", "G_MiddlePIJ", "G_RingMPJ", "G_RingPIJ",
            "G_PinkieMPJ", "G_PinkiePIJ")
@@ -36,7 +34,8 @@ class GloveToArmTest(unittest.TestCase):
         rospy.Subscriber("/bento/joint_command", JointCommand, cls.commands, queue_size=500)
         rospy.Subscriber("/bento/joint_states", JointState, cls.states, queue_size=50)
         cls.hand = rospy.Publisher("/glove_sim/hand", JointState, queue_size=5, latch=True)
-        cls.server = None
+        cls.server = ServerProcess(rospy.get_param("~link"), rospy.get_param("~calibration"),
+                                   rospy.get_param("~port_file"))
 
     @classmethod
     def tearDownClass(cls) -> None:
@@ -44,20 +43,11 @@ class GloveToArmTest(unittest.TestCase):
 
     @classmethod
     def start_server(cls) -> None:
-        port_file = rospy.get_param("~port_file")
-        if os.path.exists(port_file):
-            os.unlink(port_file)
-        cls.server = subprocess.Popen([
-            sys.executable, "-m", "cyberglove.bridge.server_cli", "--glove", rospy.get_param("~link"),
-            "--calibration", rospy.get_param("~calibration"), "--host", "127.0.0.1", "--port", "0",
-            "--port-file", port_file, "--log-level", "warning"])
+        cls.server.start()
 
     @classmethod
     def stop_server(cls, how: int) -> None:
-        if cls.server is not None and cls.server.poll() is None:
-            cls.server.send_signal(how)
-            cls.server.wait(30)
-        cls.server = None
+        cls.server.stop(how)
 
     def arm_at(self, wrist: float, hand: float, what: str) -> None:
         def there(states):
@@ -97,7 +87,7 @@ class GloveToArmTest(unittest.TestCase):
         self.arm_at(0.0, expected_hand, "the arm following the glove after the server returned")
         during = [c for c in self.commands.items(mark) if lost + 0.1 < c.header.stamp.to_sec() < returned]
         self.assertEqual(during, [], "no command while the server was away")
-        wait_for(lambda: self.server.poll() is None, "the server still running")
+        wait_for(lambda: self.server.process.poll() is None, "the server still running")
 
 
 if __name__ == "__main__":

@@ -3,10 +3,7 @@
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 import unittest
 
 import rospy
@@ -15,6 +12,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from bento_common.waiting import Inbox, wait_for
+from cyberglove.bridge.server_process import ServerProcess
 from cyberglove.srv import InjectFault
 
 
@@ -32,7 +30,8 @@ class CybergloveReconnectTest(unittest.TestCase):
         cls.states, cls.diagnostics = Inbox(), Inbox()
         rospy.Subscriber("/cyberglove/calibrated/joint_states", JointState, cls.states, queue_size=500)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.diagnostics, queue_size=500)
-        cls.server = None
+        cls.server = ServerProcess(rospy.get_param("~link"), rospy.get_param("~calibration"),
+                                   rospy.get_param("~port_file"))
 
     @classmethod
     def tearDownClass(cls) -> None:
@@ -40,20 +39,11 @@ class CybergloveReconnectTest(unittest.TestCase):
 
     @classmethod
     def start_server(cls) -> None:
-        port_file = rospy.get_param("~port_file")
-        if os.path.exists(port_file):
-            os.unlink(port_file)
-        cls.server = subprocess.Popen([
-            sys.executable, "-m", "cyberglove.bridge.server_cli", "--glove", rospy.get_param("~link"),
-            "--calibration", rospy.get_param("~calibration"), "--host", "127.0.0.1", "--port", "0",
-            "--port-file", port_file, "--log-level", "warning"])
+        cls.server.start()
 
     @classmethod
     def stop_server(cls, how: int) -> None:
-        if cls.server is not None and cls.server.poll() is None:
-            cls.server.send_signal(how)
-            cls.server.wait(30)
-        cls.server = None
+        cls.server.stop(how)
 
     def wait_streaming(self, what: str) -> None:
         mark = self.states.mark()
@@ -105,7 +95,7 @@ class CybergloveReconnectTest(unittest.TestCase):
         self.assertTrue(inject("sample_error", 3).success)
         message = self.wait_level(1, "WARN diagnostics for sample errors", "sample errors", mark)
         self.assertIn("sample errors", message)
-        wait_for(lambda: self.server.poll() is None, "the server still running")
+        wait_for(lambda: self.server.process.poll() is None, "the server still running")
 
         stamps = [m.header.stamp.to_sec() for m in self.states.items()]
         self.assertTrue(all(b > a for a, b in zip(stamps, stamps[1:])), "stamps increase across sessions")
