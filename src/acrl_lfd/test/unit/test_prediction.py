@@ -165,6 +165,77 @@ def test_true_online_is_a_learner_of_its_own_and_defaults_to_accumulating_traces
         parse_horde_spec(data, "gvf.yaml", LIMITS)
 
 
+TWO_LEVELS = [
+    {"tilings": 4, "resolution": {"object": 10}},
+    {"tilings": 2, "resolution": {"object": 10, "elbow_angle": 5}},
+]
+
+
+def with_tilings(data, levels):
+    data = copy.deepcopy(data)
+    data["tilings"] = levels
+    return parse_horde_spec(data, "tilings.yaml", LIMITS)
+
+
+def test_tilings_tile_only_the_signals_each_level_names(data):
+    spec = with_tilings(data, TWO_LEVELS)
+    coder = PredictionSet(spec).groups[0][2].coder
+    assert [(n, list(r)) for n, r in coder.levels] == [(4, [1, 1, 10, 1]), (2, [5, 1, 10, 1])]
+    assert coder.num_active == 7  # 4 + 2 tilings + bias
+    board = SignalBoard(spec)
+    horde = PredictionSet(spec)
+    active = {}
+    for elbow, velocity, emg, obj in ((0.0, 0.0, 0.0, 1), (0.6, 1.5, 40.0, 1), (0.0, 0.0, 0.0, 2)):
+        fill(board, 0.0, elbow=elbow, velocity=velocity, obj=obj, emg=np.full((1, 8), emg))
+        state = board.normalized(horde.groups[0][0])
+        active[(elbow, obj)] = coder.active(state)
+    # the object-only level sees neither the elbow, its velocity nor the EMG; it does see the object
+    assert list(active[(0.0, 1)][:4]) == list(active[(0.6, 1)][:4])
+    assert not set(active[(0.0, 1)][:4]) & set(active[(0.0, 2)][:4])
+    assert list(active[(0.0, 1)][4:6]) != list(active[(0.6, 1)][4:6])
+
+
+def test_without_a_signal_its_levels_lose_it_and_a_level_of_it_alone_goes(data):
+    spec = with_tilings(data, TWO_LEVELS)
+    both = PredictionSet(spec.without("object"))
+    coder = both.groups[1][2].coder
+    assert coder.num_signals == 3
+    assert [(n, list(r)) for n, r in coder.levels] == [(2, [5, 1, 1])]
+
+
+def test_tilings_must_name_signals_the_gvfs_read(data):
+    data = copy.deepcopy(data)
+    data["tilings"] = [
+        {"tilings": 4, "resolution": {"colour": 10}},
+        {"tilings": 2, "resolution": {"hand_target": 4}},
+        {"tilings": 0, "resolution": {"object": 10}},
+        {"tilings": 2, "resolution": {"object": 0}},
+        {"tilings": 2, "resolution": {}},
+    ]
+    with pytest.raises(ConfigError) as caught:
+        parse_horde_spec(data, "bad.yaml", LIMITS)
+    text = str(caught.value)
+    for words in (
+        "no signal 'colour'",
+        "no GVF reads signal 'hand_target'",
+        "tilings[2].tilings",
+        "tilings[3]",
+        "tilings[4]",
+    ):
+        assert words in text, words
+
+
+def test_weights_learned_with_other_tilings_are_refused(data, spec, tmp_path):
+    horde = PredictionSet(spec)
+    board = SignalBoard(spec)
+    fill(board, 0.0)
+    horde.update(board)
+    horde.save(str(tmp_path / "thesis"))
+    other = PredictionSet(with_tilings(data, [{"tilings": 4, "resolution": {"object": 10}}]))
+    with pytest.raises(ValueError, match="another tile coder"):
+        other.load(str(tmp_path / "thesis"))
+
+
 def test_no_update_is_made_until_every_signal_has_come(spec):
     horde = PredictionSet(spec)
     board = SignalBoard(spec)

@@ -11,6 +11,12 @@ Signals are of three kinds, by the message they come from:
 Each has a ``range`` mapped to [0, 1] for the tile coder (null: the joint's limits). A GVF names its
 cumulant (a signal, in its own units) and its state signals, and gives ``gamma`` per update or a
 ``timescale`` in seconds (``gamma = 1 - update_period / timescale``).
+
+An optional ``tilings`` list replaces the preset's tile levels with levels that each tile only the
+signals they name (a signal a level does not name gets one tile, so the level ignores it). A tiling of all
+the signals at once is visited too rarely to learn from in one pass of a short session; levels that
+join the object with each subset of the other signals generalize over whatever does not matter at the
+moment, while the conjunction of them all keeps the detail (docs/vision_gvf.md).
 """
 
 from __future__ import annotations
@@ -39,6 +45,24 @@ SCHEMA: dict = {
         "update_period": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 10.0},
         "preset": {"type": "string", "minLength": 1},
         "arm_config": {"type": "string", "minLength": 1},
+        "tilings": {
+            "type": "array",
+            "minItems": 1,
+            "items": {
+                "type": "object",
+                "required": ["tilings", "resolution"],
+                "additionalProperties": False,
+                "properties": {
+                    "tilings": {"type": "integer", "minimum": 1},
+                    "resolution": {
+                        "type": "object",
+                        "minProperties": 1,
+                        "additionalProperties": {"type": "integer", "minimum": 1},
+                        "message": "resolution {value!r} is not a mapping of signal names to tile counts",
+                    },
+                },
+            },
+        },
         "evaluation": {
             "type": "object",
             "additionalProperties": False,
@@ -155,7 +179,20 @@ def _gvf_references(data: Any) -> Iterator[Problem]:
             yield Problem(("gvfs", index), "give exactly one of gamma and timescale")
 
 
-RULES = (_kind_fields, _gvf_references)
+def _tiling_references(data: Any) -> Iterator[Problem]:
+    known = set(_signals(data))
+    used = {s for _, gvf in _gvfs(data) for s in (gvf.get("signals") or []) if isinstance(s, str)}
+    levels = data.get("tilings") if isinstance(data, dict) else None
+    for index, level in enumerate(levels if isinstance(levels, list) else []):
+        resolution = level.get("resolution") if isinstance(level, dict) else None
+        for name in resolution if isinstance(resolution, dict) else {}:
+            if name not in known:
+                yield Problem(("tilings", index, "resolution", name), f"no signal {name!r}")
+            elif name not in used:
+                yield Problem(("tilings", index, "resolution", name), f"no GVF reads signal {name!r}")
+
+
+RULES = (_kind_fields, _gvf_references, _tiling_references)
 
 
 @dataclass(frozen=True)
@@ -186,6 +223,22 @@ class GvfSpec:
 
 
 @dataclass(frozen=True)
+class TilingLevel:
+    """``tilings`` tilings over the signals named in ``resolution`` (name -> tiles along it)."""
+
+    tilings: int
+    resolution: tuple  # ((signal, tiles), ...) in file order
+
+    def over(self, signals: tuple) -> tuple | None:
+        """(tilings, tiles per signal) for a coder of ``signals``; None if it tiles none of them."""
+        tiles = dict(self.resolution)
+        per_signal = [int(tiles.get(s, 1)) for s in signals]
+        if not any(s in tiles for s in signals):
+            return None
+        return self.tilings, per_signal
+
+
+@dataclass(frozen=True)
 class HordeSpec:
     update_period: float
     preset: str
@@ -193,6 +246,17 @@ class HordeSpec:
     gvfs: tuple
     arm_config: str = "bento_arm.yaml"
     evaluation: dict = field(default_factory=lambda: dict(EVALUATION_DEFAULTS))
+    tilings: tuple = ()  # TilingLevel, in file order; empty: the preset's levels
+
+    def levels(self, signals: tuple) -> list | None:
+        """The tile levels of a coder of ``signals``: from ``tilings`` (those that name one of them), or
+        None for the preset's."""
+        if not self.tilings:
+            return None
+        out = [lv for lv in (level.over(tuple(signals)) for level in self.tilings) if lv is not None]
+        if not out:
+            raise ValueError(f"no level of tilings names any of the signals {', '.join(signals)}")
+        return [{"tilings": n, "resolution": r} for n, r in out]
 
     def topics(self) -> dict:
         """topic -> kind of every topic the signals read."""
@@ -257,8 +321,18 @@ def parse_horde_spec(
             )
         )
     evaluation = {**EVALUATION_DEFAULTS, **(data.get("evaluation") or {})}
+    tilings = tuple(
+        TilingLevel(int(level["tilings"]), tuple((str(k), int(v)) for k, v in level["resolution"].items()))
+        for level in data.get("tilings") or ()
+    )
     return HordeSpec(
-        period, data["preset"], signals, tuple(gvfs), data.get("arm_config", "bento_arm.yaml"), evaluation
+        period,
+        data["preset"],
+        signals,
+        tuple(gvfs),
+        data.get("arm_config", "bento_arm.yaml"),
+        evaluation,
+        tilings,
     )
 
 

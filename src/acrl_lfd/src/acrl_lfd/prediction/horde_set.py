@@ -25,10 +25,14 @@ from acrl_lfd.prediction.signals import SignalBoard
 FORMAT = "acrl_lfd.gvf_weights/1"
 
 
-def group_preset(preset: Mapping[str, Any], gvf: GvfSpec) -> dict:
-    """The preset with the group's number of signals and its td parameters."""
+def group_preset(preset: Mapping[str, Any], gvf: GvfSpec, spec: HordeSpec | None = None) -> dict:
+    """The preset with the group's number of signals, the file's tile levels if it has them, and the
+    group's td parameters."""
     out = copy.deepcopy(dict(preset))
     out["tiles"]["num_signals"] = len(gvf.signals)
+    levels = spec.levels(gvf.signals) if spec is not None else None
+    if levels is not None:
+        out["tiles"]["levels"] = levels
     out["td"].update(
         {"alpha": gvf.alpha, "gamma": gvf.gamma, "lambda": gvf.lambda_, "true_online": gvf.true_online}
     )
@@ -48,10 +52,9 @@ class PredictionSet:
         for indices in groups.values():
             first = spec.gvfs[indices[0]]
             members = [spec.gvfs[i] for i in indices]
-            horde = Horde.from_preset(
-                group_preset(self.preset, first), [g.name for g in members], [g.cumulant for g in members]
-            )
-            self.groups.append((first.signals, [g.cumulant for g in members], horde, indices))
+            cumulants = [g.cumulant for g in members]
+            horde = Horde.from_preset(group_preset(self.preset, first, spec), [g.name for g in members], cumulants)
+            self.groups.append((first.signals, cumulants, horde, indices))
         self.names = [g.name for g in spec.gvfs]
         self.cumulant_names = [g.cumulant for g in spec.gvfs]
         self.gamma = np.array([g.gamma for g in spec.gvfs])
