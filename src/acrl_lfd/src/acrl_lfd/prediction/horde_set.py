@@ -52,8 +52,8 @@ class PredictionSet:
         for indices in groups.values():
             first = spec.gvfs[indices[0]]
             members = [spec.gvfs[i] for i in indices]
-            cumulants = [g.cumulant for g in members]
-            horde = Horde.from_preset(group_preset(self.preset, first, spec), [g.name for g in members], cumulants)
+            names, cumulants = [g.name for g in members], [g.cumulant for g in members]
+            horde = Horde.from_preset(group_preset(self.preset, first, spec), names, cumulants)
             self.groups.append((first.signals, cumulants, horde, indices))
         self.names = [g.name for g in spec.gvfs]
         self.cumulant_names = [g.cumulant for g in spec.gvfs]
