@@ -1,15 +1,29 @@
-# The Chapter 5 Horde of config/gvf.yaml with one change: lambda 0.95 instead of the thesis's 0.7. The
-# features (32 tilings at resolution 10, 8192 + bias), the step size (0.1/m) and the discount (1 s at
-# 100 updates/s) are the thesis's. With lambda 0.7 the trace spans 3 updates of the 100 the return spans
-# and the predictions learn slowly (a linear function of these very features could reach NRMSE 0.2:
-# docs/vision_gvf.md, the bound); with 0.95 the last minute of the training session scores NRMSE
-# 0.44-0.48 instead of 0.57-0.63. Use it with gvf.launch config:=$(find acrl_lfd)/config/gvf_fast.yaml
-# or python -m acrl_lfd.predict --config.
-# Keys: config/gvf.yaml.
+# The Chapter 5 Horde of config/gvf.yaml, the same signals, discount (1 s at 100 updates/s), learner
+# (accumulating traces, lambda 0.7) and hashed memory (8192 + bias), with other tilings and half the step.
+# The thesis tiles all four signals jointly (32 tilings at resolution 10): in a 10-minute session each
+# joint tile is visited too rarely for one pass to learn from, and the last minute scores NRMSE 0.57-0.63.
+# Here every level joins the object (whose tiles keep the three objects apart) with one subset of the
+# other three signals at 5 tiles each (8 tilings a level, 8 levels + bias, m = 65): the object alone, the
+# object with the elbow angle, with its velocity, with the EMG, with two of them, and with all three. What
+# does not matter at a moment is generalized over, the full conjunction keeps the detail, and the last
+# minute scores 0.23-0.31 (held out 0.25-0.30). alpha 0.05/m: with traces spanning 1/(1 - gamma lambda)
+# = 3.3 updates of slowly changing features, 0.1/m tracks the latest trials' noise (docs/vision_gvf.md).
+# Use it with gvf.launch config:=$(find acrl_lfd)/config/gvf_fast.yaml or python -m acrl_lfd.predict
+# --config. Keys: config/gvf.yaml; tilings: levels of tilings over the signals they name (a signal a
+# level does not name gets one tile), replacing the preset's levels.
 
 update_period: 0.01
 preset: gvf
 arm_config: bento_arm.yaml          # joint limits for range null (a file in bento_controller's config/)
+tilings:
+  - {tilings: 8, resolution: {object: 10}}
+  - {tilings: 8, resolution: {object: 10, emg_differential: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_velocity: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_velocity: 5, emg_differential: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_angle: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_angle: 5, emg_differential: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_angle: 5, elbow_velocity: 5}}
+  - {tilings: 8, resolution: {object: 10, elbow_angle: 5, elbow_velocity: 5, emg_differential: 5}}
 evaluation:                         # how python -m acrl_lfd.predict scores a run against the true return
   window: 60.0                      # RMSE and NRMSE per window [s]
   accurate_nrmse: 0.3               # "accurate" from the first window on which every later NRMSE is below
@@ -29,9 +43,9 @@ signals:
   hand_target: {kind: joint_state, topic: /lfd/targets, joint: hand, field: position, range: null}
 
 gvfs:
-  - {name: wrist_rotation, cumulant: wrist_rotation_target, timescale: 1.0, lambda: 0.95, alpha: 0.1,
+  - {name: wrist_rotation, cumulant: wrist_rotation_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}
-  - {name: wrist_flexion, cumulant: wrist_flexion_target, timescale: 1.0, lambda: 0.95, alpha: 0.1,
+  - {name: wrist_flexion, cumulant: wrist_flexion_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}
-  - {name: hand, cumulant: hand_target, timescale: 1.0, lambda: 0.95, alpha: 0.1,
+  - {name: hand, cumulant: hand_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}

@@ -1,10 +1,11 @@
 """The learned GVFs on the held-out fixture session, scored through ``python -m acrl_lfd.predict``.
 
 The weights were learned on the 10-minute training session with the configuration of config/gvf_fast.yaml
-(the Chapter 5 features, step size and discount, lambda 0.95; docs/vision_gvf.md says why), so these are
-the numbers a user gets from the documented command, not a re-implementation of the scoring.
-Measured: NRMSE 0.42-0.46 per window with vision (0.37 for the hand's last), 0.61-0.96 without; the
-thesis's lambda 0.7 weights score 0.50-0.61 there, and the best linear predictor on these features 0.24-0.28.
+(the Chapter 5 signals, discount and learner, with the object tiled together with each subset of the other
+signals, and alpha 0.05/m; docs/vision_gvf.md says why), so these are the numbers a user gets from the
+documented command, not a re-implementation of the scoring. Measured: NRMSE 0.25-0.30 per window with
+vision, 0.63-1.01 without; the thesis's tilings score 0.50-0.61 there, and the best linear predictor on
+the file's features 0.21-0.25.
 """
 
 from __future__ import annotations
@@ -23,9 +24,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "..", "..", "config", "gvf_fast.yaml")
 BAGS = os.path.join(HERE, "..", "..", "..", "..", "tests", "bags")
 TARGETS = ["wrist_rotation", "wrist_flexion", "hand"]
-# The stated bound for every window of the held-out session, with vision. Not yet the GVF file's
-# "accurate" 0.3: after one 10-minute session the predictions are still converging (docs/vision_gvf.md).
-HELD_OUT_NRMSE = 0.5
+# The bound for every window of the held-out session, with vision: the measured worst window (0.304) with
+# a margin, not the GVF file's "accurate" 0.3, which two of the six windows only just miss.
+HELD_OUT_NRMSE = 0.35
 
 
 @pytest.fixture(scope="module")
