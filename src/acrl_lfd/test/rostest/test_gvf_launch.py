@@ -16,9 +16,10 @@ from bento_common.waiting import Inbox
 
 TARGETS = ["wrist_rotation", "wrist_flexion", "hand"]
 LISTEN = 60.0  # seconds of the recording's clock
-# Offline (python -m acrl_lfd.predict --load-weights) the held-out session gives NRMSE 0.5-0.6 with the
-# vision input and 0.64-0.89 without; a loaded machine drops some of the node's updates, hence the margin.
-NRMSE_BOUND = 0.8
+# Offline (python -m acrl_lfd.predict --load-weights) the held-out session gives NRMSE 0.25-0.30 per
+# window with the vision input and 0.63-1.01 without; a loaded machine drops some of the node's updates,
+# hence the margin.
+NRMSE_BOUND = 0.45
 
 
 class TestGvfLaunch(unittest.TestCase):
