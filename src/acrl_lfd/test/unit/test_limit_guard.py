@@ -247,3 +247,16 @@ def test_non_finite_actions_are_sent_as_rest_and_large_ones_bounded():
     command = GuardedCommand(guard(), bound=2.0)
     assert command([0.0, 0.0], [math.inf, -math.inf]).tolist() == [0.0, 0.0]
     assert command([0.0, 0.0], [math.nan, -7.0]).tolist() == [0.0, -2.0]
+
+
+def test_a_new_episode_starts_the_guard_afresh():
+    command = GuardedCommand(guard(), bound=2.0, learners=_Recorder())
+    dwell = math.ceil(1.0 / PERIOD)
+    for _ in range(dwell - 1):
+        assert command([1.5, 0.0], [2.0, 0.0]).tolist() == [0.0, 0.0]
+    command.reset()  # e.g. after a pause, during which something else may have moved the arm
+    assert command([1.5, 0.0], [2.0, 0.0]).tolist() == [0.0, 0.0]  # counting from one again
+    assert not command.guard.taken.any()
+    for _ in range(dwell - 1):
+        sent = command([1.5, 0.0], [2.0, 0.0])
+    assert sent.tolist() == [-0.5, 0.0]  # the dwell, counted from the reset, ends in the move back

@@ -279,3 +279,22 @@ def test_play_policy_can_start_the_joints_where_an_arm_had_them(setup):
                                           problem.test_targets, start=[0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[0], [0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[-1], [0.1, 0.2, 0.3])  # an untrained mean action is 0: no move
+
+
+def test_a_new_episode_of_the_step_resets_its_command(setup):
+    config, limits = setup
+
+    class Guard:
+        resets = 0
+
+        def __call__(self, angles, actions):
+            return np.zeros(len(actions))
+
+        def reset(self):
+            self.resets += 1
+
+    command = Guard()
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=1.0,
+                      limit_margin=0.0, command=command)
+    live.step.restart()
+    assert command.resets == 1

@@ -152,5 +152,12 @@ class LearnerStep:
         return self.mu, self.sigma
 
     def restart(self) -> None:
-        """The next call begins a new episode: traces cleared, a new action taken (e.g. after a pause)."""
+        """The next call begins a new episode: traces cleared, a new action taken (e.g. after a pause).
+
+        A command with a history of its own (the limit guard's count of pushing steps and its move back)
+        forgets it too: while paused, the joints may have been moved by something else.
+        """
         self.updates = 0
+        reset = getattr(self._command, "reset", None)
+        if callable(reset):
+            reset()

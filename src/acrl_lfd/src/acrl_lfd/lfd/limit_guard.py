@@ -185,6 +185,11 @@ class GuardedCommand:
         self.learners = learners
         self._held_by_guard = False
 
+    def reset(self) -> None:
+        """A new episode: the guard forgets its history, and the learners keep their own samples again."""
+        self.guard.reset()
+        self._held_by_guard = False
+
     def __call__(self, positions: Sequence[float], actions: Sequence[float]) -> np.ndarray:
         """Velocities [rad/s] for the held ``actions`` at the joints' measured ``positions``."""
         bound = self.bound
