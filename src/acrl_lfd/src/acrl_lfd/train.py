@@ -1,6 +1,6 @@
 """train: learn ACRL policies offline from demonstration bags and score them on held-out data.
 
-    train TRAIN.bag [TRAIN2.bag ...] --test TEST.bag [--preset study1] [--minutes 45] [--runs 10]
+    train TRAIN.bag [TRAIN2.bag ...] --test TEST.bag [TEST2.bag ...] [--preset study1] [--minutes 45] [--runs 10]
           [--workers N] [--seed 0] [--out DIR] [--config lfd.yaml] [--quiet]
 
 Writes to DIR: ``policy_runNN.npz`` (one per run), ``metrics.json`` and ``metrics.csv`` (error per joint
@@ -24,7 +24,9 @@ from acrl_lfd.lfd.reporting import print_outputs, table
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="train", description=__doc__.split("\n\n")[0])
     parser.add_argument("bags", nargs="+", help="training demonstration bag(s), played in this order")
-    parser.add_argument("--test", help="held-out demonstration bag to score on")
+    parser.add_argument(
+        "--test", nargs="+", help="held-out demonstration bag(s) to score on, read as one recording"
+    )
     parser.add_argument("--preset", help="learning preset (config/learning.yaml), default from lfd.yaml")
     parser.add_argument("--minutes", type=float, help="simulated training time [min]")
     parser.add_argument("--runs", type=int, help="independent runs (seeds)")

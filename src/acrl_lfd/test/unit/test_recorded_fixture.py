@@ -39,10 +39,12 @@ def test_its_chunks_align_as_one_recording(chunks):
 
 def test_train_learns_from_it(chunks, tmp_path, capsys):
     out = str(tmp_path / "train")
-    code = train_main([*chunks, "--test", chunks[-1], "--minutes", "0.2", "--runs", "1", "--workers", "1",
+    # the split recording is also the held-out one, its chunks read as one recording there too
+    code = train_main([*chunks, "--test", *chunks, "--minutes", "0.2", "--runs", "1", "--workers", "1",
                        "--out", out, "--quiet"])
     assert code == 0, capsys.readouterr().err
     with open(os.path.join(out, "metrics.json")) as stream:
         metrics = json.load(stream)
     assert metrics["runs"] == 1
+    assert metrics["test_bag"] == ", ".join(chunks)
     assert os.path.isfile(os.path.join(out, "policy_run00.npz"))

@@ -30,21 +30,25 @@ def _log(quiet: bool, message: str) -> None:
 
 def train_and_report(
     train_bags: Sequence[str],
-    test_bag: str | None,
+    test_bag: str | Sequence[str] | None,
     out_dir: str,
     config: dict[str, Any],
     workers: int,
     quiet: bool = False,
 ) -> dict[str, Any]:
-    """The whole offline-learning run: read, train every seed, score, write files; returns the summary."""
+    """The whole offline-learning run: read, train every seed, score, write files; returns the summary.
+
+    ``test_bag`` is one held-out bag or several read as one recording (the chunks of a split recording).
+    """
+    test_bags = [test_bag] if isinstance(test_bag, str) else list(test_bag or ())
     training = config["training"]
     emg = EmgDifferential.from_config(config)
     _log(quiet, "reading {}".format(", ".join(train_bags)))
     train = load_dataset(train_bags, config, emg)
     test: Dataset | None = None
-    if test_bag is not None:
-        _log(quiet, f"reading held-out {test_bag}")
-        test = load_dataset([test_bag], config, emg)
+    if test_bags:
+        _log(quiet, "reading held-out {}".format(", ".join(test_bags)))
+        test = load_dataset(test_bags, config, emg)
     for note in train.notes + (test.notes if test is not None else []):
         _log(quiet, "  " + note)
     joints = list(config["learned_joints"])
@@ -54,7 +58,7 @@ def train_and_report(
     preset = load_preset(preset_name)
     metadata = {
         "training_bags": [os.path.basename(p) for p in train_bags],
-        "test_bag": None if test_bag is None else os.path.basename(test_bag),
+        "test_bag": ", ".join(os.path.basename(p) for p in test_bags) or None,
     }
     problem = build_problem(config, preset_name, preset, train, test, normalizer, limits, metadata)
     runs = int(training["runs"])
@@ -81,7 +85,7 @@ def train_and_report(
     summary["wall_seconds_total"] = wall
     summary["workers"] = workers
     summary["training_bags"] = list(train_bags)
-    summary["test_bag"] = test_bag
+    summary["test_bag"] = ", ".join(test_bags) or None
     summary["demonstration_seconds"] = train.duration
     summary["notes"] = train.notes + (test.notes if test is not None else [])
     summary["policies"] = policy_paths
