@@ -1,7 +1,7 @@
 """train: learn ACRL policies offline from demonstration bags and score them on held-out data.
 
-    train TRAIN.bag [TRAIN2.bag ...] --test TEST.bag [TEST2.bag ...] [--preset study1] [--minutes 45] [--runs 10]
-          [--workers N] [--seed 0] [--out DIR] [--config lfd.yaml] [--quiet]
+    train TRAIN.bag [TRAIN2.bag ...] --test TEST.bag [TEST2.bag ...] [--preset study1] [--minutes 45]
+          [--runs 10] [--workers N] [--seed 0] [--out DIR] [--config lfd.yaml] [--quiet]
 
 Writes to DIR: ``policy_runNN.npz`` (one per run), ``metrics.json`` and ``metrics.csv`` (error per joint
 per window, quartiles over runs, reactive beside them), ``learning.png`` (Fig. 3.6) and
