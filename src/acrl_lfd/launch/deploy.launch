@@ -19,6 +19,8 @@
   <arg name="limit_margin" default="0.02" doc="no velocity toward a joint limit closer than this [rad]"/>
   <arg name="sim" default="false" doc="emulated Trigno base station and servo bus"/>
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="sim: the servo emulator's pseudo-terminal link"/>
+  <arg name="free_ports" default="false" doc="sim: the emulated Trigno Control Utility on free ports (several runs on one machine)"/>
+  <arg name="_free" value="$(eval sim and free_ports)"/>
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml" doc="the arm configuration"/>
   <arg name="host" default="127.0.0.1" doc="Trigno Control Utility host (without sim and bag)"/>
   <arg name="emg_config" default="$(find bento_controller)/config/bento_trigno.yaml" doc="the elbow's EMG mapping"/>
@@ -39,6 +41,12 @@
   <include unless="$(eval bool(bag))" file="$(find delsys_trigno)/launch/trigno.launch">
     <arg name="sim" value="$(arg sim)"/>
     <arg name="host" value="$(arg host)"/>
+    <arg name="command_port" value="$(eval 0 if arg('_free') else 50040)"/>
+    <arg name="emg_port" value="$(eval 0 if arg('_free') else 50041)"/>
+    <arg name="acc_port" value="$(eval 0 if arg('_free') else 50042)"/>
+    <arg name="im_emg_port" value="$(eval 0 if arg('_free') else 50043)"/>
+    <arg name="im_aux_port" value="$(eval 0 if arg('_free') else 50044)"/>
+    <arg name="ports_param" value="$(eval '/trigno_sim/bound_ports' if arg('_free') else '')"/>
   </include>
   <!-- waits for acrl_policy (the only subscriber of /lfd/targets) before it plays -->
   <node if="$(eval bool(bag))" pkg="rosbag" type="play" name="session_player" output="screen"

@@ -35,19 +35,8 @@
       <arg name="sim" value="true"/>
       <arg name="policy" value="$(arg policy)"/>
       <arg name="sim_link" value="$(arg sim_link)"/>
+      <arg name="free_ports" value="$(arg free_ports)"/>
     </include>
-  </group>
-
-  <!-- deploy.launch starts the emulated Trigno Control Utility on its standard ports; these later values
-       of the same parameters take precedence (roslaunch keeps the last), so it binds free ports and the
-       Trigno client reads them from the emulator, as hardware.launch's free_ports:=true does. -->
-  <group if="$(arg free_ports)">
-    <param name="/trigno_sim/command_port" value="0"/>
-    <param name="/trigno_sim/emg_port" value="0"/>
-    <param name="/trigno_sim/acc_port" value="0"/>
-    <param name="/trigno_sim/im_emg_port" value="0"/>
-    <param name="/trigno_sim/im_aux_port" value="0"/>
-    <param name="/trigno/ports_param" value="/trigno_sim/bound_ports"/>
   </group>
 
   <node pkg="acrl_lfd" type="live_subject" name="live_subject" output="$(arg output)" clear_params="true">
