@@ -17,7 +17,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from live_support import JOINTS, Arm, Launch, fixture, scratch, sim_link, step_rate
 
 from acrl_lfd.lfd.policy import Policy
-from bento_common.waiting import wait_for
+from acrl_lfd.msg import EmgFeatures
+from bento_common.waiting import Inbox, wait_for
 
 SECONDS = 15.0  # of demo_train.bag, played twice
 SKIP = 50  # updates at the start of each pass left out of the comparison (the first pass's start-up)
@@ -33,6 +34,8 @@ class TestLearnOnline(unittest.TestCase):
         cls.start_policy = fixture("demo_policy_early.npz")
         cls.saved = os.path.join(out, "online.npz")
         arm = Arm()
+        cls.features = Inbox()
+        rospy.Subscriber("/lfd/emg_features", EmgFeatures, cls.features, queue_size=1000)
         launch = Launch("learn.launch", mode="online", sim="true", bag=fixture("demo_train.bag"),
                         duration=SECONDS, loop="true", policy=cls.start_policy, save_to=cls.saved,
                         save_period=60, sim_link=sim_link("learn_online"), seed=1)
@@ -56,6 +59,19 @@ class TestLearnOnline(unittest.TestCase):
             self.assertAlmostEqual(step_rate(steps), 25.0, delta=2.5, msg=joint)  # as in test_deploy_launch
             self.assertTrue(all(m.joint == joint and len(m.state) == 4 for m in steps))
             self.assertTrue(any(m.td_error != 0.0 for m in steps), f"{joint} never learned")
+
+    def test_the_processed_emg_the_learners_see_is_published(self) -> None:
+        features = self.features.items()
+        self.assertGreater(len(features), SECONDS * 25)  # Trigno batches come faster than the updates
+        self.assertEqual(list(features[-1].name), ["biceps_mav", "triceps_mav", "biceps_minus_triceps"])
+        values = np.array([m.value for m in features])
+        normalized = np.array([m.normalized for m in features])
+        np.testing.assert_allclose(values[:, 0] - values[:, 1], values[:, 2], rtol=1e-9, atol=1e-15)
+        self.assertTrue((values[:, :2] >= 0).all() and ((normalized >= 0) & (normalized <= 1)).all())
+        self.assertGreater(np.ptp(normalized[:, 2]), 0.2)  # the session's contractions, not a constant
+        # the state the learners stepped from holds the same normalized differential
+        states = {round(m.state[0], 9) for m in self.steps[JOINTS[0]]}
+        self.assertGreater(len(states & {round(v, 9) for v in normalized[:, 2]}), SECONDS * 25)
 
     def test_the_error_falls_from_the_first_pass_to_the_second(self) -> None:
         per_pass = int(SECONDS * 25)

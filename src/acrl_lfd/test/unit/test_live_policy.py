@@ -233,10 +233,21 @@ def test_live_inputs_smooth_emg_batches_as_the_offline_pipeline_does(setup):
     for start in range(0, 270, 27):  # 13.5 ms Trigno frames
         inputs.on_emg(sensors, raw[start:start + 27].ravel().tolist(), 27, start / 2000.0)
     columns = emg.columns(sensors)
-    expected = emg.differential(emg.smooth(raw[:, columns]))[-1]
+    smoothed = emg.smooth(raw[:, columns])
+    expected = emg.differential(smoothed)[-1]
     assert inputs.emg_differential == pytest.approx(expected, rel=1e-12)
-    inputs.on_emg(sensors, [0.0] * 5, 27, 1.0)  # wrong size: refused, nothing changes
-    inputs.on_emg([1, 2], [0.0] * 54, 27, 1.0)  # lacks the sensors the policy needs
+    # what /lfd/emg_features carries: each muscle's smoothed |x|, their difference, and the same on [0, 1]
+    values, normalized = inputs.emg_features()
+    biceps = len(emg.biceps)
+    mav = [smoothed[-1, :biceps].mean(), smoothed[-1, biceps:].mean()]
+    assert values[:2] == pytest.approx(mav, rel=1e-12)
+    assert values[2] == inputs.emg_differential
+    lo, hi = config["normalization"]["emg_differential"]
+    assert normalized[2] == pytest.approx((values[2] - lo) / (hi - lo))
+    assert normalized[:2] == pytest.approx([min(v / hi, 1.0) for v in values[:2]])
+    assert not inputs.on_emg(sensors, [0.0] * 5, 27, 1.0)  # wrong size: refused, nothing changes
+    assert not inputs.on_emg([1, 2], [0.0] * 54, 27, 1.0)  # lacks the sensors the policy needs
+    assert inputs.emg_features()[0] == values
     inputs.on_joint_states(["elbow_flexion"], [0.2], [0.0], 1.0)  # lacks the learned joints
     inputs.on_targets(config["learned_joints"], [0.0, math.nan, 0.0], 1.0)
     assert inputs.rejected == {"emg": 2, "joint_states": 1, "targets": 1}

@@ -18,6 +18,8 @@ from acrl_lfd.lfd.features import EmgDifferential, Normalizer
 
 #: The inputs, by the names that staleness and diagnostics report.
 INPUTS = ("emg", "joint_states", "targets")
+#: The processed EMG the learners see, as ``/lfd/emg_features`` names it.
+EMG_FEATURES = ("biceps_mav", "triceps_mav", "biceps_minus_triceps")
 
 
 class LiveInputs:
@@ -46,6 +48,7 @@ class LiveInputs:
         self.joints = list(joints)
         self.velocity_source = elbow_velocity
         self.emg_differential = math.nan
+        self.emg_mav = (math.nan, math.nan)  # smoothed |x| of the biceps and of the triceps sensors
         self.elbow_angle = math.nan
         self.elbow_velocity = math.nan
         self.angles = [math.nan] * len(self.joints)
@@ -58,27 +61,32 @@ class LiveInputs:
 
     # -- the streams --------------------------------------------------------------------------------------
 
-    def on_emg(self, sensor_ids: Sequence[int], data: Sequence[float], samples: int, now: float) -> None:
-        """A batch of raw EMG (samples x channels, row-major, as ``delsys_trigno/EmgBatch`` carries it)."""
+    def on_emg(self, sensor_ids: Sequence[int], data: Sequence[float], samples: int, now: float) -> bool:
+        """A batch of raw EMG (samples x channels, row-major, as ``delsys_trigno/EmgBatch`` carries it);
+        False if it was refused (counted in ``rejected``)."""
         ids = tuple(int(s) for s in sensor_ids)
         values = np.asarray(data, dtype=np.float64)
         if samples < 1 or values.size != samples * len(ids):
             self.rejected["emg"] += 1
-            return
+            return False
         if ids != self._column_ids:
             try:
                 self._columns = self.emg.columns(ids)
             except ValueError:
                 self.rejected["emg"] += 1
-                return
+                return False
             self._column_ids = ids
         block = values.reshape(samples, len(ids))[:, self._columns]
         block = block[np.isfinite(block).all(axis=1)]
         if not block.shape[0]:
             self.rejected["emg"] += 1
-            return
-        self.emg_differential = float(self.emg.differential(self.emg.smooth(block))[-1])
+            return False
+        smoothed = self.emg.smooth(block)
+        self.emg_differential = float(self.emg.differential(smoothed)[-1])
+        biceps = len(self.emg.biceps)
+        self.emg_mav = (float(smoothed[-1, :biceps].mean()), float(smoothed[-1, biceps:].mean()))
         self.arrived["emg"] = now
+        return True
 
     def on_joint_states(
         self, names: Sequence[str], positions: Sequence[float], velocities: Sequence[float], now: float
@@ -136,6 +144,20 @@ class LiveInputs:
                 float(n("elbow_velocity", self.elbow_velocity)),
             ]
         )
+
+    def emg_features(self) -> tuple[list, list]:
+        """The latest :data:`EMG_FEATURES` [V] and the same on [0, 1]: the differential by its configured
+        range, as the learners see it; each mean absolute value by [0, the differential's upper bound],
+        the largest differential a muscle alone can make on that scale."""
+        biceps, triceps = self.emg_mav
+        values = [biceps, triceps, self.emg_differential]
+        hi = self.normalizer.lo_hi("emg_differential")[1]
+        normalized = [
+            float(np.clip(biceps / hi, 0.0, 1.0)),
+            float(np.clip(triceps / hi, 0.0, 1.0)),
+            float(self.normalizer("emg_differential", self.emg_differential)),
+        ]
+        return values, normalized
 
     def snapshot(self) -> dict[str, Any]:
         """The latest raw values (for logs and diagnostics)."""

@@ -4,7 +4,8 @@ Subscribes  /trigno/emg (delsys_trigno/EmgBatch), /bento/joint_states (sensor_ms
             /lfd/targets (sensor_msgs/JointState; the reward, needed while learning)
 Publishes   /bento/joint_command (bento_controller/JointCommand, VELOCITY for the learned joints, every
             update period; zero when disabled, when an input is stale and at shutdown),
-            /acrl/<joint>/step (acrl_lfd/LearnerStep, one per update), /diagnostics
+            /acrl/<joint>/step (acrl_lfd/LearnerStep, one per update), /lfd/emg_features
+            (acrl_lfd/EmgFeatures, per EMG batch: what the learners see of it), /diagnostics
 Services    ~enable (std_srvs/SetBool: false = zero velocity), ~save (std_srvs/Trigger: write ~save_to now)
 Parameters  ~policy (a policy file from train, or from this node; empty: fresh learners of ~preset, only
             with ~learning), ~preset (default lfd.yaml's training.preset), ~learning (default false),
@@ -27,9 +28,10 @@ from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
+from acrl_lfd.lfd.live_inputs import EMG_FEATURES
 from acrl_lfd.lfd.live_policy import LivePolicy, Tick, fresh_policy, load_checked_policy
 from acrl_lfd.lfd.policy import PolicyError
-from acrl_lfd.msg import LearnerStep
+from acrl_lfd.msg import EmgFeatures, LearnerStep
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
 from bento_controller.msg import JointCommand
@@ -72,6 +74,8 @@ class AcrlPolicyNode:
         self.command_pub = rospy.Publisher("/bento/joint_command", JointCommand, queue_size=1)
         self.step_pubs = [rospy.Publisher(f"/acrl/{j}/step", LearnerStep, queue_size=10) for j in self.joints]
         self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=5)
+        self.features = EmgFeatures(name=list(EMG_FEATURES))
+        self.features_pub = rospy.Publisher("/lfd/emg_features", EmgFeatures, queue_size=20)
         rospy.Subscriber("/trigno/emg", EmgBatch, self.on_emg, queue_size=20)
         rospy.Subscriber("/bento/joint_states", JointState, self.on_joint_states, queue_size=5)
         rospy.Subscriber("/lfd/targets", JointState, self.on_targets, queue_size=5)
@@ -88,7 +92,11 @@ class AcrlPolicyNode:
         rospy.on_shutdown(self.on_shutdown)
 
     def on_emg(self, msg: EmgBatch) -> None:
-        self.live.inputs.on_emg(msg.sensor_ids, msg.data, msg.samples, rospy.get_time())
+        inputs = self.live.inputs
+        if inputs.on_emg(msg.sensor_ids, msg.data, msg.samples, rospy.get_time()):
+            self.features.header.stamp = msg.header.stamp
+            self.features.value, self.features.normalized = inputs.emg_features()
+            self.features_pub.publish(self.features)
 
     def on_joint_states(self, msg: JointState) -> None:
         self.live.inputs.on_joint_states(msg.name, msg.position, msg.velocity, rospy.get_time())
