@@ -1,13 +1,16 @@
-# The Chapter 5 Horde of config/gvf.yaml, the same signals, discount (1 s at 100 updates/s), learner
-# (accumulating traces, lambda 0.7) and hashed memory (8192 + bias), with other tilings and half the step.
+# The Chapter 5 Horde of config/gvf.yaml: the same signals, discount (1 s at 100 updates/s) and hashed
+# memory (8192 + bias), with other tilings and true online TD(lambda) at lambda 0.99.
 # The thesis tiles all four signals jointly (32 tilings at resolution 10): in a 10-minute session each
 # joint tile is visited too rarely for one pass to learn from, and the last minute scores NRMSE 0.57-0.63.
 # Here every level joins the object (whose tiles keep the three objects apart) with one subset of the
 # other three signals at 5 tiles each (8 tilings a level, 8 levels + bias, m = 65): the object alone, the
 # object with the elbow angle, with its velocity, with the EMG, with two of them, and with all three. What
-# does not matter at a moment is generalized over, the full conjunction keeps the detail, and the last
-# minute scores 0.23-0.31 (held out 0.25-0.30). alpha 0.05/m: with traces spanning 1/(1 - gamma lambda)
-# = 3.3 updates of slowly changing features, 0.1/m tracks the latest trials' noise (docs/vision_gvf.md).
+# does not matter at a moment is generalized over, the full conjunction keeps the detail.
+# True online TD(lambda) at lambda 0.99 is all but the Monte Carlo return, stable where accumulating
+# traces overshoot; what sets the speed with slowly changing features is alpha / (1 - gamma lambda), the
+# step times the trace's length: 0.006/m x 50 = 0.3/m. Measured (docs/vision_gvf.md): every 60 s window
+# from minute 6 under NRMSE 0.3 for the wrist rotation, from minute 8 for the hand, the wrist flexion at
+# 0.26-0.32; the held-out session 0.24-0.29.
 # Use it with gvf.launch config:=$(find acrl_lfd)/config/gvf_fast.yaml or python -m acrl_lfd.predict
 # --config. Keys: config/gvf.yaml; tilings: levels of tilings over the signals they name (a signal a
 # level does not name gets one tile), replacing the preset's levels.
@@ -43,9 +46,9 @@ signals:
   hand_target: {kind: joint_state, topic: /lfd/targets, joint: hand, field: position, range: null}
 
 gvfs:
-  - {name: wrist_rotation, cumulant: wrist_rotation_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
+  - {name: wrist_rotation, cumulant: wrist_rotation_target, timescale: 1.0, lambda: 0.99, alpha: 0.006, true_online: true,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}
-  - {name: wrist_flexion, cumulant: wrist_flexion_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
+  - {name: wrist_flexion, cumulant: wrist_flexion_target, timescale: 1.0, lambda: 0.99, alpha: 0.006, true_online: true,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}
-  - {name: hand, cumulant: hand_target, timescale: 1.0, lambda: 0.7, alpha: 0.05,
+  - {name: hand, cumulant: hand_target, timescale: 1.0, lambda: 0.99, alpha: 0.006, true_online: true,
      signals: [elbow_angle, elbow_velocity, object, emg_differential]}
