@@ -225,7 +225,11 @@ _ACRL = section({
     "alpha_v": POSITIVE, "alpha_mu": POSITIVE, "alpha_sigma_over_alpha_mu": POSITIVE,
     "gamma": FRACTION, "lambda": FRACTION, "sigma_c": POSITIVE, "sigma_min": POSITIVE,
     "sigma_max": POSITIVE, **_TRACES,
-}, optional=("sigma_max", "trace_cutoff", "trace_cull_interval"))
+    "step_decay_updates": {"anyOf": [POSITIVE, {"type": "null"}],
+                           "message": "must be updates > 0 or null (constant steps), got {value!r}"},
+    "step_decay_floor": FRACTION, "step_decay_critic": {"type": "boolean"},
+}, optional=("sigma_max", "trace_cutoff", "trace_cull_interval", "step_decay_updates", "step_decay_floor",
+             "step_decay_critic"))
 
 _TD = section({
     "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": {"type": "boolean"}, **_TRACES,

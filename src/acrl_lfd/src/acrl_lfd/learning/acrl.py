@@ -15,6 +15,14 @@ action ``a`` taken in the state with features ``x`` and arriving in ``x'`` with 
 The actor's features are the compatible features grad log pi scaled by sigma^2, which keeps the mean's
 step bounded as sigma shrinks. Traces are accumulating and sparse: equal to dense traces except that
 entries below ``trace_cutoff`` are zero (checked every ``cull_interval`` updates).
+
+Optionally the step sizes shrink with the learner's own update count ``n`` (a :class:`StepDecay`): large
+steps while the policy is far from the demonstration, small ones once its error sits on the floor the
+subject's variation leaves, where a constant large step only adds jitter. Update ``n`` (0 for the first)
+uses ``alpha * (f + (1 - f) tau / (tau + n))``: the full step at first, half of the way to the floor
+fraction ``f`` after ``tau`` updates. The actor's two steps always follow it, the critic's optionally.
+Because the schedule reads only the update count, a batch of seeds in lockstep and each seed alone still
+take identical steps; the count is saved with the learner's settings, so a restored learner continues it.
 """
 
 from __future__ import annotations
@@ -43,7 +51,8 @@ from acrl_lfd.learning.traces import DeferredTraces, SparseTraces
 
 _LOG_2PI = math.log(2.0 * math.pi)
 _REQUIRED = ("alpha_v", "alpha_mu", "alpha_sigma_over_alpha_mu", "gamma", "lambda", "sigma_c", "sigma_min")
-_OPTIONAL = ("sigma_max", "trace_cutoff", "trace_cull_interval")
+_OPTIONAL = ("sigma_max", "trace_cutoff", "trace_cull_interval", "step_decay_updates", "step_decay_floor",
+             "step_decay_critic")
 
 
 # The settings a learner is rebuilt from (``from_arrays``), under the names its files use.
@@ -51,9 +60,59 @@ HYPERPARAMETERS = ("num_features", "alpha_v", "alpha_mu", "alpha_sigma", "gamma"
                    "sigma_min", "sigma_max", "trace_cutoff", "cull_interval", "repeats", "seed")
 
 
+# With a step-size schedule, also these (a learner without one stores exactly what it stored before).
+SCHEDULE_PARAMETERS = ("step_decay_updates", "step_decay_floor", "step_decay_critic", "updates")
+
+
 def hyperparameters(learner: Any) -> dict:
-    """The :data:`HYPERPARAMETERS` of an ``ACRL`` or ``ACRLGroup`` (``lambda`` is ``lambda_`` in Python)."""
-    return {name: getattr(learner, "lambda_" if name == "lambda" else name) for name in HYPERPARAMETERS}
+    """The :data:`HYPERPARAMETERS` of an ``ACRL`` or ``ACRLGroup`` (``lambda`` is ``lambda_`` in Python),
+    with the :data:`SCHEDULE_PARAMETERS` (the update count so far included) when its step sizes decay."""
+    out = {name: getattr(learner, "lambda_" if name == "lambda" else name) for name in HYPERPARAMETERS}
+    decay = learner.step_decay
+    if decay is not None:
+        out.update(step_decay_updates=decay.tau, step_decay_floor=decay.floor, step_decay_critic=decay.critic,
+                   updates=learner.updates)
+    return out
+
+
+class StepDecay:
+    """The step-size schedule: update ``n`` (0 for the first) takes ``f + (1 - f) tau / (tau + n)`` of the
+    preset's step sizes, for the actor always and for the critic if ``critic``.
+
+    Args:
+        tau: the update count at which the step is halfway from the full step to the floor (> 0).
+        floor: the fraction ``f`` the step sizes approach, in [0, 1].
+        critic: whether the critic's step size decays too (else only the actor's).
+    """
+
+    def __init__(self, tau: float, floor: float = 0.0, critic: bool = True) -> None:
+        self.tau = positive("step_decay_updates", tau)
+        self.floor = unit_interval("step_decay_floor", floor)
+        if not isinstance(critic, (bool, np.bool_)):
+            raise ValueError(f"step_decay_critic must be true or false, got {critic!r}")
+        self.critic = bool(critic)
+
+    def fraction(self, n: int) -> float:
+        """The fraction of the full step sizes that update ``n`` (counted from 0) uses."""
+        return self.floor + (1.0 - self.floor) * self.tau / (self.tau + n)
+
+    def fractions(self, n: int) -> tuple[float, float]:
+        """(critic's, actor's) fractions for update ``n``."""
+        actor = self.fraction(n)
+        return (actor if self.critic else 1.0), actor
+
+    @classmethod
+    def from_settings(cls, tau: float | None, floor: float, critic: bool) -> StepDecay | None:
+        """The schedule of the constructor arguments, or None (constant step sizes) without ``tau``."""
+        return None if tau is None else cls(tau, floor, critic)
+
+
+def checked_updates(value: Any) -> int:
+    """An update count as an int >= 0."""
+    n = int(value)
+    if n < 0 or n != value:
+        raise ValueError(f"updates must be an integer >= 0, got {value!r}")
+    return n
 
 
 def batch_seeds(seed: Any, learners: int) -> int | list | None:
@@ -82,6 +141,9 @@ def acrl_parameters(config: Mapping[str, Any], num_active: int) -> dict:
         "sigma_max": c.get("sigma_max", DEFAULT_SIGMA_MAX),
         "trace_cutoff": c.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
         "cull_interval": c.get("trace_cull_interval", DEFAULT_CULL_INTERVAL),
+        "step_decay_updates": c.get("step_decay_updates"),
+        "step_decay_floor": c.get("step_decay_floor", 0.0),
+        "step_decay_critic": c.get("step_decay_critic", True),
     }
 
 
@@ -95,6 +157,9 @@ class ACRL:
         sigma_c: the deviation of a fresh policy (sigma = exp(u_sigma . x + log sigma_c)).
         sigma_min: the floor on sigma; sigma_max: a ceiling that only guards exp() against overflow.
         trace_cutoff: traces below this are dropped, every ``cull_interval`` updates.
+        step_decay_updates, step_decay_floor, step_decay_critic: the step-size schedule (:class:`StepDecay`:
+            its ``tau`` in updates, ``floor`` and ``critic``); None (the default) keeps the steps constant.
+        updates: updates already made (a restored learner's count, where its schedule continues).
         repeats: accepted for symmetry with :class:`ACRLGroup` (repeated indices are always handled here).
         seed: seed of the action noise (``np.random.default_rng``).
     """
@@ -112,6 +177,10 @@ class ACRL:
         sigma_max: float = DEFAULT_SIGMA_MAX,
         trace_cutoff: float = DEFAULT_TRACE_CUTOFF,
         cull_interval: int = DEFAULT_CULL_INTERVAL,
+        step_decay_updates: float | None = None,
+        step_decay_floor: float = 0.0,
+        step_decay_critic: bool = True,
+        updates: int = 0,
         repeats: bool = True,
         seed: int | None = None,
     ) -> None:
@@ -139,6 +208,8 @@ class ACRL:
         self.traces = SparseTraces(3, self.num_features, self.trace_cutoff)  # e_v, e_mu, e_sigma
         self._x: np.ndarray | None = None
         self._action: float | None = None
+        self.step_decay = StepDecay.from_settings(step_decay_updates, step_decay_floor, step_decay_critic)
+        self.updates = checked_updates(updates)  # made so far (the schedule's n), restored ones included
         self._updates = 0  # since construction: traces are culled every cull_interval of them
         self.value = 0.0  # w . x of the current state
         self.td_error = 0.0  # delta of the last update
@@ -255,14 +326,23 @@ class ACRL:
         if self._updates % self.cull_interval == 0:
             self.traces.cull()
         # w += alpha_v delta e_v;  u_mu += alpha_mu delta e_mu;  u_sigma += alpha_sigma delta e_sigma
+        alpha_v, alpha_mu, alpha_sigma = self.step_sizes()
         traced, (e_v, e_mu, e_sigma) = self.traces.ids, self.traces.values
-        self.w[traced] += self.alpha_v * delta * e_v
-        self.u_mu[traced] += self.alpha_mu * delta * e_mu
-        self.u_sigma[traced] += self.alpha_sigma * delta * e_sigma
+        self.w[traced] += alpha_v * delta * e_v
+        self.u_mu[traced] += alpha_mu * delta * e_mu
+        self.u_sigma[traced] += alpha_sigma * delta * e_sigma
+        self.updates += 1
         self._x = x_next.copy()
         self._look_at(self._x)
         self.td_error = delta
         return delta
+
+    def step_sizes(self) -> tuple[float, float, float]:
+        """(alpha_v, alpha_mu, alpha_sigma) that the next update uses (the schedule's, if there is one)."""
+        if self.step_decay is None:
+            return self.alpha_v, self.alpha_mu, self.alpha_sigma
+        critic, actor = self.step_decay.fractions(self.updates)
+        return self.alpha_v * critic, self.alpha_mu * actor, self.alpha_sigma * actor
 
     def step(self, reward: float, x_next: Any) -> float:
         """:meth:`update` then :meth:`act`: one pass of the algorithm's loop; returns the next action."""
@@ -317,6 +397,9 @@ class ACRLGroup(LearnerGroup):
         sigma_c: the deviation of a fresh policy (sigma = exp(u_sigma . x + log sigma_c)).
         sigma_min: the floor on sigma; sigma_max: a ceiling that only guards exp() against overflow.
         trace_cutoff: traces below this are dropped, every ``cull_interval`` updates.
+        step_decay_updates, step_decay_floor, step_decay_critic: the step-size schedule (:class:`StepDecay`:
+            its ``tau`` in updates, ``floor`` and ``critic``); None (the default) keeps the steps constant.
+        updates: updates already made (a restored learner's count, where its schedule continues).
         repeats: whether feature vectors can repeat an index (hashed tile coders).
         seed: seed of the action noise (``np.random.default_rng``), or one seed per block of a batch.
     """
@@ -338,6 +421,10 @@ class ACRLGroup(LearnerGroup):
         sigma_max: float = DEFAULT_SIGMA_MAX,
         trace_cutoff: float = DEFAULT_TRACE_CUTOFF,
         cull_interval: int = DEFAULT_CULL_INTERVAL,
+        step_decay_updates: float | None = None,
+        step_decay_floor: float = 0.0,
+        step_decay_critic: bool = True,
+        updates: int = 0,
         repeats: bool = True,
         seed: int | Sequence[int] | None = None,
     ) -> None:
@@ -353,6 +440,8 @@ class ACRLGroup(LearnerGroup):
         if self.sigma_max <= self.sigma_min:
             raise ValueError("sigma_max must be above sigma_min")
         self.seed = batch_seeds(seed, self.learners)
+        self.step_decay = StepDecay.from_settings(step_decay_updates, step_decay_floor, step_decay_critic)
+        self.updates = checked_updates(updates)  # made so far (the schedule's n), restored ones included
         self._log_sigma_c = math.log(self.sigma_c)
         self._log_sigma_max = math.log(self.sigma_max)
         if isinstance(self.seed, list):
@@ -365,6 +454,7 @@ class ACRLGroup(LearnerGroup):
             self._rng = np.random.default_rng(self.seed)
             self.block = self.learners
         self._alphas = np.array([[self.alpha_v], [self.alpha_mu], [self.alpha_sigma]])
+        self._alphas_now = self._alphas.copy()  # this update's, with a schedule
         self._coef = np.zeros((3, self.learners))
         self._grad = np.ones((3, self.learners))
         n = self.learners
@@ -500,8 +590,9 @@ class ACRLGroup(LearnerGroup):
         # delta = r + gamma w . x' - w . x   (w . x was computed at the end of the previous update)
         delta = r + self.gamma * sums[0] - self._value
         # w += alpha_v delta e_v,  u_mu += alpha_mu delta e_mu,  u_sigma += alpha_sigma delta e_sigma
-        np.multiply(self._alphas, delta, out=self._coef)
+        np.multiply(self._step_sizes(), delta, out=self._coef)
         scaled = s.step_weights(self._coef)
+        self.updates += 1
         self._g, self._m, self._p = g_next, m_next, p_next
         self._chain = chain_next
         scaled *= sums[3:]
@@ -509,6 +600,18 @@ class ACRLGroup(LearnerGroup):
         self._set_current(scaled)
         self._delta = delta
         return delta.copy()
+
+    def _step_sizes(self) -> np.ndarray:
+        if self.step_decay is None:
+            return self._alphas
+        critic, actor = self.step_decay.fractions(self.updates)
+        a = self._alphas_now
+        a[0, 0], a[1, 0], a[2, 0] = self.alpha_v * critic, self.alpha_mu * actor, self.alpha_sigma * actor
+        return a
+
+    def step_sizes(self) -> tuple[float, float, float]:
+        """(alpha_v, alpha_mu, alpha_sigma) that the next update uses (the schedule's, if there is one)."""
+        return tuple(float(a) for a in self._step_sizes()[:, 0].copy())
 
     def step(self, rewards: Any, x_next: Any) -> np.ndarray:
         """:meth:`update` then :meth:`act`: one pass of the algorithm's loop; returns the next actions."""
