@@ -18,6 +18,10 @@
 #          sigma_max                    numerical ceiling on sigma (guards exp() against overflow only)
 #          trace_cutoff                 traces below this magnitude are dropped
 #          trace_cull_interval          ... every this many updates (they are then smaller still)
+#          step_decay_updates           optional step-size schedule: update n (0 first) uses the step sizes
+#                                       x (f + (1 - f) tau / (tau + n)) with tau this; absent/null: constant
+#          step_decay_floor             f, the fraction the step sizes decay to (default 0)
+#          step_decay_critic            whether alpha_v decays too (default true; the actor's always do)
 # td:      alpha (times m), gamma, lambda, trace_cutoff, trace_cull_interval, true_online
 
 study1:
@@ -97,6 +101,9 @@ fast:
     sigma_max: 1000.0
     trace_cutoff: 1.0e-6
     trace_cull_interval: 8
+    step_decay_updates: 10000
+    step_decay_floor: 0.0
+    step_decay_critic: true
 
 gvf:
   description: "GVFs: 32 tilings at resolution 10 over 4 signals, hashed to 8192 + bias"

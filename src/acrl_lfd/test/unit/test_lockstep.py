@@ -66,10 +66,21 @@ def _history_preset() -> dict:
     return preset
 
 
+def _scheduled_preset() -> dict:
+    """Study 1 with step sizes that decay over the updates (the actor's only), fast enough to matter in a
+    one-minute run."""
+    preset = load_preset("study1")
+    preset["name"] = "scheduled"
+    preset["acrl"].update(alpha_mu=0.08, alpha_v=0.4, step_decay_updates=200, step_decay_floor=0.1,
+                          step_decay_critic=False)
+    return preset
+
+
 @pytest.mark.parametrize("preset, lag, test_action, start", [
     (load_preset("study1"), 0.0, "mean", "target"),
     (load_preset("study1"), 0.05, "sample", "center"),
     (_history_preset(), 0.0, "mean", "target"),
+    (_scheduled_preset(), 0.0, "mean", "target"),
 ])
 def test_each_seed_of_a_batch_equals_its_run_alone(preset, lag, test_action, start, tmp_path):
     problem = _problem(preset, lag=lag, test_action=test_action, start=start)
