@@ -72,14 +72,18 @@ study2:
     trace_cull_interval: 8
 
 fast:
-  # Study 1's representation (the same tiles, hash and m = 51) with twice the actor's step size and
-  # four times the critic's: alpha_mu 0.04 and alpha_v 0.4 (numerators over m, study 1: 0.02 and 0.1).
-  # Why: a sweep of study 1 at 5 simulated minutes found larger step sizes learn faster only when the
-  # critic is faster than the actor (alpha_mu 0.08 with alpha_v 0.1 or less drifts, with 0.4 it learns);
-  # the critic's TD error is what the actor follows, so it must track the moving policy. Everything else
-  # (gamma, lambda, sigma) is study 1's. Measured in docs/results.md ("The fast preset"): ahead of study 1 at
-  # 20 simulated minutes on two of three subjects, level at 45; it does not halve the time to study 1's error.
-  description: "Study 1's tiles with larger step sizes, the critic 10x the actor (alpha_v 0.4, alpha_mu 0.04)"
+  # Study 1's representation (the same tiles, hash and m = 51) with four times the actor's step size and
+  # four times the critic's (alpha_mu 0.08, alpha_v 0.4, numerators over m; study 1: 0.02 and 0.1), both
+  # decaying with the learner's update count: update n uses tau / (tau + n) of them, tau = 10000 updates
+  # (6.7 simulated minutes at the 40 ms period), so the actor's step is study 1's at 30000 updates
+  # (20 minutes) and half of it at 45 minutes. Why: every constant setting learns fast early and then
+  # jitters on the error floor the subject's variation leaves, the larger steps more; the decay keeps the
+  # early speed and settles the mean on the floor. The critic stays faster than the actor (a fast actor
+  # with a slow critic drifts). Everything else (gamma, lambda, sigma) is study 1's. Measured in
+  # docs/results.md ("The fast preset"): ahead of study 1 at 5 and 10 simulated minutes on every subject,
+  # level with it at 20, and within 0.005 rad of it per joint at 45; it does not reach study 1's
+  # 45-minute error by 20 minutes on every joint (nothing tried did).
+  description: "Study 1's tiles, 4x its step sizes decaying as tau / (tau + n), tau = 10000 updates"
   tiles:
     num_signals: 4
     levels:
@@ -92,7 +96,7 @@ fast:
     bias: true
   acrl:
     alpha_v: 0.4
-    alpha_mu: 0.04
+    alpha_mu: 0.08
     alpha_sigma_over_alpha_mu: 0.25
     gamma: 0.96
     lambda: 0.7

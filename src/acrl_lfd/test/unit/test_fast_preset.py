@@ -1,4 +1,4 @@
-"""The `fast` learning preset: study 1's representation with larger step sizes, beside the thesis's."""
+"""The `fast` learning preset: study 1's representation with larger, decaying step sizes, beside the thesis's."""
 
 from __future__ import annotations
 
@@ -17,6 +17,12 @@ def test_fast_loads_and_builds_a_learner():
     assert coder.num_active == 51
     assert learner.alpha_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 51)
     assert learner.alpha_v == pytest.approx(fast["acrl"]["alpha_v"] / 51)
+    # the steps decay with the update count: full at first, study 1's actor step by 20 simulated minutes
+    assert learner.step_decay is not None
+    assert learner.step_sizes() == (learner.alpha_v, learner.alpha_mu, learner.alpha_sigma)
+    study1 = load_preset("study1")["acrl"]
+    learner.updates = 30000  # 20 minutes of 40 ms updates
+    assert learner.step_sizes()[1] <= study1["alpha_mu"] / 51 * (1 + 1e-12)
 
 
 def test_fast_keeps_study1s_representation_and_steps_faster():
