@@ -1,4 +1,4 @@
-"""The `fast` learning preset: study 1's representation with larger, decaying step sizes, beside the thesis's."""
+"""The `fast` learning preset: study 1's tiles with larger, decaying step sizes, beside the thesis's."""
 
 from __future__ import annotations
 
