@@ -60,13 +60,10 @@ HYPERPARAMETERS = ("num_features", "alpha_v", "alpha_mu", "alpha_sigma", "gamma"
                    "sigma_min", "sigma_max", "trace_cutoff", "cull_interval", "repeats", "seed")
 
 
-# With a step-size schedule, also these (a learner without one stores exactly what it stored before).
-SCHEDULE_PARAMETERS = ("step_decay_updates", "step_decay_floor", "step_decay_critic", "updates")
-
-
 def hyperparameters(learner: Any) -> dict:
     """The :data:`HYPERPARAMETERS` of an ``ACRL`` or ``ACRLGroup`` (``lambda`` is ``lambda_`` in Python),
-    with the :data:`SCHEDULE_PARAMETERS` (the update count so far included) when its step sizes decay."""
+    and, when its step sizes decay, the schedule's settings and the update count so far (a learner without
+    a schedule stores exactly what it stored before the option existed)."""
     out = {name: getattr(learner, "lambda_" if name == "lambda" else name) for name in HYPERPARAMETERS}
     decay = learner.step_decay
     if decay is not None:
