@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
-from acrl_lfd.study.spec import batches, check_spec, resolved_preset, settings
+from acrl_lfd.learning.tiles import TileCoder
+from acrl_lfd.study.spec import batches, check_spec, read_spec, resolved_preset, settings
 from acrl_lfd.sweep import main
 from bento_common.validation import ConfigError
 
@@ -49,6 +52,19 @@ def test_tilings_can_be_swept():
               [{"tilings": 25, "resolution": 4}, {"tilings": 25, "resolution": 8}]]
     spec = check_spec({**BASE, "parameters": {"tiles.levels": levels}})
     assert [resolved_preset("study1", s)["tiles"]["levels"] for s in settings(spec)] == levels
+
+
+def test_the_documented_subset_tilings_spec_makes_valid_coders_that_all_see_the_joint_angle():
+    """docs/sweeps/subset_tilings.yaml is run as it is (results.md): every entry must stay a valid preset."""
+    path = Path(__file__).resolve().parents[4] / "docs" / "sweeps" / "subset_tilings.yaml"
+    spec = read_spec(str(path), {"train": ["a.bag"]})
+    cells = settings(spec)
+    assert len(cells) == 9
+    for setting in cells:
+        tiles = resolved_preset(spec.preset, setting)["tiles"]
+        coder = TileCoder.from_config(tiles)
+        assert coder.num_active in (51, 52, 101) and coder.memory_size == 8192
+        assert all(level[1][3] > 1 for level in coder.levels)  # the learned joint's angle is tiled
 
 
 @pytest.mark.parametrize("changes, wording", [
