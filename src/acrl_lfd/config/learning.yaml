@@ -82,7 +82,9 @@ fast:
   # with a slow critic drifts). Everything else (gamma, lambda, sigma) is study 1's. Measured in
   # docs/results.md ("The fast preset"): ahead of study 1 at 5 and 10 simulated minutes on every subject,
   # level with it at 20, and within 0.005 rad of it per joint at 45; it does not reach study 1's
-  # 45-minute error by 20 minutes on every joint (nothing tried did).
+  # 45-minute error by 20 minutes on every joint (nothing tried did). Levels over subsets of the signals
+  # (docs/sweeps/subset_tilings.yaml) with these step sizes were tried too: better on some joints, worse
+  # on the hand and on subject A, so the tiles stay study 1's.
   description: "Study 1's tiles, 4x its step sizes decaying as tau / (tau + n), tau = 10000 updates"
   tiles:
     num_signals: 4
