@@ -83,8 +83,9 @@ fast:
   # docs/results.md ("The fast preset"): ahead of study 1 at 5 and 10 simulated minutes on every subject,
   # level with it at 20, and within 0.005 rad of it per joint at 45; it does not reach study 1's
   # 45-minute error by 20 minutes on every joint (nothing tried did). Levels over subsets of the signals
-  # (docs/sweeps/subset_tilings.yaml) with these step sizes were tried too: better on some joints, worse
-  # on the hand and on subject A, so the tiles stay study 1's.
+  # (docs/sweeps/subset_tilings.yaml) with these step sizes were tried too: the best is ahead on the wrist
+  # but 0.001-0.002 rad behind study 1 on the hand at 45 minutes and does not reach the goal either, so
+  # the tiles stay study 1's.
   description: "Study 1's tiles, 4x its step sizes decaying as tau / (tau + n), tau = 10000 updates"
   tiles:
     num_signals: 4
