@@ -18,6 +18,10 @@
 #          sigma_max                    numerical ceiling on sigma (guards exp() against overflow only)
 #          trace_cutoff                 traces below this magnitude are dropped
 #          trace_cull_interval          ... every this many updates (they are then smaller still)
+#          step_decay_updates           optional step-size schedule: update n (0 first) uses the step sizes
+#                                       x (f + (1 - f) tau / (tau + n)) with tau this; absent/null: constant
+#          step_decay_floor             f, the fraction the step sizes decay to (default 0)
+#          step_decay_critic            whether alpha_v decays too (default true; the actor's always do)
 # td:      alpha (times m), gamma, lambda, trace_cutoff, trace_cull_interval, true_online
 
 study1:
@@ -68,14 +72,21 @@ study2:
     trace_cull_interval: 8
 
 fast:
-  # Study 1's representation (the same tiles, hash and m = 51) with twice the actor's step size and
-  # four times the critic's: alpha_mu 0.04 and alpha_v 0.4 (numerators over m, study 1: 0.02 and 0.1).
-  # Why: a sweep of study 1 at 5 simulated minutes found larger step sizes learn faster only when the
-  # critic is faster than the actor (alpha_mu 0.08 with alpha_v 0.1 or less drifts, with 0.4 it learns);
-  # the critic's TD error is what the actor follows, so it must track the moving policy. Everything else
-  # (gamma, lambda, sigma) is study 1's. Measured in docs/results.md ("The fast preset"): ahead of study 1 at
-  # 20 simulated minutes on two of three subjects, level at 45; it does not halve the time to study 1's error.
-  description: "Study 1's tiles with larger step sizes, the critic 10x the actor (alpha_v 0.4, alpha_mu 0.04)"
+  # Study 1's representation (the same tiles, hash and m = 51) with four times the actor's step size and
+  # four times the critic's (alpha_mu 0.08, alpha_v 0.4, numerators over m; study 1: 0.02 and 0.1), both
+  # decaying with the learner's update count: update n uses tau / (tau + n) of them, tau = 10000 updates
+  # (6.7 simulated minutes at the 40 ms period), so the actor's step is study 1's at 30000 updates
+  # (20 minutes) and half of it at 45 minutes. Why: every constant setting learns fast early and then
+  # jitters on the error floor the subject's variation leaves, the larger steps more; the decay keeps the
+  # early speed and settles the mean on the floor. The critic stays faster than the actor (a fast actor
+  # with a slow critic drifts). Everything else (gamma, lambda, sigma) is study 1's. Measured in
+  # docs/results.md ("The fast preset"): ahead of study 1 at 5 and 10 simulated minutes on every subject,
+  # level with it at 20, and within 0.005 rad of it per joint at 45; it does not reach study 1's
+  # 45-minute error by 20 minutes on every joint (nothing tried did). Levels over subsets of the signals
+  # (docs/sweeps/subset_tilings.yaml) with these step sizes were tried too: the best is ahead on the wrist
+  # but 0.001-0.002 rad behind study 1 on the hand at 45 minutes and does not reach the goal either, so
+  # the tiles stay study 1's.
+  description: "Study 1's tiles, 4x its step sizes decaying as tau / (tau + n), tau = 10000 updates"
   tiles:
     num_signals: 4
     levels:
@@ -88,7 +99,7 @@ fast:
     bias: true
   acrl:
     alpha_v: 0.4
-    alpha_mu: 0.04
+    alpha_mu: 0.08
     alpha_sigma_over_alpha_mu: 0.25
     gamma: 0.96
     lambda: 0.7
@@ -97,6 +108,9 @@ fast:
     sigma_max: 1000.0
     trace_cutoff: 1.0e-6
     trace_cull_interval: 8
+    step_decay_updates: 10000
+    step_decay_floor: 0.0
+    step_decay_critic: true
 
 gvf:
   description: "GVFs: 32 tilings at resolution 10 over 4 signals, hashed to 8192 + bias"
