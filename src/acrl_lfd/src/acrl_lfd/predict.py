@@ -101,30 +101,18 @@ def main(argv: list | None = None) -> int:
         f"{seconds:.1f} s ({span / max(seconds, 1e-9):.0f}x real time)"
     )
     ev = spec.evaluation
-    evaluation, truth, scored = evaluate(
-        trace.time,
-        trace.predictions,
-        trace.cumulants,
-        horde.gamma,
-        horde.names,
-        ev["window"],
-        ev["accurate_nrmse"],
-        ev["return_tolerance"],
-    )
+
+    def score(predictions):
+        """(Evaluation, true return, scored mask) of ``predictions`` against this recording."""
+        return evaluate(trace.time, predictions, trace.cumulants, horde.gamma, horde.names, ev["window"],
+                        ev["accurate_nrmse"], ev["return_tolerance"])
+
+    evaluation, truth, scored = score(trace.predictions)
     print("\n".join(summary_lines(evaluation, args.without)))
     bound = None
     if args.bound:
         best = bound_predictions(horde.groups, trace.states, truth, scored)
-        bound, _, _ = evaluate(
-            trace.time,
-            best,
-            trace.cumulants,
-            horde.gamma,
-            horde.names,
-            ev["window"],
-            ev["accurate_nrmse"],
-            ev["return_tolerance"],
-        )
+        bound, _, _ = score(best)
         print("the best linear predictor on the same features, fitted with hindsight:")
         print("\n".join(bound_lines(bound, best, truth, scored)))
     if args.save_weights:
