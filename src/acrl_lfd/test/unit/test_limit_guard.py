@@ -260,3 +260,27 @@ def test_a_new_episode_starts_the_guard_afresh():
     for _ in range(dwell - 1):
         sent = command([1.5, 0.0], [2.0, 0.0])
     assert sent.tolist() == [-0.5, 0.0]  # the dwell, counted from the reset, ends in the move back
+
+
+def test_a_batch_of_joints_is_guarded_as_each_block_alone():
+    """Seeds in lockstep pass all their joints through one guard: each block must fare as it would alone,
+    through pushes, dwells, moves back and non-finite commands alike."""
+    blocks, rng = 4, np.random.default_rng(3)
+    batched = LimitGuard(LOWER * blocks, UPPER * blocks, PERIOD, 0.02, 1.0, 0.5, 0.2)
+    alone = [guard() for _ in range(blocks)]
+    positions = np.zeros(2 * blocks)
+    retreats = 0
+    for k in range(600):
+        if k % 150 == 0:  # each block drifts one way for a while, so it reaches a limit and pushes there
+            drift = np.repeat(rng.choice([-1.0, 1.0], blocks), 2)
+        commands = drift + rng.normal(0.0, 1.0, 2 * blocks)
+        commands[rng.random(2 * blocks) < 0.02] = math.nan
+        sent = batched.apply(positions, commands)
+        for b, single in enumerate(alone):
+            mine = slice(2 * b, 2 * b + 2)
+            assert sent[mine].tolist() == single.apply(positions[mine], commands[mine]).tolist()
+            assert batched.taken[mine].tolist() == single.taken.tolist()
+            assert batched.at_limit[mine].tolist() == single.at_limit.tolist()
+        retreats += int(batched.taken.sum())
+        positions = np.clip(positions + sent * PERIOD, LOWER * blocks, UPPER * blocks)
+    assert retreats > 0  # the walk did reach the limits long enough for the guard to move joints back
