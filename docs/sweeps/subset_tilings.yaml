@@ -1,10 +1,11 @@
-# Tilings over subsets of the four signals (emg, elbow angle, elbow velocity, joint angle) on the `fast`
-# preset's step sizes and schedule: docs/results.md, "The fast preset", representations tried.
+# Tilings over subsets of the four signals (emg, elbow angle, elbow velocity, joint angle) on study 1
+# with the step sizes and schedule of the earlier `fast` candidate (alpha_mu 0.08, alpha_v 0.4, decaying
+# with tau = 10000 updates): docs/results.md, "The fast preset", earlier candidates.
 # A resolution of 1 makes a level ignore that signal; every level includes the learned joint's angle.
 # m (active features) is the sum of the tilings + the bias. Run with, e.g.:
 #   sweep docs/sweeps/subset_tilings.yaml --config ckpt.yaml --train S_train.bag --test S_test.bag \
 #       --workers 1 --out out/subsets_S
-preset: fast
+preset: study1
 parameters:
   tiles.levels:
     # subsets A (m = 51): joint alone, joint x each other signal, joint x each pair, all four
@@ -81,6 +82,9 @@ parameters:
       - {tilings: 12, resolution: 4}
       - {tilings: 19, resolution: 8}
   tiles.memory_size: [8192]
+  acrl.alpha_mu: [0.08]
+  acrl.alpha_v: [0.4]
+  acrl.step_decay_updates: [10000]
 seeds: 5
 batch: 5
 minutes: 20

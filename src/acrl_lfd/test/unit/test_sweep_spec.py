@@ -54,6 +54,15 @@ def test_tilings_can_be_swept():
     assert [resolved_preset("study1", s)["tiles"]["levels"] for s in settings(spec)] == levels
 
 
+def test_optional_preset_keys_can_be_swept_on_a_preset_without_them():
+    """study1 has no step-size schedule; its keys are still parameters (a typo is not: see below)."""
+    spec = check_spec({"preset": "study1", "train": ["a.bag"],
+                       "parameters": {"acrl.step_decay_updates": [3000, 10000]}})
+    presets = [resolved_preset(spec.preset, setting) for setting in settings(spec)]
+    assert [p["acrl"]["step_decay_updates"] for p in presets] == [3000, 10000]
+    assert all(p["acrl"]["alpha_mu"] == 0.02 for p in presets)
+
+
 def test_the_documented_subset_tilings_spec_makes_valid_coders_that_all_see_the_joint_angle():
     """docs/sweeps/subset_tilings.yaml is run as it is (results.md): every entry must stay a valid preset."""
     path = Path(__file__).resolve().parents[4] / "docs" / "sweeps" / "subset_tilings.yaml"

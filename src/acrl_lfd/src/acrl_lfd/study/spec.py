@@ -21,7 +21,7 @@ import numpy as np
 
 from acrl_lfd.config import check_config
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.schemas import NAME, POSITIVE, POSITIVE_INT
+from acrl_lfd.schemas import NAME, POSITIVE, POSITIVE_INT, PRESET_SCHEMA
 from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping
 
 SEARCHES = ("grid", "random")
@@ -84,7 +84,13 @@ def _lookup(preset: Mapping[str, Any], path: str) -> tuple[bool, Any]:
 
 
 def _settable(preset: Mapping[str, Any]) -> list[str]:
-    return sorted(f"{section}.{key}" for section in ("tiles", "acrl") for key in preset.get(section, {}))
+    """The preset's own keys and the optional ones its sections may take (a step-size schedule on study 1)."""
+    keys = set()
+    for section in ("tiles", "acrl"):
+        if section in preset:
+            known = PRESET_SCHEMA["properties"][section]["properties"]
+            keys.update(f"{section}.{key}" for key in (*preset[section], *known))
+    return sorted(keys)
 
 
 def _spec_rules(base: Mapping[str, Any] | None) -> Any:
@@ -94,7 +100,8 @@ def _spec_rules(base: Mapping[str, Any] | None) -> Any:
         search = data.get("search", DEFAULTS["search"])
         for name, values in (data.get("parameters") or {}).items():
             where = ("parameters", name)
-            if (base is not None and not _lookup(base, name)[0]) or not name.startswith(("tiles.", "acrl.")):
+            settable = base is None or name in _settable(base) or _lookup(base, name)[0]
+            if not settable or not name.startswith(("tiles.", "acrl.")):
                 known = ", ".join(_settable(base)) if base is not None else "tiles.* and acrl.* keys"
                 yield Problem(where, f"{name!r} is not a parameter of the preset (known: {known})")
             if search == "grid" and isinstance(values, Mapping):
