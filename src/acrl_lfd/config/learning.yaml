@@ -72,36 +72,37 @@ study2:
     trace_cull_interval: 8
 
 fast:
-  # Study 1's representation (the same tiles, hash and m = 51) with four times the actor's step size and
-  # four times the critic's (alpha_mu 0.08, alpha_v 0.4, numerators over m; study 1: 0.02 and 0.1), both
-  # decaying with the learner's update count: update n uses tau / (tau + n) of them, tau = 10000 updates
-  # (6.7 simulated minutes at the 40 ms period), so the actor's step is study 1's at 30000 updates
-  # (20 minutes) and half of it at 45 minutes. Why: every constant setting learns fast early and then
-  # jitters on the error floor the subject's variation leaves, the larger steps more; the decay keeps the
-  # early speed and settles the mean on the floor. The critic stays faster than the actor (a fast actor
-  # with a slow critic drifts). Everything else (gamma, lambda, sigma) is study 1's. Measured in
-  # docs/results.md ("The fast preset"): ahead of study 1 at 5 and 10 simulated minutes on every subject,
-  # level with it at 20, and within 0.005 rad of it per joint at 45; it does not reach study 1's
-  # 45-minute error by 20 minutes on every joint (nothing tried did). Levels over subsets of the signals
-  # (docs/sweeps/subset_tilings.yaml) with these step sizes were tried too: the best is ahead on the wrist
-  # but 0.001-0.002 rad behind study 1 on the hand at 45 minutes and does not reach the goal either, so
-  # the tiles stay study 1's.
-  description: "Study 1's tiles, 4x its step sizes decaying as tau / (tau + n), tau = 10000 updates"
+  # Not the thesis's. Study 1's two levels over all four signals plus four small levels (5 tilings at
+  # resolution 4 each) over the learned joint's angle alone and with each other signal (resolution 1 leaves
+  # a signal out), hashed to 8192: m = 71. A shorter horizon, gamma 0.9 (study 1: 0.96). Step sizes
+  # alpha_mu 0.11 and alpha_v 0.55 (numerators over m: per active feature, those of study 1's tiles with
+  # 4x study 1's steps) that decay with the update count: update n uses tau / (tau + n) of them, tau =
+  # 10000 updates (6.7 simulated minutes). Lambda and sigma are study 1's. Why: the small levels generalize
+  # over the signals they leave out, so the wrist learns from fewer visits; the shorter horizon makes the
+  # critic's TD errors less noisy early on; the decay settles the policy near the error floor. Measured
+  # over 20 seeds on three subjects in docs/results.md ("The fast preset"): at 10 simulated minutes it is
+  # at study 1's 20-minute error (mean over the joints); at 20 minutes it is at or level with study 1's 45-minute error on 7 of 9
+  # joint-subject pairs, but 0.001-0.002 rad above it on the hand of two subjects.
+  description: "Study 1's levels + 4 joint-subset levels (m = 71), gamma 0.9, larger decaying steps"
   tiles:
     num_signals: 4
     levels:
       - {tilings: 25, resolution: 4}
       - {tilings: 25, resolution: 8}
+      - {tilings: 5, resolution: [1, 1, 1, 4]}
+      - {tilings: 5, resolution: [4, 1, 1, 4]}
+      - {tilings: 5, resolution: [1, 4, 1, 4]}
+      - {tilings: 5, resolution: [1, 1, 4, 4]}
     history: 1
-    memory_size: 2048
+    memory_size: 8192
     hash_seed: 1
     offsets: uniform
     bias: true
   acrl:
-    alpha_v: 0.4
-    alpha_mu: 0.08
+    alpha_v: 0.55
+    alpha_mu: 0.11
     alpha_sigma_over_alpha_mu: 0.25
-    gamma: 0.96
+    gamma: 0.9
     lambda: 0.7
     sigma_c: 1.0
     sigma_min: 0.01

@@ -1,4 +1,4 @@
-"""The `fast` learning preset: study 1's tiles with larger, decaying step sizes, beside the thesis's."""
+"""The `fast` learning preset: study 1's levels plus joint-subset levels, larger decaying steps."""
 
 from __future__ import annotations
 
@@ -14,21 +14,25 @@ def test_fast_loads_and_builds_a_learner():
     fast = load_preset("fast")
     coder = TileCoder.from_config(fast["tiles"])
     learner = ACRL.from_config(fast["acrl"], coder.size, coder.num_active)
-    assert coder.num_active == 51
-    assert learner.alpha_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 51)
-    assert learner.alpha_v == pytest.approx(fast["acrl"]["alpha_v"] / 51)
-    # the steps decay with the update count: full at first, study 1's actor step by 20 simulated minutes
+    assert coder.num_active == 71
+    assert learner.alpha_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 71)
+    assert learner.alpha_v == pytest.approx(fast["acrl"]["alpha_v"] / 71)
+    # the steps decay with the update count: full at first, a quarter of that at 20 simulated minutes
     assert learner.step_decay is not None
     assert learner.step_sizes() == (learner.alpha_v, learner.alpha_mu, learner.alpha_sigma)
-    study1 = load_preset("study1")["acrl"]
     learner.updates = 30000  # 20 minutes of 40 ms updates
-    assert learner.step_sizes()[1] <= study1["alpha_mu"] / 51 * (1 + 1e-12)
+    assert learner.step_sizes()[1] == pytest.approx(learner.alpha_mu / 4)
 
 
-def test_fast_keeps_study1s_representation_and_steps_faster():
+def test_fast_adds_joint_subset_levels_to_study1s_and_steps_faster():
     fast, study1 = load_preset("fast"), load_preset("study1")
-    assert fast["tiles"] == study1["tiles"]
-    assert fast["acrl"] != study1["acrl"]
+    levels = fast["tiles"]["levels"]
+    assert levels[:2] == study1["tiles"]["levels"]
+    assert fast["tiles"]["num_signals"] == study1["tiles"]["num_signals"] == 4
+    for level in levels[2:]:
+        # each added level tiles the learned joint's angle (the last signal), alone or with one other
+        resolution = level["resolution"]
+        assert resolution[-1] > 1 and sum(r > 1 for r in resolution[:-1]) <= 1
     assert fast["acrl"]["alpha_mu"] > study1["acrl"]["alpha_mu"]
     # the critic stays faster than the actor, by at least study 1's ratio: a fast actor with a slow
     # critic is what drifts
