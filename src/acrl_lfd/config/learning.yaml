@@ -73,7 +73,7 @@ study2:
 
 fast:
   # Not the thesis's. Study 1's two levels over all four signals plus four small levels (5 tilings at
-  # resolution 4 each) over the learned joint's angle alone and with each other signal (resolution 1 leaves
+  # resolution 6 each) over the learned joint's angle alone and with each other signal (resolution 1 leaves
   # a signal out), hashed to 8192: m = 71. A shorter horizon, gamma 0.9 (study 1: 0.96). Step sizes
   # alpha_mu 0.11 and alpha_v 0.55 (numerators over m: per active feature, those of study 1's tiles with
   # 4x study 1's steps) that decay with the update count: update n uses tau / (tau + n) of them, tau =
@@ -81,18 +81,20 @@ fast:
   # over the signals they leave out, so the wrist learns from fewer visits; the shorter horizon makes the
   # critic's TD errors less noisy early on; the decay settles the policy near the error floor. Measured
   # over 20 seeds on three subjects in docs/results.md ("The fast preset"): at 10 simulated minutes it is
-  # at study 1's 20-minute error (mean over the joints); at 20 minutes it is at or level with study 1's 45-minute error on 7 of 9
-  # joint-subject pairs, but 0.001-0.002 rad above it on the hand of two subjects.
+  # at study 1's 20-minute error (mean over the joints); at 20 minutes its median error is at or below
+  # study 1's 45-minute error on 8 of 9 joint-subject pairs; one subject's wrist flexion is 0.002 rad
+  # above it at 20 minutes and 0.0045 rad above at 45. The small levels at resolution 4 instead cost the
+  # hand 0.001-0.002 rad.
   description: "Study 1's levels + 4 joint-subset levels (m = 71), gamma 0.9, larger decaying steps"
   tiles:
     num_signals: 4
     levels:
       - {tilings: 25, resolution: 4}
       - {tilings: 25, resolution: 8}
-      - {tilings: 5, resolution: [1, 1, 1, 4]}
-      - {tilings: 5, resolution: [4, 1, 1, 4]}
-      - {tilings: 5, resolution: [1, 4, 1, 4]}
-      - {tilings: 5, resolution: [1, 1, 4, 4]}
+      - {tilings: 5, resolution: [1, 1, 1, 6]}
+      - {tilings: 5, resolution: [6, 1, 1, 6]}
+      - {tilings: 5, resolution: [1, 6, 1, 6]}
+      - {tilings: 5, resolution: [1, 1, 6, 6]}
     history: 1
     memory_size: 8192
     hash_seed: 1
