@@ -19,17 +19,20 @@ import numpy as np
 
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.dataset import load_dataset
+from acrl_lfd.lfd.dataset import Dataset, load_dataset
 from acrl_lfd.lfd.features import Normalizer
 
 SIGNALS = ("emg_differential", "elbow_angle", "elbow_velocity")
 
 
-def normalized(data, normalizer: Normalizer) -> np.ndarray:
+def normalized(data: Dataset, normalizer: Normalizer) -> np.ndarray:
     return np.stack([normalizer(name, getattr(data, name)) for name in SIGNALS], axis=1)
 
 
-def neighbour_error(train_x, train_y, test_x, test_y, k: int, chunk: int = 512) -> np.ndarray:
+def neighbour_error(
+    train_x: np.ndarray, train_y: np.ndarray, test_x: np.ndarray, test_y: np.ndarray, k: int,
+    chunk: int = 512,
+) -> np.ndarray:
     """Mean absolute error per joint of the k-nearest-neighbour median prediction."""
     total = np.zeros(test_y.shape[1])
     for start in range(0, len(test_x), chunk):
