@@ -17,7 +17,7 @@ import json
 import sys
 
 import numpy as np
-from plot_preset_curves import cell_curves
+from plot_preset_curves import cell_curves, errors_at
 
 JOINTS = ["wrist_rotation", "wrist_flexion", "hand"]
 
@@ -28,14 +28,6 @@ def one_cell(arg: str) -> tuple:
     if len(cells) != 1:
         raise SystemExit(f"{arg}: {len(cells)} matching cells, give a setting that picks one")
     return cells[0]
-
-
-def at(minutes: np.ndarray, errors: np.ndarray, minute: float, name: str) -> np.ndarray:
-    """Errors (seeds x joints) at the checkpoint ``minute``."""
-    hit = np.flatnonzero(np.isclose(minutes, minute, atol=1e-6))
-    if hit.size == 0:
-        raise SystemExit(f"{name}: no checkpoint at {minute} min (have {np.round(minutes, 2).tolist()})")
-    return errors[:, hit[0], :]
 
 
 def median_difference(a: np.ndarray, b: np.ndarray, draws: int, rng: np.random.Generator) -> tuple:
@@ -56,8 +48,8 @@ def main(argv: list) -> int:
         return 2
     early, final, draws = options["--early"], options["--final"], int(options["--draws"])
     (_, b_min, b_err), (_, c_min, c_err) = one_cell(argv[0]), one_cell(argv[1])
-    base = at(b_min, b_err, final, argv[0])
-    cand_early, cand_final = at(c_min, c_err, early, argv[1]), at(c_min, c_err, final, argv[1])
+    base = errors_at(b_min, b_err, final, argv[0])
+    cand_early, cand_final = errors_at(c_min, c_err, early, argv[1]), errors_at(c_min, c_err, final, argv[1])
     rng = np.random.default_rng(0)
     print(f"baseline {len(base)} seeds, candidate {len(cand_early)} seeds; medians [rad], "
           "difference candidate - baseline with its 90 % bootstrap interval")

@@ -43,6 +43,14 @@ def cell_curves(directory: str, want: dict) -> list:
     return out
 
 
+def errors_at(minutes: np.ndarray, errors: np.ndarray, minute: float, name: str) -> np.ndarray:
+    """A cell's errors (seeds x joints) at its checkpoint ``minute``; exits naming ``name`` if it has none."""
+    hit = np.flatnonzero(np.isclose(minutes, minute, atol=1e-6))
+    if hit.size == 0:
+        raise SystemExit(f"{name}: no checkpoint at {minute} min (have {np.round(minutes, 2).tolist()})")
+    return errors[:, hit[0], :]
+
+
 def main(argv: list) -> int:
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)

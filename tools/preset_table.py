@@ -13,7 +13,7 @@ import json
 import sys
 
 import numpy as np
-from plot_preset_curves import cell_curves
+from plot_preset_curves import cell_curves, errors_at
 
 
 def rows(label: str, directory: str, want: dict, minutes: list) -> list:
@@ -22,11 +22,7 @@ def rows(label: str, directory: str, want: dict, minutes: list) -> list:
     for setting, at, errors in cell_curves(directory, want):
         medians = {}
         for minute in minutes:
-            hit = np.flatnonzero(np.isclose(at, minute, atol=1e-6))
-            if hit.size == 0:
-                have = np.round(at, 2).tolist()
-                raise SystemExit(f"{directory}: no checkpoint at {minute} min (have {have})")
-            medians[minute] = np.median(errors[:, hit[0], :], axis=0)
+            medians[minute] = np.median(errors_at(at, errors, minute, directory), axis=0)
         out.append((label, setting, len(errors), medians))
     return out
 

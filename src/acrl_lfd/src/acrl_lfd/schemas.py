@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any, Iterator
 
+from acrl_lfd.learning import acrl, td
 from bento_common.validation import Problem
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
@@ -228,12 +229,11 @@ _ACRL = section({
     "step_decay_updates": {"anyOf": [POSITIVE, {"type": "null"}],
                            "message": "must be updates > 0 or null (constant steps), got {value!r}"},
     "step_decay_floor": FRACTION, "step_decay_critic": {"type": "boolean"},
-}, optional=("sigma_max", "trace_cutoff", "trace_cull_interval", "step_decay_updates", "step_decay_floor",
-             "step_decay_critic"))
+}, optional=acrl.OPTIONAL_KEYS)
 
 _TD = section({
     "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": {"type": "boolean"}, **_TRACES,
-}, optional=("trace_cutoff", "trace_cull_interval", "true_online"))
+}, optional=td.OPTIONAL_KEYS)
 
 PRESET_SCHEMA = {
     "type": "object",

@@ -51,8 +51,9 @@ from acrl_lfd.learning.traces import DeferredTraces, SparseTraces
 
 _LOG_2PI = math.log(2.0 * math.pi)
 _REQUIRED = ("alpha_v", "alpha_mu", "alpha_sigma_over_alpha_mu", "gamma", "lambda", "sigma_c", "sigma_min")
-_OPTIONAL = ("sigma_max", "trace_cutoff", "trace_cull_interval", "step_decay_updates", "step_decay_floor",
-             "step_decay_critic")
+#: The keys an ``acrl`` preset section may leave out (the preset schema takes them from here).
+OPTIONAL_KEYS = ("sigma_max", "trace_cutoff", "trace_cull_interval", "step_decay_updates", "step_decay_floor",
+                 "step_decay_critic")
 
 
 # The settings a learner is rebuilt from (``from_arrays``), under the names its files use.
@@ -124,7 +125,7 @@ def batch_seeds(seed: Any, learners: int) -> int | list | None:
 
 def acrl_parameters(config: Mapping[str, Any], num_active: int) -> dict:
     """Constructor arguments from a preset's ``acrl`` mapping: its step sizes are numerators over m."""
-    c = preset_section(config, "acrl", _REQUIRED, _OPTIONAL)
+    c = preset_section(config, "acrl", _REQUIRED, OPTIONAL_KEYS)
     m = int(num_active)
     alpha_mu = float(c["alpha_mu"]) / m
     return {

@@ -43,12 +43,13 @@ from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.learning.traces import SparseTraces
 
 _REQUIRED = ("alpha", "gamma", "lambda")
-_OPTIONAL = ("trace_cutoff", "trace_cull_interval", "true_online")
+#: The keys a ``td`` preset section may leave out (the preset schema takes them from here).
+OPTIONAL_KEYS = ("trace_cutoff", "trace_cull_interval", "true_online")
 
 
 def td_parameters(config: Mapping[str, Any], num_active: int) -> dict:
     """Constructor arguments from a preset's ``td`` mapping: ``alpha`` there is the numerator over m."""
-    c = preset_section(config, "td", _REQUIRED, _OPTIONAL)
+    c = preset_section(config, "td", _REQUIRED, OPTIONAL_KEYS)
     return {
         "alpha": float(c["alpha"]) / int(num_active),
         "gamma": c["gamma"],
