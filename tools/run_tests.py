@@ -3,7 +3,8 @@
 
 Steps: lint (ruff, vermin for Python 3.8, catkin_lint), the pytest suites of every package's core
 and of tests/unit, beside them the ROS-free core suites again under Python 3.8 with Noetic's numpy
-and scipy (when a Python 3.8 is available), then the rostests through `catkin_make run_tests`. All
+and scipy (when a Python 3.8 is available), then the rostests: built by `catkin_make tests`, run by
+catkin's per-file targets on two runners, each whole-rig one alone (WHOLE_RIG_ROSTESTS). All
 results land as JUnit XML in build/test_results, which is also what `catkin_test_results` reads, so
 the summary counts exactly what the XML records.
 """
@@ -16,6 +17,7 @@ import os
 import shutil
 import subprocess
 import sys
+import threading
 import time
 import xml.etree.ElementTree as ET
 from xml.sax.saxutils import escape, quoteattr
@@ -187,13 +189,128 @@ def finish_noetic_core_suites(started) -> None:
                     [("pytest run", False, output, seconds)])
 
 
-def rostests(jobs: int) -> None:
-    code, seconds, output = run("rostest", ["catkin_make", "--source", ".", "run_tests", f"-j{jobs}"],
-                                "rostest.log")
+#: Rostests that run the whole simulated rig in real time (emulators, drivers, mapping, learners, rosbag).
+#: Each takes about one core of a slow 2-core machine, and its rates and the learners' 25 Hz suffer from
+#: anything beside it (two of them, or one and a driver's rostest, starve the emulated devices): the
+#: rostest runners run each of them alone.
+WHOLE_RIG_ROSTESTS = ("acrl_lfd/deploy_launch.test", "acrl_lfd/gvf_launch.test",
+                      "acrl_lfd/learn_online.test", "acrl_lfd/record_demonstration.test")
+
+
+def rostest_targets(build: str) -> dict:
+    """catkin's per-file targets that only run a rostest (``_run_tests_<pkg>_rostest_<file>``), by package."""
+    listing = subprocess.run(["make", "-C", build, "help"], capture_output=True, text=True, check=True).stdout
+    targets: dict = {}
+    for line in listing.splitlines():
+        name = line.strip().lstrip(". ")
+        if name.startswith("_run_tests_") and name.endswith(".test") and "_rostest_" in name:
+            package = name[len("_run_tests_"): name.index("_rostest_")]
+            targets.setdefault(package, []).append(name)
+    return targets
+
+
+def split_whole_rig(targets: dict, whole_rig: tuple = WHOLE_RIG_ROSTESTS) -> tuple:
+    """(whole-rig targets, the others); ValueError naming a whole-rig test that has no target."""
+    rig, missing = [], []
+    for entry in whole_rig:
+        package, test = entry.split("/", 1)
+        name = f"_run_tests_{package}_rostest_test_{test.replace('/', '_')}"
+        (rig.append(name) if name in targets.get(package, []) else missing.append(entry))
+    if missing:
+        raise ValueError(f"WHOLE_RIG_ROSTESTS names rostests that have no target: {', '.join(missing)}")
+    others = [t for names in targets.values() for t in names if t not in rig]
+    return rig, others
+
+
+class RostestQueue:
+    """For a few runners: first the whole-rig ones, each alone, then the others side by side."""
+
+    def __init__(self, rig: list, others: list) -> None:
+        self._rig, self._others = list(rig), list(others)
+        self._whole_rig = set(rig)
+        self._running: list = []
+        self._changed = threading.Condition()
+
+    def take(self) -> str | None:
+        """The next target to run now (None: nothing is left), once the rule allows it to start."""
+        with self._changed:
+            while True:
+                if self._running and self._running[0] in self._whole_rig:
+                    pass  # a whole-rig test runs alone
+                elif self._rig and not self._running:
+                    self._running.append(self._rig.pop(0))
+                    return self._running[-1]
+                elif not self._rig and self._others:
+                    self._running.append(self._others.pop(0))
+                    return self._running[-1]
+                elif not self._rig:
+                    return None
+                self._changed.wait()
+
+    def done(self, target: str) -> None:
+        with self._changed:
+            self._running.remove(target)
+            self._changed.notify_all()
+
+
+def run_rostest_queue(queue: RostestQueue, build: str, runners: int) -> list:
+    """Run the queue's targets on ``runners`` threads: (target, exit code, seconds, log path) for each."""
+    log_dir = os.path.join(build, "test_logs", "rostest")
+    os.makedirs(log_dir, exist_ok=True)
+    results, lock = [], threading.Lock()
+
+    def runner() -> None:
+        while True:
+            target = queue.take()
+            if target is None:
+                return
+            log_path = os.path.join(log_dir, f"{target[len('_run_tests_'):]}.log")
+            began = time.monotonic()
+            try:
+                with open(log_path, "w") as log:
+                    # CMake's <target>/fast skips the target's dependencies: catkin makes every rostest
+                    # depend on clearing its package's results, which would delete what a file of the
+                    # same package wrote before (or is writing beside it). main() cleared them all.
+                    code = subprocess.call(["make", "-C", build, f"{target}/fast"], cwd=WORKSPACE,
+                                           stdout=log, stderr=subprocess.STDOUT)
+            finally:
+                queue.done(target)
+            with lock:
+                results.append((target, code, time.monotonic() - began, log_path))
+
+    threads = [threading.Thread(target=runner, name=f"rostest-runner-{i}") for i in range(runners)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    return results
+
+
+def rostests(runners: int) -> None:
+    """Build the tests, then run every rostest file on ``runners`` runners, each whole-rig one alone."""
+    build = os.path.join(WORKSPACE, "build")
+    failed = []
+    code, seconds, output = run("rostest build", ["catkin_make", "--source", ".", "tests"],
+                                "rostest_build.log")
     if code != 0:
-        print(output[-6000:])
+        failed.append(("catkin_make tests", output, seconds))
+    else:
+        try:
+            rig, others = split_whole_rig(rostest_targets(build))
+        except ValueError as error:
+            rig, others = [], []
+            failed.append(("rostest targets", str(error), 0.0))
+        print(f"[test] rostest: {len(rig) + len(others)} files on {runners} runners, "
+              f"the {len(rig)} whole-rig ones alone", flush=True)
+        began = time.monotonic()
+        results = run_rostest_queue(RostestQueue(rig, others), build, runners)
+        print(f"[test] rostest: done in {time.monotonic() - began:.1f} s", flush=True)
+        failed.extend((target, read_text(log), seconds) for target, code, seconds, log in results if code)
+    for step, output, _ in failed:
+        print(f"[test] {step} failed:\n{output[-6000:]}")
+    if failed:
         write_junit(os.path.join(RESULTS, "rostest", "run_tests.xml"), "rostest",
-                    [("catkin_make run_tests", False, output, seconds)])
+                    [(step, False, output, seconds) for step, output, seconds in failed])
 
 
 def summarize() -> int:
@@ -224,9 +341,9 @@ def summarize() -> int:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, default=2, help="build jobs for catkin_make run_tests")
     parser.add_argument("--skip-rostest", action="store_true", help="only lint and pytest")
     parser.add_argument("--lint-only", action="store_true", help="only ruff and catkin_lint")
+    parser.add_argument("--rostest-runners", type=int, default=2, help="rostest files run side by side")
     args = parser.parse_args()
     shutil.rmtree(RESULTS, ignore_errors=True)
     os.makedirs(RESULTS)
@@ -239,7 +356,7 @@ def main() -> int:
     finish_pytest_suites(pytest_run)
     finish_noetic_core_suites(noetic)
     if not args.skip_rostest:
-        rostests(args.jobs)
+        rostests(args.rostest_runners)
     return summarize()
 
 

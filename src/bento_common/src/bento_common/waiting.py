@@ -17,6 +17,8 @@ from typing import Any, Callable, TypeVar
 
 T = TypeVar("T")
 DEFAULT_TIMEOUT = 30.0  # [s] generous: a loaded 2-core CI machine is slow, a correct driver is not absent
+POLL_BACKOFF = 1.25  # each unmet poll waits this much longer than the last ...
+MAX_POLL_INTERVAL = 0.05  # [s] ... up to this: 20 polls a second, not 200, once a wait has lasted ~0.1 s
 
 
 class WaitTimeoutError(AssertionError):
@@ -25,15 +27,21 @@ class WaitTimeoutError(AssertionError):
 
 def wait_for(condition: Callable[[], T], what: str, timeout: float = DEFAULT_TIMEOUT,
              interval: float = 0.005) -> T:
-    """The first truthy value of ``condition()``; WaitTimeoutError naming ``what`` after ``timeout`` s."""
+    """The first truthy value of ``condition()``; WaitTimeoutError naming ``what`` after ``timeout`` s.
+
+    Polls every ``interval`` s at first, then ever less often, up to every ``MAX_POLL_INTERVAL`` s: a
+    long wait (a recording, a launch starting) must not take the CPU that the nodes it waits on need.
+    """
     deadline = time.monotonic() + timeout
+    pause = interval
     while True:
         value = condition()
         if value:
             return value
         if time.monotonic() >= deadline:
             raise WaitTimeoutError(f"timed out after {timeout:g} s waiting for {what}")
-        time.sleep(interval)
+        time.sleep(pause)
+        pause = min(pause * POLL_BACKOFF, max(interval, MAX_POLL_INTERVAL))
 
 
 class Inbox:

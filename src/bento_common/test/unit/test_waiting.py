@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-from bento_common.waiting import Inbox, WaitTimeoutError, wait_for
+from bento_common.waiting import MAX_POLL_INTERVAL, Inbox, WaitTimeoutError, wait_for
 
 
 def test_wait_for_returns_the_first_truthy_value():
@@ -48,3 +48,18 @@ def test_inbox_timeout_counts_what_was_seen():
     inbox(1)
     with pytest.raises(WaitTimeoutError, match=r"a 2 \(1 messages seen\)"):
         inbox.wait_message(lambda v: v == 2, "a 2", timeout=0.05)
+
+
+def test_wait_for_polls_ever_less_often_up_to_its_ceiling(monkeypatch):
+    pauses = []
+    monkeypatch.setattr("bento_common.waiting.time.sleep", pauses.append)
+    calls = []
+
+    def condition():
+        calls.append(1)
+        return len(calls) >= 40
+
+    assert wait_for(condition, "forty calls", timeout=60, interval=0.005)
+    assert pauses[0] == 0.005
+    assert all(later >= earlier for earlier, later in zip(pauses, pauses[1:]))
+    assert pauses[-1] == MAX_POLL_INTERVAL and pauses.count(MAX_POLL_INTERVAL) > 20
