@@ -10,6 +10,11 @@
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="path the emulator links its pseudo-terminal to (sim:=true)"/>
   <arg name="connect_timeout" default="10.0" doc="how long the driver waits for the port to appear [s]"/>
   <arg name="shutdown" default="" doc="hold | torque_off at exit; empty: bus.shutdown of the configuration"/>
+  <arg name="loop_rate" default="" doc="bus cycles/s; empty: bus.loop_rate of the configuration (sim:=true: sim_loop_rate)"/>
+  <!-- The emulated bus answers on this computer's CPU: at the arm's 200 cycles/s the emulator and the
+       driver wake each other thousands of times a second, which on a small machine starves the rest
+       of a simulated rig (EMG emulator, learners, rosbag). 100 still publishes the states at 50 Hz. -->
+  <arg name="sim_loop_rate" default="100" doc="sim:=true: bus cycles/s against the emulator, unless loop_rate is set"/>
   <arg name="output" default="screen"/>
 
   <!-- clear_params: what an earlier launch on the same roscore left in a node's namespace (a key
@@ -28,5 +33,7 @@
     <param unless="$(arg sim)" name="port" value="$(arg port)"/>
     <param name="connect_timeout" value="$(arg connect_timeout)"/>
     <param name="shutdown" value="$(arg shutdown)"/>
+    <param if="$(arg sim)" name="loop_rate" value="$(eval arg('loop_rate') or arg('sim_loop_rate'))"/>
+    <param unless="$(arg sim)" name="loop_rate" value="$(arg loop_rate)"/>
   </node>
 </launch>

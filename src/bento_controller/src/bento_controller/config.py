@@ -328,10 +328,11 @@ def load_arm_config(source: str | os.PathLike | Mapping[str, Any], name: str | N
 
 
 def node_arm_config(config_file: str, params: Mapping[str, Any] | None, port: str = "", shutdown: str = "",
-                    namespace: str = "~") -> ArmConfig:
+                    namespace: str = "~", loop_rate: Any = "") -> ArmConfig:
     """The driver node's configuration: the whole of ``config_file`` when it is given (never merged
     with what an earlier launch or reload left on the parameter server), else ``params`` (``bus`` and
-    ``joints``); then the launch file's ``port`` and ``shutdown`` overrides, where not empty."""
+    ``joints``); then the launch file's ``port``, ``shutdown`` and ``loop_rate`` overrides, where not
+    empty."""
     if config_file:
         arm = load_arm_config(config_file)
     elif params is None:
@@ -342,5 +343,18 @@ def node_arm_config(config_file: str, params: Mapping[str, Any] | None, port: st
     if shutdown and shutdown not in SHUTDOWN_BEHAVIOURS:
         choices = ", ".join(SHUTDOWN_BEHAVIOURS)
         raise ConfigError([f"{namespace}shutdown: {shutdown!r} is not one of {choices}"])
-    overrides = {key: value for key, value in (("port", port), ("shutdown", shutdown)) if value}
+    overrides: dict = {key: value for key, value in (("port", port), ("shutdown", shutdown)) if value}
+    if loop_rate not in ("", None):
+        overrides["loop_rate"] = _loop_rate_override(loop_rate, arm.bus.publish_rate, namespace)
     return arm.with_bus(**overrides)
+
+
+def _loop_rate_override(value: Any, publish_rate: float, namespace: str) -> float:
+    try:
+        rate = float(value)
+    except (TypeError, ValueError):
+        rate = math.nan
+    if not (math.isfinite(rate) and rate >= publish_rate):
+        raise ConfigError([f"{namespace}loop_rate: {value!r} is not a rate [Hz] at or above the "
+                           f"configuration's publish_rate {publish_rate:g}"])
+    return rate

@@ -186,6 +186,9 @@ def test_the_node_reads_the_whole_file_and_applies_the_launch_overrides(tmp_path
     assert (arm.bus.port, arm.bus.shutdown) == ("/dev/ttyUSB3", "torque_off")
     assert node_arm_config("", stale).bus.comm_timeout == 0.5
     assert node_arm_config("", stale).bus.port == "/dev/bento_arm"
+    assert node_arm_config(str(path), None).bus.loop_rate == 200.0
+    assert node_arm_config(str(path), None, loop_rate=100).bus.loop_rate == 100.0  # sim:=true's
+    assert node_arm_config(str(path), None, loop_rate="").bus.loop_rate == 200.0
 
 
 def test_the_node_names_its_parameters_when_they_are_missing_or_wrong() -> None:
@@ -193,3 +196,6 @@ def test_the_node_names_its_parameters_when_they_are_missing_or_wrong() -> None:
         node_arm_config("", None, namespace="/bento_controller/")
     with pytest.raises(ConfigError, match=r"controller/shutdown: 'drop' is not one of hold, torque_off"):
         node_arm_config("", _bento(), shutdown="drop", namespace="/bento_controller/")
+    for bad in (20, "fast", float("nan"), -100):  # below publish_rate 50, not a number, ...
+        with pytest.raises(ConfigError, match=r"controller/loop_rate: .* at or above the configuration's"):
+            node_arm_config("", _bento(), loop_rate=bad, namespace="/bento_controller/")

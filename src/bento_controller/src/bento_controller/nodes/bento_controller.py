@@ -10,7 +10,8 @@ Services    ~torque_enable (std_srvs/SetBool): on = goal at the present position
             ~config_file when it is set, else ~bus and ~joints) and run it, or keep the old one
 Parameters  ~config_file (the arm YAML; the launch file sets it), or ~bus and ~joints (the arm
             configuration, `rosparam load`ed), ~port (overrides bus.port when not empty),
-            ~shutdown (overrides bus.shutdown when not empty), ~connect_timeout [s] (wait for the port)
+            ~shutdown (overrides bus.shutdown when not empty), ~loop_rate [Hz] (overrides bus.loop_rate
+            when not empty; bento_arm.launch sets it with sim:=true), ~connect_timeout [s] (wait for the port)
 Exit status 2 for a bad configuration, 3 when the arm is not there as configured (exit_status.py).
 """
 
@@ -56,7 +57,7 @@ def read_arm_config() -> ArmConfig:
     return node_arm_config(str(rospy.get_param("~config_file", "") or ""), params,
                            port=str(rospy.get_param("~port", "") or ""),
                            shutdown=str(rospy.get_param("~shutdown", "") or ""),
-                           namespace=rospy.resolve_name("~"))
+                           namespace=rospy.resolve_name("~"), loop_rate=rospy.get_param("~loop_rate", ""))
 
 
 class BentoControllerNode:
