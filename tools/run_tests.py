@@ -190,8 +190,8 @@ def finish_noetic_core_suites(started) -> None:
 
 
 #: Rostests that run the whole simulated rig in real time (emulators, drivers, mapping, learners, rosbag).
-#: Each takes about one core of a slow 2-core machine, and its rates and the learners' 25 Hz suffer from
-#: anything beside it (two of them, or one and a driver's rostest, starve the emulated devices): the
+#: Alone, one of them keeps a slow 2-core machine's CPU 90-97 % busy; anything beside it (another one, or
+#: a driver's rostest) made the emulated devices miss their rates and the learners their 25 Hz. The
 #: rostest runners run each of them alone.
 WHOLE_RIG_ROSTESTS = ("acrl_lfd/deploy_launch.test", "acrl_lfd/gvf_launch.test",
                       "acrl_lfd/learn_online.test", "acrl_lfd/record_demonstration.test")
@@ -235,7 +235,7 @@ class RostestQueue:
         """The next target to run now (None: nothing is left), once the rule allows it to start."""
         with self._changed:
             while True:
-                if self._running and self._running[0] in self._whole_rig:
+                if any(target in self._whole_rig for target in self._running):
                     pass  # a whole-rig test runs alone
                 elif self._rig and not self._running:
                     self._running.append(self._rig.pop(0))
@@ -271,8 +271,12 @@ def run_rostest_queue(queue: RostestQueue, build: str, runners: int) -> list:
                     # CMake's <target>/fast skips the target's dependencies: catkin makes every rostest
                     # depend on clearing its package's results, which would delete what a file of the
                     # same package wrote before (or is writing beside it). main() cleared them all.
-                    code = subprocess.call(["make", "-C", build, f"{target}/fast"], cwd=WORKSPACE,
-                                           stdout=log, stderr=subprocess.STDOUT)
+                    try:
+                        code = subprocess.call(["make", "-C", build, f"{target}/fast"], cwd=WORKSPACE,
+                                               stdout=log, stderr=subprocess.STDOUT)
+                    except OSError as error:  # no make: recorded as this file's failure, not lost
+                        log.write(f"could not run make: {error}\n")
+                        code = 127
             finally:
                 queue.done(target)
             with lock:

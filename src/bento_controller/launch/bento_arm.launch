@@ -12,8 +12,9 @@
   <arg name="shutdown" default="" doc="hold | torque_off at exit; empty: bus.shutdown of the configuration"/>
   <arg name="loop_rate" default="" doc="bus cycles/s; empty: bus.loop_rate of the configuration (sim:=true: sim_loop_rate)"/>
   <!-- The emulated bus answers on this computer's CPU: at the arm's 200 cycles/s the emulator and the
-       driver wake each other thousands of times a second, which on a small machine starves the rest
-       of a simulated rig (EMG emulator, learners, rosbag). 100 still publishes the states at 50 Hz. -->
+       driver wake each other over a thousand times a second (a request, a reply per servo), which on a
+       small machine starves the rest of a simulated rig (EMG emulator, learners, rosbag). 100 still
+       publishes the states at 50 Hz (docs/bento_controller.md). -->
   <arg name="sim_loop_rate" default="100" doc="sim:=true: bus cycles/s against the emulator, unless loop_rate is set"/>
   <arg name="output" default="screen"/>
 
