@@ -235,17 +235,16 @@ class RostestQueue:
         """The next target to run now (None: nothing is left), once the rule allows it to start."""
         with self._changed:
             while True:
-                if any(target in self._whole_rig for target in self._running):
-                    pass  # a whole-rig test runs alone
-                elif self._rig and not self._running:
+                rig_running = any(target in self._whole_rig for target in self._running)
+                if not rig_running and self._rig and not self._running:
                     self._running.append(self._rig.pop(0))
                     return self._running[-1]
-                elif not self._rig and self._others:
+                if not rig_running and not self._rig:
+                    if not self._others:
+                        return None
                     self._running.append(self._others.pop(0))
                     return self._running[-1]
-                elif not self._rig:
-                    return None
-                self._changed.wait()
+                self._changed.wait()  # a whole-rig test runs alone, or waits for the others to end
 
     def done(self, target: str) -> None:
         with self._changed:

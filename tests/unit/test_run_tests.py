@@ -1,4 +1,4 @@
-"""tools/run_tests.py's rostest runners: every file runs, two at a time, never two whole-rig ones together."""
+"""tools/run_tests.py's rostest runners: every file runs, the others two at a time, each whole-rig alone."""
 
 from __future__ import annotations
 
