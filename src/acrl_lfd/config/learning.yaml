@@ -74,18 +74,17 @@ study2:
 fast:
   # Not the thesis's. Study 1's two levels over all four signals plus four small levels (5 tilings at
   # resolution 6 each) over the learned joint's angle alone and with each other signal (resolution 1 leaves
-  # a signal out), hashed to 8192: m = 71. A shorter horizon, gamma 0.9 (study 1: 0.96). Step sizes
-  # alpha_mu 0.11 and alpha_v 0.55 (numerators over m: per active feature, those of study 1's tiles with
-  # 4x study 1's steps) that decay with the update count: update n uses tau / (tau + n) of them, tau =
-  # 10000 updates (6.7 simulated minutes). Lambda and sigma are study 1's. Why: the small levels generalize
-  # over the signals they leave out, so the wrist learns from fewer visits; the shorter horizon makes the
-  # critic's TD errors less noisy early on; the decay settles the policy near the error floor. Measured
-  # over 20 seeds on three subjects in docs/results.md ("The fast preset"): at 10 simulated minutes it is
-  # at study 1's 20-minute error (mean over the joints); at 20 minutes its median error is at or below
-  # study 1's 45-minute error on 8 of 9 joint-subject pairs; one subject's wrist flexion is 0.002 rad
-  # above it at 20 minutes and 0.0045 rad above at 45. The small levels at resolution 4 instead cost the
-  # hand 0.001-0.002 rad.
-  description: "Study 1's levels + 4 joint-subset levels (m = 71), gamma 0.9, larger decaying steps"
+  # a signal out), hashed to 8192: m = 71. A shorter horizon, gamma 0.8 (study 1: 0.96). The actor's step
+  # alpha_mu 0.16 (a numerator over m: 5.7x study 1's per active feature) decays with the update count:
+  # update n uses tau / (tau + n) of it, tau = 5000 updates (3.3 simulated minutes). The critic's alpha_v
+  # 0.8 (5x alpha_mu, study 1's ratio) stays constant. Lambda and sigma are study 1's. Why: the small
+  # levels generalize over the signals they leave out, so the wrist learns from fewer visits; the shorter
+  # horizon makes the critic's TD errors less noisy early on; the actor's large, quickly decaying step
+  # learns early and then settles, while the constant critic keeps scoring the settling policy (with the
+  # critic decaying too, the quick decay did not help). Measured over 20 seeds on three subjects in
+  # docs/results.md ("The fast preset"): at 20 simulated minutes its median held-out error is at or below
+  # study 1's 45-minute error on all 9 joint-subject pairs; at 45 minutes it is below on 8 and level on one.
+  description: "Study 1's levels + 4 joint-subset levels (m = 71), gamma 0.8, a large decaying actor step"
   tiles:
     num_signals: 4
     levels:
@@ -101,19 +100,19 @@ fast:
     offsets: uniform
     bias: true
   acrl:
-    alpha_v: 0.55
-    alpha_mu: 0.11
+    alpha_v: 0.8
+    alpha_mu: 0.16
     alpha_sigma_over_alpha_mu: 0.25
-    gamma: 0.9
+    gamma: 0.8
     lambda: 0.7
     sigma_c: 1.0
     sigma_min: 0.01
     sigma_max: 1000.0
     trace_cutoff: 1.0e-6
     trace_cull_interval: 8
-    step_decay_updates: 10000
+    step_decay_updates: 5000
     step_decay_floor: 0.0
-    step_decay_critic: true
+    step_decay_critic: false
 
 gvf:
   description: "GVFs: 32 tilings at resolution 10 over 4 signals, hashed to 8192 + bias"

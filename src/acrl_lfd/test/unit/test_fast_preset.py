@@ -1,4 +1,4 @@
-"""The `fast` learning preset: study 1's levels plus joint-subset levels, larger decaying steps."""
+"""The `fast` learning preset: study 1's levels plus joint-subset levels, a large decaying actor step."""
 
 from __future__ import annotations
 
@@ -17,11 +17,15 @@ def test_fast_loads_and_builds_a_learner():
     assert coder.num_active == 71
     assert learner.alpha_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 71)
     assert learner.alpha_v == pytest.approx(fast["acrl"]["alpha_v"] / 71)
-    # the steps decay with the update count: full at first, a quarter of that at 20 simulated minutes
+    # the actor's steps decay with the update count: full at first, a quarter of that at 10 simulated
+    # minutes; the critic's stays
     assert learner.step_decay is not None
     assert learner.step_sizes() == (learner.alpha_v, learner.alpha_mu, learner.alpha_sigma)
-    learner.updates = 30000  # 20 minutes of 40 ms updates
-    assert learner.step_sizes()[1] == pytest.approx(learner.alpha_mu / 4)
+    learner.updates = 15000  # 10 minutes of 40 ms updates
+    alpha_v, alpha_mu, alpha_sigma = learner.step_sizes()
+    assert alpha_mu == pytest.approx(learner.alpha_mu / 4)
+    assert alpha_sigma == pytest.approx(learner.alpha_sigma / 4)
+    assert alpha_v == learner.alpha_v
 
 
 def test_fast_adds_joint_subset_levels_to_study1s_and_steps_faster():
