@@ -119,7 +119,10 @@ class BentoControllerNode:
 
     def on_diagnostics(self, _event) -> None:
         statuses = driver_statuses(self.driver.bus.snapshot(), self.driver.arm)
-        self.diagnostics_pub.publish(to_diagnostic_array(statuses, rospy.Time.now()))
+        try:
+            self.diagnostics_pub.publish(to_diagnostic_array(statuses, rospy.Time.now()))
+        except rospy.ROSException:
+            pass  # shutting down: the timer can fire once after the topic has closed
 
     # -- services ------------------------------------------------------------------------------
     def on_torque_enable(self, request) -> SetBoolResponse:
