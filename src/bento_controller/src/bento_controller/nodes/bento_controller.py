@@ -17,6 +17,7 @@ Exit status 2 for a bad configuration, 3 when the arm is not there as configured
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import time
 
@@ -119,10 +120,9 @@ class BentoControllerNode:
 
     def on_diagnostics(self, _event) -> None:
         statuses = driver_statuses(self.driver.bus.snapshot(), self.driver.arm)
-        try:
+        # the timer can fire once more after shutdown has closed the topic
+        with contextlib.suppress(rospy.ROSException):
             self.diagnostics_pub.publish(to_diagnostic_array(statuses, rospy.Time.now()))
-        except rospy.ROSException:
-            pass  # shutting down: the timer can fire once after the topic has closed
 
     # -- services ------------------------------------------------------------------------------
     def on_torque_enable(self, request) -> SetBoolResponse:
