@@ -235,16 +235,16 @@ class RostestQueue:
         """The next target to run now (None: nothing is left), once the rule allows it to start."""
         with self._changed:
             while True:
-                rig_running = any(target in self._whole_rig for target in self._running)
-                if not rig_running and self._rig and not self._running:
-                    self._running.append(self._rig.pop(0))
-                    return self._running[-1]
-                if not rig_running and not self._rig:
-                    if not self._others:
-                        return None
-                    self._running.append(self._others.pop(0))
-                    return self._running[-1]
-                self._changed.wait()  # a whole-rig test runs alone, or waits for the others to end
+                if self._rig:  # the whole-rig ones come first, each once nothing else runs
+                    if not self._running:
+                        return self._start(self._rig)
+                elif not self._whole_rig.intersection(self._running):
+                    return self._start(self._others) if self._others else None
+                self._changed.wait()
+
+    def _start(self, pending: list) -> str:
+        self._running.append(pending.pop(0))
+        return self._running[-1]
 
     def done(self, target: str) -> None:
         with self._changed:
