@@ -7,8 +7,7 @@ import pytest
 pytest.importorskip("rospy")
 pytestmark = pytest.mark.ros
 
-from bento_common.errors import StartupError  # noqa: E402
-from bento_common.exit_status import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED  # noqa: E402
+from bento_common.errors import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED, StartupError, exit_status  # noqa: E402
 from bento_common.nodes import run  # noqa: E402
 from bento_common.validation import ConfigError  # noqa: E402
 
@@ -71,5 +70,5 @@ def test_a_bug_keeps_its_traceback(rospy):
 
 
 def test_the_status_of_an_error_that_is_not_a_refusal_is_none():
-    assert run.exit_status(ValueError("x")) is None
-    assert run.exit_status(ValueError("x"), errors=(ValueError,)) == EXIT_BAD_CONFIG
+    assert exit_status(ValueError("x")) is None
+    assert exit_status(ValueError("x"), errors=(ValueError,)) == EXIT_BAD_CONFIG

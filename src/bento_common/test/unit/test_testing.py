@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from bento_common.testing import load_launch, package_of, private_roscore
+from bento_common.testing.launch_files import load_launch, package_of
+from bento_common.testing.roscore import private_roscore
 
 pytestmark = pytest.mark.ros
 

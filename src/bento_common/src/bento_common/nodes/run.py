@@ -1,9 +1,10 @@
 """The one ``main()`` of every node: start, build the node, refuse to start with one exit status per cause.
 
 A launch file tells its user why a required node died only through roslaunch's log, so a node that
-cannot start says it once (one FATAL line naming the node) and exits with the status of the cause:
-``EXIT_BAD_CONFIG`` when the configuration must be fixed, ``EXIT_STARTUP_FAILED`` when it is valid but
-the hardware it names is not there. Anything else is a bug and keeps its traceback.
+cannot start says it once (one FATAL line naming the node) and exits with the status of the cause
+(``bento_common.errors``): ``EXIT_BAD_CONFIG`` when the configuration must be fixed,
+``EXIT_STARTUP_FAILED`` when it is valid but the hardware it names is not there. Anything else is a bug
+and keeps its traceback.
 """
 
 from __future__ import annotations
@@ -12,28 +13,15 @@ from typing import Any, Callable, Iterable
 
 import rospy
 
-from bento_common.errors import StartupError
-from bento_common.exit_status import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED
-from bento_common.validation import ConfigError
-
-
-def exit_status(error: BaseException, errors: Iterable[type] = (),
-                startup_errors: Iterable[type] = ()) -> int | None:
-    """The exit status ``error`` gives a node that could not start, or None when it is not a refusal."""
-    if isinstance(error, (ConfigError, *errors)):
-        return EXIT_BAD_CONFIG
-    if isinstance(error, (StartupError, *startup_errors)):
-        return EXIT_STARTUP_FAILED
-    return None
+from bento_common.errors import exit_status
 
 
 def run_node(name: str, factory: Callable[[], Any], errors: Iterable[type] = (),
              startup_errors: Iterable[type] = ()) -> None:
     """``rospy.init_node(name)``, ``factory()``, then spin until shutdown.
 
-    ``errors`` are the node's own exception types that mean a bad configuration besides ConfigError
-    (a calibration file, a policy file), ``startup_errors`` those that mean missing hardware besides
-    StartupError.
+    ``errors`` and ``startup_errors`` name the node's own exception types for each cause, as
+    :func:`bento_common.errors.exit_status` reads them.
     """
     errors, startup_errors = tuple(errors), tuple(startup_errors)
     rospy.init_node(name)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from bento_common.schema import LISTEN_PORT, NON_NEGATIVE, PORT, POSITIVE, POSITIVE_INT, section
-from bento_common.validation import validate
+from bento_common.validation import LISTEN_PORT, NON_NEGATIVE, PORT, POSITIVE, POSITIVE_INT, section, validate
 
 
 @pytest.mark.parametrize(("atom", "good", "bad"), [
