@@ -28,8 +28,9 @@ from private_roslaunch import PrivateLaunch, emulated_trigno_nodes, process_cpu_
 
 from delsys_trigno.client.settings import StreamerConfig
 from delsys_trigno.client.streamer import TrignoStreamer
+from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.sim_signal import COUNTER_AUX_STEP, COUNTER_EMG_STEP, counter_values
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 
 # The emulator's counter gives each sensor 9 AUX columns; the ACC port carries the first 3 of them.
 ACC_COLUMNS = [9 * s + a for s in range(16) for a in range(3)]

@@ -21,13 +21,14 @@ from delsys_trigno.client.command import (
 from delsys_trigno.client.connection import DataConnection, TrignoClient
 from delsys_trigno.client.settings import StreamerConfig
 from delsys_trigno.client.streamer import StreamStats, TrignoStreamer
+from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.sim_signal import (
     COUNTER_AUX_STEP,
     COUNTER_EMG_STEP,
     COUNTER_MODULUS,
     counter_index,
 )
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 from delsys_trigno.protocol import AUX_SAMPLES_PER_FRAME, FRAME_INTERVAL, STREAMS
 
 SENSORS = [{"sensor": n, "type": "D", "mode": 40} for n in range(1, 5)] + [

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.sim_signal import (
     COUNTER_EMG_STEP,
     CounterSignal,
@@ -13,7 +14,7 @@ from delsys_trigno.emulator.sim_signal import (
     counter_index,
     make_signal,
 )
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 
 SENSORS = [
     {"sensor": 1, "type": "D", "mode": 40},

@@ -14,8 +14,9 @@ import sys
 import time
 from typing import Sequence
 
+from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.settings import DEFAULTS
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 from delsys_trigno.protocol import SENSOR_COUNT, STREAMS
 
 

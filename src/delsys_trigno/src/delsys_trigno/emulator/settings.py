@@ -11,7 +11,8 @@ from typing import Any, Iterable, Mapping
 
 from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping, validate
 from delsys_trigno.config import preset_path
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.sensors import sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 from delsys_trigno.protocol import MODE_NAMES, SENSOR_COUNT, SENSOR_TYPES, STREAMS
 
 PRESET = "trigno_sim.yaml"

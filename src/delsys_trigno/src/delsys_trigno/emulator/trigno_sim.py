@@ -11,75 +11,32 @@ Run it without ROS:  python -m delsys_trigno.emulator --help
 from __future__ import annotations
 
 import contextlib
-import math
-import re
 import selectors
 import socket
 import threading
 import time
-from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from delsys_trigno.emulator.codec import CommandFramer, encode_reply, encode_samples, encode_stopped
+from delsys_trigno.emulator.codec import CommandFramer, encode_reply, encode_stopped
+from delsys_trigno.emulator.grammar import PROTOCOL_VERSION, CommandGrammar
+from delsys_trigno.emulator.sensors import SimSensor
 from delsys_trigno.emulator.sim_signal import make_signal
+from delsys_trigno.emulator.streaming import FrameStreaming
 from delsys_trigno.protocol import (
     AUX_SAMPLES_PER_FRAME,
     BANNER_PREFIX,
     EMG_SAMPLES_PER_FRAME,
     EMG_SAMPLES_PER_FRAME_NATIVE,
     FRAME_INTERVAL,
-    IMU_MODES,
-    MODE_NAMES,
-    ORIENTATION_MODES,
-    REPLY_CANNOT_COMPLETE,
-    REPLY_INVALID,
     REPLY_OK,
     SENSOR_COUNT,
     STREAMS,
-    im_aux_layout,
 )
 
-PROTOCOL_VERSION = "3.6.0"
 SEND_TIMEOUT = 2.0
 SPLIT_PAUSES = 3  # pauses per split write
-
-
-@dataclass
-class SimSensor:
-    paired: bool = True
-    type: str = "D"
-    mode: int = 40
-
-
-def sensors_from_config(entries: Sequence[Mapping] | None) -> list[SimSensor]:
-    """16 sensors from a list of {sensor: n, paired, type, mode}; unlisted sensors are unpaired."""
-    if entries is None:
-        return [SimSensor() for _ in range(SENSOR_COUNT)]
-    sensors = [SimSensor(paired=False) for _ in range(SENSOR_COUNT)]
-    for entry in entries:
-        n = int(entry["sensor"])
-        if not 1 <= n <= SENSOR_COUNT:
-            raise ValueError(f"sensor {n!r} out of 1..{SENSOR_COUNT}")
-        mode = int(entry.get("mode", 40))
-        if mode not in MODE_NAMES:
-            raise ValueError(f"sensor {n}: unknown mode {mode} (known: {sorted(MODE_NAMES)})")
-        sensors[n - 1] = SimSensor(bool(entry.get("paired", True)), str(entry.get("type", "D")), mode)
-    return sensors
-
-
-def aux_slots(mode: int, sensor_type: str) -> list[str]:
-    """The inertial quantities a sensor reports, in slot order, for its mode."""
-    if mode in IMU_MODES:
-        return ["acc", "gyro", "mag"]
-    if mode in ORIENTATION_MODES:
-        return ["quat"]
-    if mode == 7:
-        return ["acc", "gyro"]
-    if mode == 3 or sensor_type in ("D", "A"):
-        return ["acc"]
-    return []
 
 
 class _Client:
@@ -89,8 +46,12 @@ class _Client:
         self.framer = CommandFramer()
 
 
-class TrignoSim:
-    """The emulated TCU. Ports of 0 pick free ephemeral ports (see `ports` after `start()`)."""
+class TrignoSim(CommandGrammar, FrameStreaming):
+    """The emulated TCU. Ports of 0 pick free ephemeral ports (see `ports` after `start()`).
+
+    Its command grammar (grammar.py) and its streaming (streaming.py) are parts of it kept in modules
+    of their own; this module holds its state, its lifecycle, the controls and faults, and the network.
+    """
 
     def __init__(
         self,
@@ -375,244 +336,3 @@ class TrignoSim:
         except OSError:
             self._drop(client)
             return False
-
-    # -- streaming -----------------------------------------------------------------------------
-    def _begin_streaming(self) -> None:
-        self.streaming = True
-        self.sessions += 1
-        begin = time.time() + self.start_delay
-        if self.clock_start is None:
-            self.clock_start = begin
-        self.session_frame = max(0, math.ceil((begin - self.clock_start) / self.frame_interval))
-        self.session_start = self.clock_start + self.session_frame * self.frame_interval
-        self._backlog = {}
-        self._wake.notify_all()
-        if self.on_start is not None:
-            self.on_start(self.session_start)
-
-    def _pace(self) -> None:
-        frame = 0
-        session = -1
-        emg_index = aux_index = 0
-        while True:
-            with self._lock:
-                while self._running and not self.streaming:
-                    self._wake.wait(0.1)
-                if not self._running:
-                    return
-                if session != self.sessions:
-                    session = self.sessions
-                    frame = 0
-                    emg_index = self.session_frame * self.emg_samples_per_frame
-                    aux_index = self.session_frame * AUX_SAMPLES_PER_FRAME
-                    self.signal.seek(emg_index, aux_index)
-                due = self.session_start + (frame + 1) * self.frame_interval
-            delay = due - time.time()
-            if delay > 0:
-                time.sleep(min(delay, 0.05))
-                continue
-            with self._lock:
-                if not self.streaming or session != self.sessions:
-                    continue
-                if self._close_at is not None and self.session_frame + frame >= self._close_at:
-                    self._close_at = None
-                    self.close_connections()
-                    continue
-                payloads = self._frame(emg_index, aux_index)
-                emg_index += self.emg_samples_per_frame
-                aux_index += AUX_SAMPLES_PER_FRAME
-                frame += 1
-                self.frames += 1
-                self._dispatch(payloads)
-
-    def _frame(self, emg_index: int, aux_index: int) -> dict[str, bytes]:
-        paired = np.array([s.paired for s in self.sensors], dtype=float)
-        emg = self.signal.emg(self.emg_samples_per_frame) * paired[None, :]
-        t = (aux_index + np.arange(AUX_SAMPLES_PER_FRAME)) / self.aux_rate
-        block = self.signal.aux(t)
-        n = AUX_SAMPLES_PER_FRAME
-        acc = np.zeros((n, SENSOR_COUNT, 3))
-        im_aux = np.zeros((n, SENSOR_COUNT, 9))
-        for i, sensor in enumerate(self.sensors):
-            if not sensor.paired:
-                continue
-            slots = aux_slots(sensor.mode, sensor.type)
-            if "acc" in slots or sensor.mode in ORIENTATION_MODES:
-                acc[:, i, :] = block["acc"][:, i, :]
-            pos = 0
-            for quantity in slots:
-                width = block[quantity].shape[-1]
-                im_aux[:, i, pos : pos + width] = block[quantity][:, i, :]
-                pos += width
-        emg_bytes = encode_samples(emg, self.little_endian)
-        return {
-            "emg": emg_bytes,
-            "im_emg": emg_bytes,
-            "acc": encode_samples(acc.reshape(n, -1), self.little_endian),
-            "im_aux": encode_samples(im_aux.reshape(n, -1), self.little_endian),
-        }
-
-    def _dispatch(self, payloads: dict[str, bytes]) -> None:
-        now = time.time()
-        stalled = now < self._stall_until
-        for stream, data in payloads.items():
-            if stalled:
-                if not self._stall_drop:
-                    self._backlog.setdefault(stream, []).append(data)
-                continue
-            backlog = self._backlog.pop(stream, [])
-            self.frames_sent[stream] += 1 + len(backlog)
-            if backlog:
-                data = b"".join(backlog) + data
-            drop = self._corrupt.pop(stream, 0)
-            if drop:
-                data = data[drop:]
-            short = self._short_write == stream
-            if short:
-                data = data[: len(data) // 2 + 5]
-            for client in [c for c in self._clients if c.stream == stream]:
-                self._send(client, data)
-            if short:
-                self._short_write = None
-                self.close_connections()
-                return
-
-    # -- the command grammar -------------------------------------------------------------------
-    def respond(self, command: str) -> str:
-        """The reply text (without terminator) the TCU gives to one command."""
-        cmd = " ".join(command.upper().split())
-        with self._lock:
-            m = re.fullmatch(r"SENSOR (\d+) (.+)", cmd)
-            if m:
-                return self._sensor_reply(int(m.group(1)), m.group(2))
-            return self._base_reply(cmd)
-
-    def _base_reply(self, cmd: str) -> str:
-        settings = {
-            "BACKWARDS COMPATIBILITY": "backwards_compatibility",
-            "UPSAMPLE": "upsample",
-        }
-        if cmd == "START":
-            return REPLY_OK
-        if cmd == "STOP":
-            self.streaming = False
-            return REPLY_OK
-        if cmd == "QUIT":
-            self.streaming = False
-            return REPLY_OK
-        m = re.fullmatch(r"(BACKWARDS COMPATIBILITY|UPSAMPLE) (ON|OFF)", cmd)
-        if m:
-            if self.streaming:
-                return REPLY_CANNOT_COMPLETE
-            setattr(self, settings[m.group(1)], m.group(2) == "ON")
-            return REPLY_OK
-        if cmd == "BACKWARDS COMPATIBILITY?":
-            return "YES" if self.backwards_compatibility else "NO"
-        if cmd in ("UPSAMPLING?", "UPSAMPLE?"):
-            return "UPSAMPLING ON" if self.upsample else "UPSAMPLING OFF"
-        m = re.fullmatch(r"ENDIAN (LITTLE|BIG)", cmd)
-        if m:
-            if self.streaming:
-                return REPLY_CANNOT_COMPLETE
-            self.little_endian = m.group(1) == "LITTLE"
-            return REPLY_OK
-        if cmd == "ENDIANNESS?":
-            return "LITTLE" if self.little_endian else "BIG"
-        m = re.fullmatch(r"TRIGGER (START|STOP) (ON|OFF)", cmd)
-        if m:
-            setattr(
-                self, "trigger_start" if m.group(1) == "START" else "trigger_stop_armed", m.group(2) == "ON"
-            )
-            return REPLY_OK
-        if cmd == "TRIGGER?":
-            return "TRIGGER START {} STOP {}".format(
-                "ON" if self.trigger_start else "OFF",
-                "ON" if self.trigger_stop_armed else "OFF",
-            )
-        if cmd == "FRAME INTERVAL?":
-            return f"{self.frame_interval:g}"
-        if cmd == "MAX SAMPLES EMG?":
-            return str(self.emg_samples_per_frame)
-        if cmd == "MAX SAMPLES AUX?":
-            return str(AUX_SAMPLES_PER_FRAME)
-        if cmd == "BASE FIRMWARE?":
-            return f"Firmware: {PROTOCOL_VERSION}"
-        if cmd == "BASE SERIAL?":
-            return "BID: 000000"
-        if cmd == "VERSION?":
-            return PROTOCOL_VERSION
-        if cmd == "MASTER?":
-            return "YES"
-        if cmd == "MASTER":
-            return "NEW MASTER"
-        return REPLY_INVALID
-
-    def _sensor_reply(self, n: int, query: str) -> str:
-        if not 1 <= n <= SENSOR_COUNT:
-            return REPLY_INVALID
-        sensor = self.sensors[n - 1]
-        if query == "PAIRED?":
-            return "YES" if sensor.paired else "NO"
-        if query == "PAIR":
-            sensor.paired = True
-            return "COMPLETE"
-        known = re.fullmatch(
-            r"ACTIVE\?|TYPE\?|MODE\?|SETMODE \d+|SERIAL\?|FIRMWARE\?|(EMG|AUX)?CHANNELCOUNT\?|STARTINDEX\?"
-            r"|RANGE\?|BANDWIDTH\?|CHANNEL \d+ (RATE|SAMPLES|UNITS|GAIN)\?",
-            query,
-        )
-        if not known:
-            return REPLY_INVALID
-        if not sensor.paired:
-            return REPLY_CANNOT_COMPLETE
-        layout = self._channel_layout(sensor)
-        if query == "ACTIVE?":
-            return "YES"
-        if query == "TYPE?":
-            return sensor.type
-        if query == "MODE?":
-            return str(sensor.mode)
-        if query.startswith("SETMODE"):
-            mode = int(query.split()[1])
-            if mode not in MODE_NAMES:
-                return REPLY_INVALID
-            if self.streaming:
-                return REPLY_CANNOT_COMPLETE
-            sensor.mode = mode
-            return f"SENSOR {n} SET TO MODE {mode}"
-        if query == "SERIAL?":
-            return f"SP-W02C-{1000 + n:04d}"
-        if query == "FIRMWARE?":
-            return PROTOCOL_VERSION
-        if query == "EMGCHANNELCOUNT?":
-            return "1"
-        if query == "AUXCHANNELCOUNT?":
-            return str(len(layout) - 1)
-        if query == "CHANNELCOUNT?":
-            return str(len(layout))
-        if query == "STARTINDEX?":
-            return str(n)
-        if query == "RANGE?":
-            return "HIGH"
-        if query == "BANDWIDTH?":
-            return "WIDE"
-        m = re.fullmatch(r"CHANNEL (\d+) (RATE|SAMPLES|UNITS|GAIN)\?", query)
-        assert m is not None
-        channel = int(m.group(1))
-        if not 1 <= channel <= len(layout):
-            return REPLY_INVALID
-        rate, samples, unit, gain = layout[channel - 1]
-        return {"RATE": f"{rate:.15g}", "SAMPLES": str(samples), "UNITS": unit, "GAIN": f"{gain:g}"}[
-            m.group(2)
-        ]
-
-    def _channel_layout(self, sensor: SimSensor):
-        channels = [(self.emg_rate, self.emg_samples_per_frame, "V", 300.0)]
-        names = im_aux_layout(sensor.mode)
-        if not names:
-            units = {"acc": "g", "gyro": "deg/s", "mag": "uT", "quat": "1"}
-            slots = aux_slots(sensor.mode, sensor.type)
-            names = tuple(("", units[q]) for q in slots for _ in range(4 if q == "quat" else 3))
-        for _, unit in names:
-            channels.append((self.aux_rate, AUX_SAMPLES_PER_FRAME, unit, 1.0))
-        return channels
