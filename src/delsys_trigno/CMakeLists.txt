@@ -11,7 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime std_msgs)
 
-catkin_install_python(PROGRAMS nodes/trigno nodes/trigno_sim
+catkin_install_python(PROGRAMS nodes/trigno nodes/trigno_sim scripts/trigno_emulator
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch

@@ -7,7 +7,7 @@ emg_port: 50041
 acc_port: 50042
 im_emg_port: 50043
 im_aux_port: 50044
-live_input_timeout: 0.5      # [s] ~activation / ~roll silent this long: back to the configured signal
+stale_timeout: 0.5           # [s] ~activation / ~roll silent this long: back to the configured signal
 start_delay: 0.0             # [s] between START and the first sample (a real TCU takes up to seconds)
 sensors:                     # unlisted sensors are unpaired
   - {sensor: 1, type: D, mode: 40}   # biceps

@@ -1,5 +1,5 @@
 # Emulated muscle activation of some Trigno sensors, streamed to trigno_sim's ~activation (trigno_sim only).
-# Each message holds until the next; when none arrives for live_input_timeout, the sensors go back to the
+# Each message holds until the next; when none arrives for stale_timeout, the sensors go back to the
 # emulator's configured activation (a stopped subject does not leave a muscle contracted).
 Header header
 uint8[] sensors            # Trigno sensor numbers (1-16)

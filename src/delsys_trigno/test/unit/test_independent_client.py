@@ -42,7 +42,7 @@ def recv_exactly(sock: socket.socket, n: int) -> bytes:
 def emulator():
     env = dict(os.environ)
     env["PYTHONPATH"] = os.path.abspath(PACKAGE_SRC) + os.pathsep + env.get("PYTHONPATH", "")
-    args = [sys.executable, "-m", "delsys_trigno.emulator", "--command-port", "0"]
+    args = [sys.executable, "-m", "delsys_trigno.cli.trigno_emulator", "--command-port", "0"]
     args += ["--emg-port", "0", "--acc-port", "0", "--im-emg-port", "0", "--im-aux-port", "0"]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, text=True, env=env)
     try:

@@ -10,9 +10,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 from typing import Any, Mapping
 
-from bento_common.validation import ConfigError, check, read_yaml_mapping, validate
-from delsys_trigno.client.stream import SampleClock, StreamTracker
-from delsys_trigno.config import preset_path
+from bento_common.sample_clock import SampleClock
+from bento_common.validation import (
+    FLAG,
+    NON_NEGATIVE,
+    POSITIVE,
+    POSITIVE_INT,
+    ConfigError,
+    check,
+    read_yaml_mapping,
+    validate,
+)
+from delsys_trigno.client.stream import StreamTracker
+from delsys_trigno.config import SENSOR_NUMBER, connection_schema, preset_path
 from delsys_trigno.protocol import (
     AUX_SAMPLES_PER_FRAME,
     EMG_SAMPLES_PER_FRAME,
@@ -23,43 +33,34 @@ from delsys_trigno.protocol import (
 
 PRESET = "trigno.yaml"
 
-_PORT = {"type": "integer", "minimum": 1, "maximum": 65535,
-         "message": "{value!r} is not a TCP port number (1-65535)"}
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
-_NOT_NEGATIVE = {"type": "number", "minimum": 0}
-_FLAG = {"type": "boolean"}
 _FLAG_OR_KEEP = {"type": ["boolean", "null"]}
 
 SCHEMA: dict = {
     "type": "object",
     "additionalProperties": False,
     "properties": {
-        "host": {"type": "string", "minLength": 1},
-        "command_port": _PORT,
-        **{f"{name}_port": _PORT for name in STREAMS},
-        "sensors": {"type": "array", "items": {
-            "type": "integer", "minimum": 1, "maximum": SENSOR_COUNT,
-            "message": f"{{value!r}} is not a sensor number (1-{SENSOR_COUNT})"}},
+        **connection_schema(listening=False),
+        "sensors": {"type": "array", "items": SENSOR_NUMBER},
         "emg_stream": {"enum": ["emg", "im_emg", ""]},
-        "acc": _FLAG,
+        "acc": FLAG,
         # YAML 1.1 reads an unquoted on/off as a boolean.
         "imu": {"enum": ["auto", "on", "off", True, False],
                 "message": "{value!r} is not one of 'auto', 'on', 'off'"},
         "backwards_compatibility": _FLAG_OR_KEEP,
         "upsample": _FLAG_OR_KEEP,
-        "little_endian": _FLAG,
-        "emg_batch_size": {"type": "integer", "minimum": 1},
-        "aux_batch_size": {"type": "integer", "minimum": 1},
+        "little_endian": FLAG,
+        "emg_batch_size": POSITIVE_INT,
+        "aux_batch_size": POSITIVE_INT,
         "frame_id": {"type": "string"},
         "ports_param": {"type": "string"},
-        "ports_timeout": _POSITIVE,
-        **{name: _POSITIVE for name in (
+        "ports_timeout": POSITIVE,
+        **{name: POSITIVE for name in (
             "connect_timeout", "command_timeout", "start_timeout", "stop_timeout", "stall_timeout",
             "reconnect_after_stall", "backoff_initial", "backoff_max", "gap_threshold", "gap_confirm",
             "clock_window", "emg_limit", "aux_limit", "diagnostics_period")},
-        **{name: _NOT_NEGATIVE for name in ("max_slew", "catch_up_slew", "latency")},
-        "realign_after": {"type": "integer", "minimum": 1},
-        "resume_after_stopped": _FLAG,
+        **{name: NON_NEGATIVE for name in ("max_slew", "catch_up_slew", "latency")},
+        "realign_after": POSITIVE_INT,
+        "resume_after_stopped": FLAG,
     },
 }
 
@@ -128,7 +129,7 @@ class StreamerConfig:
 
     def clock(self, rate: float) -> SampleClock:
         """A sample clock with this stamp filter."""
-        return SampleClock(rate, self.clock_window, self.max_slew, self.latency, self.catch_up_slew)
+        return SampleClock(rate, self.clock_window, self.max_slew, self.catch_up_slew, self.latency)
 
     def tracker(self, rate: float, samples_per_frame: int) -> StreamTracker:
         """A stream's sample accounting with these gap and stamp-filter settings."""

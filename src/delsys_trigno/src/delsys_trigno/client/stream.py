@@ -8,11 +8,11 @@ to arrival times rather than from the arrival times themselves.
 
 from __future__ import annotations
 
-import collections
 import math
 
 import numpy as np
 
+from bento_common.sample_clock import SampleClock
 from delsys_trigno.protocol import BYTES_PER_VALUE
 
 # Smallest non-zero magnitude a real sample can have; float32 read at the wrong byte offset gives
@@ -71,73 +71,6 @@ def count_implausible(rows: np.ndarray, limit: float) -> int:
     return int(np.count_nonzero(bad.any(axis=1)))
 
 
-class SampleClock:
-    """Time of sample k = t0 + k / rate, with t0 following the lower envelope of arrival times.
-
-    The base station sends a frame once it is complete, so a read ending with sample n-1 marks the
-    end of that sample's period: each arrival gives an anchor estimate a = arrival - latency - n / rate.
-    Network and scheduling delays only ever make a later, so the minimum over a sliding window is the
-    best estimate. t0 moves toward that minimum at a bounded rate per second of samples, so jitter
-    never makes stamps jump: quickly (`catch_up_slew`) when data arrived earlier than predicted, which
-    proves t0 too late, and slowly (`max_slew`, still far above a crystal's drift) when a whole window
-    arrived late, which a loaded computer can cause as well as a drifting base station.
-    """
-
-    def __init__(
-        self,
-        rate: float,
-        window: float,
-        max_slew: float,
-        latency: float,
-        catch_up_slew: float,
-    ) -> None:
-        if rate <= 0:
-            raise ValueError("rate must be positive")
-        self.rate = rate
-        self.window = window
-        self.max_slew = max_slew
-        self.catch_up_slew = catch_up_slew
-        self.latency = latency
-        self.t0: float | None = None
-        self._minima: collections.deque[tuple[float, float]] = collections.deque()
-        self._last_end = 0
-        self.last_residual = 0.0
-
-    def reset(self) -> None:
-        self.t0 = None
-        self._minima.clear()
-        self._last_end = 0
-
-    def time_of(self, index: int) -> float:
-        if self.t0 is None:
-            raise RuntimeError("the sample clock has no anchor yet")
-        return self.t0 + index / self.rate
-
-    def residual(self, end_index: int, arrival: float) -> float:
-        """How much later than predicted samples up to `end_index - 1` arrived (positive = late)."""
-        return arrival - self.latency - self.time_of(end_index)
-
-    def update(self, end_index: int, arrival: float) -> None:
-        """Samples up to `end_index - 1` have been received at `arrival`."""
-        anchor = arrival - self.latency - end_index / self.rate
-        if self.t0 is None:
-            self.t0 = anchor
-            self._last_end = end_index
-        self.last_residual = anchor - self.t0
-        minima = self._minima
-        while minima and minima[-1][1] >= anchor:
-            minima.pop()
-        minima.append((arrival, anchor))
-        while minima and minima[0][0] < arrival - self.window:
-            minima.popleft()
-        # The anchor may move by max_slew per second of *data*, so a stall cannot save up a jump.
-        dt = max(0, end_index - self._last_end) / self.rate
-        self._last_end = end_index
-        error = minima[0][1] - self.t0
-        step = (self.catch_up_slew if error < 0 else self.max_slew) * dt
-        self.t0 += min(step, max(-step, error))
-
-
 class StreamTracker:
     """Global sample index, loss accounting and stamps for one data stream across reconnections.
 
@@ -165,7 +98,7 @@ class StreamTracker:
         self.samples_per_frame = samples_per_frame
         self.gap_threshold = gap_threshold
         self.gap_confirm = gap_confirm
-        self.clock = SampleClock(rate, clock_window, max_slew, latency, catch_up_slew)
+        self.clock = SampleClock(rate, clock_window, max_slew, catch_up_slew, latency)
         self.next_index = 0
         self.received = 0
         self.dropped = 0
@@ -185,8 +118,7 @@ class StreamTracker:
     def set_rate(self, rate: float, samples_per_frame: int) -> None:
         """A new session may run at a different rate: keep the time line, restart the anchor."""
         if rate != self.clock.rate:
-            c = self.clock
-            self.clock = SampleClock(rate, c.window, c.max_slew, c.latency, c.catch_up_slew)
+            self.clock = self.clock.at_rate(rate)
         self.samples_per_frame = samples_per_frame
 
     def new_session(self) -> None:

@@ -9,50 +9,52 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
-from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping, validate
-from delsys_trigno.config import preset_path
+from bento_common.validation import (
+    NON_NEGATIVE,
+    NON_NEGATIVE_INT,
+    POSITIVE,
+    ConfigError,
+    Problem,
+    check,
+    read_yaml_mapping,
+    validate,
+)
+from delsys_trigno.config import SENSOR_NUMBER, connection_schema, preset_path
 from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.trigno_sim import TrignoSim
 from delsys_trigno.protocol import MODE_NAMES, SENSOR_COUNT, SENSOR_TYPES, STREAMS
 
 PRESET = "trigno_sim.yaml"
 
-_PORT = {"type": "integer", "minimum": 0, "maximum": 65535,
-         "message": "{value!r} is not a TCP port number (0-65535, 0 = any free port)"}
-_SENSOR = {"type": "integer", "minimum": 1, "maximum": SENSOR_COUNT,
-           "message": f"{{value!r}} is not a sensor number (1-{SENSOR_COUNT})"}
-_NOT_NEGATIVE = {"type": "number", "minimum": 0}
-_LEVELS = {"type": "object"}
+_LEVELS = {"type": "object"}  # sensor -> activation: checked by _levels_rule (YAML keys may be integers)
 
 
 def _one_of(what: str, choices) -> str:
     return "{value!r} is not " + what + " (" + ", ".join(str(c) for c in sorted(choices)) + ")"
 
-  # sensor -> activation: checked by _levels_rule (YAML keys may be integers)
 
 SYNTHETIC_SCHEMA: dict = {
     "type": "object",
     "additionalProperties": False,
     "properties": {
-        "band_hz": {"type": "array", "items": {"type": "number", "exclusiveMinimum": 0},
-                    "minItems": 2, "maxItems": 2},
+        "band_hz": {"type": "array", "items": POSITIVE, "minItems": 2, "maxItems": 2},
         "filter_order": {"type": "integer", "minimum": 1, "maximum": 10},
-        "rest_rms": _NOT_NEGATIVE,
-        "active_rms": _NOT_NEGATIVE,
+        "rest_rms": NON_NEGATIVE,
+        "active_rms": NON_NEGATIVE,
         "activation": _LEVELS,
         "profile": {"type": "array", "items": {
             "type": "object", "additionalProperties": False, "required": ["at", "levels"],
-            "properties": {"at": _NOT_NEGATIVE, "levels": _LEVELS}}},
-        "profile_period": _NOT_NEGATIVE,
-        "acc_noise": _NOT_NEGATIVE,
-        "gyro_noise": _NOT_NEGATIVE,
+            "properties": {"at": NON_NEGATIVE, "levels": _LEVELS}}},
+        "profile_period": NON_NEGATIVE,
+        "acc_noise": NON_NEGATIVE,
+        "gyro_noise": NON_NEGATIVE,
         "mag_field": {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3},
         "roll": {"type": "object", "additionalProperties": False, "properties": {
-            "sensors": {"type": "array", "items": _SENSOR},
+            "sensors": {"type": "array", "items": SENSOR_NUMBER},
             "amplitude_deg": {"type": "number"},
-            "period": {"type": "number", "exclusiveMinimum": 0},
+            "period": POSITIVE,
             "offset_deg": {"type": "number"}}},
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": NON_NEGATIVE_INT,
     },
 }
 
@@ -60,15 +62,13 @@ SCHEMA: dict = {
     "type": "object",
     "additionalProperties": False,
     "properties": {
-        "host": {"type": "string", "minLength": 1},
-        "command_port": _PORT,
-        **{f"{name}_port": _PORT for name in STREAMS},
-        "start_delay": _NOT_NEGATIVE,
-        "live_input_timeout": {"type": "number", "exclusiveMinimum": 0},
+        **connection_schema(listening=True),
+        "start_delay": NON_NEGATIVE,
+        "stale_timeout": POSITIVE,
         "sensors": {"type": "array", "items": {
             "type": "object", "additionalProperties": False, "required": ["sensor"],
             "properties": {
-                "sensor": _SENSOR,
+                "sensor": SENSOR_NUMBER,
                 "paired": {"type": "boolean"},
                 "type": {"enum": sorted(SENSOR_TYPES), "message": _one_of("a sensor type", SENSOR_TYPES)},
                 "mode": {"enum": sorted(MODE_NAMES), "message": _one_of("a sensor mode", MODE_NAMES)},

@@ -5,7 +5,7 @@ CANNOT COMPLETE, the asynchronous STOPPED) and, after START, streams little-endi
 13.5 ms, paced against its own sample clock (time of sample k = start + k / rate), which tests
 compare with the client's stamps. Faults can be injected at run time.
 
-Run it without ROS:  python -m delsys_trigno.emulator --help
+Run it without ROS:  rosrun delsys_trigno trigno_emulator --help
 """
 
 from __future__ import annotations

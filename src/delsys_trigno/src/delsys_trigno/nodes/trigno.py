@@ -12,6 +12,7 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 
 from bento_common.diagnostics import to_diagnostic_array
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from delsys_trigno.client.settings import DEFAULTS, from_params
 from delsys_trigno.client.status import StatusReport
@@ -132,10 +133,4 @@ def wait_for_ports(name: str, timeout: float) -> dict:
 
 
 def main() -> None:
-    rospy.init_node("trigno")
-    try:
-        TrignoNode()
-    except ConfigError as exc:
-        rospy.logfatal("trigno: %s", exc)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("trigno", TrignoNode)

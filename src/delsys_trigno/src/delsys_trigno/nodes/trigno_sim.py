@@ -2,7 +2,7 @@
 
 Services: ~set_activation (SetActivation), ~set_roll (SetRoll), ~inject_fault (InjectFault).
 Subscribes: ~activation (Activation), ~roll (Roll): the same control streamed, e.g. by a virtual subject
-at 25-100 Hz; a stream silent for ~live_input_timeout is released.
+at 25-100 Hz; a stream silent for ~stale_timeout is released.
 The ports it listens on are in the parameter ~bound_ports once it is up.
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import rospy
 
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 from delsys_trigno.emulator import control, faults
 from delsys_trigno.emulator.settings import settings_from_params, sim_from_settings
 from delsys_trigno.msg import Activation, Roll
@@ -37,7 +37,7 @@ class TrignoSimNode:
         rospy.Service("~set_activation", SetActivation, self.on_set_activation)
         rospy.Service("~set_roll", SetRoll, self.on_set_roll)
         rospy.Service("~inject_fault", InjectFault, self.on_inject_fault)
-        self.live = control.LiveInput(self.sim, settings["live_input_timeout"])
+        self.live = control.LiveInput(self.sim, settings["stale_timeout"])
         rospy.Subscriber("~activation", Activation, self.on_activation, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("~roll", Roll, self.on_roll, queue_size=10, tcp_nodelay=True)
         rospy.Timer(rospy.Duration(self.live.timeout / 4.0), self.on_expire)
@@ -72,10 +72,4 @@ class TrignoSimNode:
 
 
 def main() -> None:
-    rospy.init_node("trigno_sim")
-    try:
-        TrignoSimNode()
-    except ConfigError as exc:
-        rospy.logfatal("trigno_sim: %s", exc)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("trigno_sim", TrignoSimNode, startup_errors=(OSError,))

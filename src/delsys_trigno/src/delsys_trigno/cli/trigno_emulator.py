@@ -1,6 +1,7 @@
-"""The emulator's command line: a Trigno base station on this computer, without ROS.
+"""trigno_emulator: a Trigno base station on this computer, without ROS.
 
-    python -m delsys_trigno.emulator --help
+    rosrun delsys_trigno trigno_emulator --help
+    python -m delsys_trigno.cli.trigno_emulator --help     (the same, where the workspace is on PYTHONPATH)
 
 Ports, the start delay and the roll profile default to those of the shipped preset
 (config/trigno_sim.yaml); the sensors are all paired, in EMG mode unless named as IMU or
@@ -30,7 +31,7 @@ def _parse_levels(items: Sequence[str]) -> dict[int, float]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m delsys_trigno.emulator",
+        prog="trigno_emulator",
         description="Emulate a Trigno base station (TCU SDK server).",
     )
     parser.add_argument("--host", default=DEFAULTS["host"])
