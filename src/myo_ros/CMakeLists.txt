@@ -11,7 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime sensor_msgs std_msgs)
 
-catkin_install_python(PROGRAMS nodes/myo_raw nodes/myo_sim
+catkin_install_python(PROGRAMS nodes/myo_raw nodes/myo_sim scripts/myo_emulator
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch

@@ -11,4 +11,4 @@ pose_period: 2.0       # [s] between pose events
 battery_period: 5.0    # [s] between battery notifications
 sync_delay: 0.5        # [s] from the start of streaming to the arm-synced event
 other_devices: 1       # other BLE devices advertising, which the node must pass over
-live_input_timeout: 0.5    # [s] ~activation silent this long: the synthetic bursts take over again
+stale_timeout: 0.5     # [s] ~activation silent this long: the synthetic bursts take over again

@@ -9,13 +9,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from bento_common.validation import Problem, check
+from bento_common.validation import FRACTION, NON_NEGATIVE, POSITIVE, POSITIVE_INT, Problem, check
 from myo_ros.client.myo import Timeouts, parse_address
 from myo_ros.client.session import SessionConfig
 
 EMG_MODE_NAMES = ("raw", "filtered", "preprocessed")
 
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 _TOPIC = {"type": "string", "minLength": 1}
 
 RAW_NODE_SCHEMA = {
@@ -30,15 +29,15 @@ RAW_NODE_SCHEMA = {
         "emg_topic": _TOPIC, "imu_topic": _TOPIC, "arm_topic": _TOPIC, "gest_topic": _TOPIC,
         "vibrate_topic": _TOPIC,
         "frame_id": {"type": "string"},
-        "command_timeout": _POSITIVE, "scan_timeout": _POSITIVE, "connect_timeout": _POSITIVE,
-        "attribute_timeout": _POSITIVE, "stall_timeout": _POSITIVE,
-        "backoff_initial": _POSITIVE, "backoff_max": _POSITIVE,
-        "gap_threshold": _POSITIVE, "clock_window": _POSITIVE,
-        "max_slew": {"type": "number", "minimum": 0}, "catch_up_slew": {"type": "number", "minimum": 0},
-        "min_rate_fraction": {"type": "number", "minimum": 0, "maximum": 1},
+        "command_timeout": POSITIVE, "scan_timeout": POSITIVE, "connect_timeout": POSITIVE,
+        "attribute_timeout": POSITIVE, "stall_timeout": POSITIVE,
+        "backoff_initial": POSITIVE, "backoff_max": POSITIVE,
+        "gap_threshold": POSITIVE, "clock_window": POSITIVE,
+        "max_slew": NON_NEGATIVE, "catch_up_slew": NON_NEGATIVE,
+        "min_rate_fraction": FRACTION,
         "low_battery": {"type": "integer", "minimum": 0, "maximum": 100},
-        "diagnostics_period": _POSITIVE,
-        "queue_size": {"type": "integer", "minimum": 1},
+        "diagnostics_period": POSITIVE,
+        "queue_size": POSITIVE_INT,
     },
 }
 
@@ -57,9 +56,9 @@ SIM_SCHEMA = {
         "rssi": {"type": "integer", "minimum": -127, "maximum": 20},
         "classifier_bytes": {"enum": [3, 6],
                              "message": "classifier payloads have 3 or 6 bytes, not {value!r}"},
-        "pose_period": _POSITIVE, "battery_period": _POSITIVE, "sync_delay": _POSITIVE,
+        "pose_period": POSITIVE, "battery_period": POSITIVE, "sync_delay": POSITIVE,
         "other_devices": {"type": "integer", "minimum": 0, "maximum": 8},
-        "live_input_timeout": _POSITIVE,
+        "stale_timeout": POSITIVE,
     },
 }
 

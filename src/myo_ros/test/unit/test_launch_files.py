@@ -4,24 +4,14 @@ from __future__ import annotations
 
 import os
 
-import pytest
-
-roslaunch = pytest.importorskip("roslaunch.config")
-xmlloader = pytest.importorskip("roslaunch.xmlloader")
-rospkg = pytest.importorskip("rospkg")
+from bento_common.testing.launch_files import load_launch
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
 
 
 def load(name: str, *args: str):
-    try:
-        rospkg.RosPack().get_path("myo_ros")
-    except rospkg.ResourceNotFound:
-        pytest.skip("the workspace environment is not sourced (run under tools/env.sh)")
-    config = roslaunch.ROSLaunchConfig()
-    xmlloader.XmlLoader().load(os.path.join(LAUNCH, name), config, argv=["roslaunch", *args], verbose=False)
-    nodes = sorted(f"{n.namespace}{n.name}" for n in config.nodes)
-    return nodes, {k: p.value for k, p in config.params.items()}
+    launch = load_launch(os.path.join(LAUNCH, name), *args)
+    return launch.names, launch.params
 
 
 def test_myo_launch_on_a_dongle_and_in_simulation():

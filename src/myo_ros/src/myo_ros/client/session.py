@@ -18,7 +18,7 @@ from bento_common.diagnostics import ERROR, OK, WARN, Status
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleError, DongleTimeoutError
 from myo_ros.client.myo import Connection, MyoLink, Timeouts
-from myo_ros.client.sample_clock import StreamCounter
+from myo_ros.client.stream_counter import StreamCounter
 
 RATE_WINDOW = 0.5  # [s] shortest interval a diagnostics rate is measured over
 

@@ -16,7 +16,7 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import UInt8
 
 from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 from myo_ros.client import myohw
 from myo_ros.client.dongle import DongleError, find_bled112
 from myo_ros.client.session import MyoSession
@@ -105,10 +105,4 @@ class MyoRawNode:
 
 
 def main() -> None:
-    rospy.init_node("myo_raw", argv=rospy.myargv())
-    try:
-        MyoRawNode()
-    except ConfigError as error:
-        rospy.logfatal(str(error))
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("myo_raw", MyoRawNode)

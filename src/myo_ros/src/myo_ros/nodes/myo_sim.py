@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import rospy
 
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from myo_ros.config import sim_settings
 from myo_ros.emulator.dongle_sim import DongleSim
@@ -41,7 +42,7 @@ class MyoSimNode:
         self._published_vibrations: list = []
         rospy.Service("~inject_fault", InjectFault, self.on_fault)
         rospy.Timer(rospy.Duration(0.2), lambda _: self.publish_session())
-        self.live = LiveActivation(source, p.get("live_input_timeout", 0.5))
+        self.live = LiveActivation(source, p.get("stale_timeout", 0.5))
         rospy.Subscriber("~activation", Activation, self.on_activation, queue_size=10, tcp_nodelay=True)
         rospy.Timer(rospy.Duration(self.live.timeout / 4.0), self.on_expire)
         rospy.on_shutdown(self.shutdown)
@@ -85,10 +86,4 @@ class MyoSimNode:
 
 
 def main() -> None:
-    rospy.init_node("myo_sim", argv=rospy.myargv())
-    try:
-        MyoSimNode()
-    except ConfigError as error:
-        rospy.logfatal(str(error))
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("myo_sim", MyoSimNode, startup_errors=(OSError,))

@@ -1,6 +1,7 @@
-"""Command line: an emulated BLED112 + Myo on a pseudo-terminal, until Ctrl-C.
+"""myo_emulator: an emulated BLED112 + Myo on a pseudo-terminal, until Ctrl-C.
 
-    python -m myo_ros.emulator [--signal synthetic|counter|file] [--signal-file F] [--link PATH]
+    rosrun myo_ros myo_emulator [--signal synthetic|counter|file] [--signal-file F] [--link PATH]
+    python -m myo_ros.cli.myo_emulator ...     (the same, where the workspace is on PYTHONPATH)
 
 It prints the device path to give a client (``--link`` also makes a symbolic link to it).
 """
@@ -18,7 +19,7 @@ from myo_ros.emulator.signals import make_source
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="myo_emulator", description=__doc__.splitlines()[0])
     parser.add_argument("--signal", default="synthetic", choices=("synthetic", "counter", "file"))
     parser.add_argument("--signal-file", default="", help="(n, 8) EMG samples at 200 Hz: .npy, .npz or .csv")
     parser.add_argument("--address", default="FA:3A:9A:16:C4:12", help="the armband's Bluetooth address")

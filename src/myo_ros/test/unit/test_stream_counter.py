@@ -1,34 +1,14 @@
-"""Stamps from the sample clock, and loss found from the EMG characteristics' order and from time."""
+"""Indices across reconnections, and loss found from the EMG characteristics' order and from time.
+
+The stamps themselves are bento_common's SampleClock, tested there."""
 
 from __future__ import annotations
 
-import random
-
 import pytest
 
-from myo_ros.client.sample_clock import SampleClock, StreamCounter
+from myo_ros.client.stream_counter import StreamCounter
 
 RAW = (0x2B, 0x2E, 0x31, 0x34)
-
-
-def test_stamps_follow_the_sample_clock_through_arrival_jitter():
-    rng = random.Random(3)
-    clock = SampleClock(200.0)
-    start = 1000.0
-    for n in range(2000):
-        end = 2 * (n + 1)
-        clock.update(end, start + end / 200.0 + 0.002 + rng.expovariate(1 / 0.004))
-    # The lower envelope: t0 sits at the start plus the smallest delay, not the mean one.
-    assert clock.time_of(0) == pytest.approx(start + 0.002, abs=0.001)
-
-
-def test_a_late_burst_does_not_move_the_stamps():
-    clock = SampleClock(200.0)
-    for n in range(400):
-        clock.update(2 * (n + 1), 10.0 + 2 * (n + 1) / 200.0)
-    before = clock.time_of(0)
-    clock.update(802, 10.0 + 802 / 200.0 + 0.2)  # one notification 200 ms late
-    assert clock.time_of(0) - before == pytest.approx(0.0, abs=0.0005 * 0.01 + 1e-12)
 
 
 def test_a_skipped_characteristic_is_two_lost_samples():

@@ -2,61 +2,15 @@
 
 BLE delivers notifications in bursts (one or more per 7.5 ms connection event) and the host adds
 scheduling delay, so an arrival time is the sample's time plus a delay that is never negative.
-Sample k is stamped t0 + k / rate, with t0 following the lower envelope of (arrival - k / rate)
-over a sliding window; t0 moves by a bounded amount per second of data, quickly when data came
-earlier than predicted (which proves t0 late) and slowly otherwise, so jitter never makes stamps
-jump and a stall cannot save up a jump.
+Sample k is stamped t0 + k / rate by bento_common's SampleClock, which follows the lower envelope of
+(arrival - k / rate); this module keeps each stream's global index and finds what was lost.
 """
 
 from __future__ import annotations
 
-import collections
 import math
 
-
-class SampleClock:
-    def __init__(self, rate: float, window: float = 5.0, max_slew: float = 0.0005,
-                 catch_up_slew: float = 0.02) -> None:
-        if rate <= 0:
-            raise ValueError("rate must be positive")
-        self.rate = rate
-        self.window = window
-        self.max_slew = max_slew
-        self.catch_up_slew = catch_up_slew
-        self.t0: float | None = None
-        self._minima: collections.deque = collections.deque()
-        self._last_end = 0
-
-    def reset(self) -> None:
-        self.t0 = None
-        self._minima.clear()
-
-    def forget_arrivals(self) -> None:
-        """A new stream: keep the time line (t0), judge it only by arrivals from now on."""
-        self._minima.clear()
-
-    def time_of(self, index: int) -> float:
-        if self.t0 is None:
-            raise RuntimeError("the sample clock has no anchor yet")
-        return self.t0 + index / self.rate
-
-    def update(self, end_index: int, arrival: float) -> None:
-        """Samples before `end_index` have arrived at `arrival`."""
-        anchor = arrival - end_index / self.rate
-        if self.t0 is None:
-            self.t0 = anchor
-            self._last_end = end_index
-        minima = self._minima
-        while minima and minima[-1][1] >= anchor:
-            minima.pop()
-        minima.append((arrival, anchor))
-        while minima[0][0] < arrival - self.window:
-            minima.popleft()
-        dt = max(0, end_index - self._last_end) / self.rate
-        self._last_end = end_index
-        error = minima[0][1] - self.t0
-        step = (self.catch_up_slew if error < 0 else self.max_slew) * dt
-        self.t0 += min(step, max(-step, error))
+from bento_common.sample_clock import SampleClock
 
 
 class StreamCounter:
@@ -91,8 +45,7 @@ class StreamCounter:
                     sequence: tuple | None = None) -> None:
         """A new connection: the index goes on, the clock is re-anchored at the next arrival."""
         if rate is not None and rate != self.clock.rate:
-            c = self.clock
-            self.clock = SampleClock(rate, c.window, c.max_slew, c.catch_up_slew)
+            self.clock = self.clock.at_rate(rate)
         if samples_per_packet is not None:
             self.samples_per_packet = samples_per_packet
         self.clock.forget_arrivals()
