@@ -11,6 +11,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME} nodes/glove_sim scripts/${PROJECT_NAME}_server
+  scripts/glove_emulator
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch

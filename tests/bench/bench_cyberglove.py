@@ -96,7 +96,7 @@ def run_rate(rate: float, duration: float) -> int:
             return 1
         wait_for(lambda: os.path.islink(link), "glove_sim's pty link", timeout=60)
         server = subprocess.Popen(
-            [sys.executable, "-m", "cyberglove.bridge.server_cli", "--glove", link,
+            [sys.executable, "-m", "cyberglove.cli.cyberglove_server", "--glove", link,
              "--calibration", calibration, "--host", "127.0.0.1", "--port", "0", "--port-file", port_file,
              "--rate", str(rate), "--log-level", "warning"])
         code = measure(rate, duration, server.pid)

@@ -1,8 +1,7 @@
 # glove_sim: the emulated CyberTouch II (cyberglove/emulator). Angles in rad.
 sensors: 18                  # 18 or 22 bend sensors
-source: synthetic            # synthetic | file (CSV, ~file) | subject (acrl_lfd virtual subject) | held (~hand topic)
+source: synthetic            # synthetic | file (CSV, ~file) | held (~hand topic: set by hand or a virtual subject)
 file: ''
-seed: 0
 synthetic:                   # a bicep-curl demonstration's hand: closes/opens, the wrist flexes/extends
   period: 4.0                # [s] one close-open cycle
   wrist_period: 6.0          # [s] one flex-extend cycle

@@ -11,7 +11,7 @@
   <arg name="rate" default="25" doc="sim: records per second the server sends"/>
   <arg name="glove_rate" default="100" doc="sim: the glove's sample rate [Hz]"/>
   <arg name="calibration" default="$(find cyberglove)/config/calibration/glove_sim.cal" doc="sim: calibration"/>
-  <arg name="source" default="synthetic" doc="sim: the emulated hand: synthetic, file, subject or held"/>
+  <arg name="source" default="synthetic" doc="sim: the emulated hand: synthetic, file or held"/>
   <arg name="file" default="" doc="sim: CSV of time and G_* angles for source:=file"/>
   <arg name="link" default="$(env HOME)/.ros/ttyCYBERGLOVE_SIM" doc="sim: symlink to the emulated glove's pty"/>
   <arg name="config" default="$(find cyberglove)/config/cyberglove.yaml" doc="cyberglove node preset"/>

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from bento_common.validation import check
+from bento_common.validation import FLAG, NAME, NON_NEGATIVE, POSITIVE, POSITIVE_INT, Problem, check
 
 LAB_SERVER = "10.0.1.120"  # the glove laptop's address in the lab
 
@@ -13,31 +13,30 @@ SCHEMA = {
     "type": "object",
     "properties": {
         "source": {"enum": ["bridge", "serial"]},
-        "host": {"type": "string", "minLength": 1},
-        "port": {"type": "integer", "minimum": 0, "maximum": 65535},
+        "host": NAME,
+        "port": {"type": "integer", "minimum": 0, "maximum": 65535,  # 0: the port is in port_file
+                 "message": "{value!r} is not a TCP port number (1-65535, or 0 with a port_file)"},
         "port_file": {"type": "string"},
-        "duration": {"type": "number", "minimum": 0},
+        "duration": NON_NEGATIVE,
         "serial_port": {"type": "string"},
-        "baud_rate": {"type": "integer", "minimum": 1},
+        "baud_rate": POSITIVE_INT,
         "glove_rate": {"type": "number", "minimum": 0.1, "maximum": 1000},
         "glove_mode": {"enum": ["stream", "poll"]},
-        "status_byte": {"type": "boolean"},
+        "status_byte": FLAG,
         "calibration": {"type": "string"},
-        "prefix": {"type": "string", "minLength": 1},
+        "prefix": NAME,
         "frame_id": {"type": "string"},
-        "diagnostics_period": {"type": "number", "exclusiveMinimum": 0},
-        "expected_rate": {"type": "number", "exclusiveMinimum": 0},
-        "stale_timeout": {"type": "number", "exclusiveMinimum": 0},
+        "diagnostics_period": POSITIVE,
+        "expected_rate": POSITIVE,
+        "stale_timeout": POSITIVE,
         "receive_timeout": {"type": "number", "exclusiveMinimum": 1},
-        "retry_max": {"type": "number", "exclusiveMinimum": 0},
+        "retry_max": POSITIVE,
     },
     "additionalProperties": False,
 }
 
 
 def _serial_needs_port_and_calibration(data: Any):
-    from bento_common.validation import Problem
-
     if isinstance(data, Mapping) and data.get("port") == 0 and not data.get("port_file"):
         yield Problem(("port",), "0 needs a port_file to read the server's port from")
     if isinstance(data, Mapping) and data.get("source") == "serial":

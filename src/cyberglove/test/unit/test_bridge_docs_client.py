@@ -17,7 +17,8 @@ import pytest
 import yaml
 
 from bento_common.waiting import wait_for
-from cyberglove.bridge.server_cli import DEFAULTS, GloveServer
+from cyberglove.bridge.glove_server import GloveServer
+from cyberglove.cli.cyberglove_server import DEFAULTS
 from cyberglove.emulator.glove_sim import GloveSim
 from cyberglove.emulator.hand import HeldHand
 from cyberglove.joints import GLOVE_18_JOINT_NAMES

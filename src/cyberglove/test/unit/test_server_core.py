@@ -9,14 +9,14 @@ import sys
 
 import pytest
 
-from cyberglove.bridge.server_cli import settings_from
+from cyberglove.cli.cyberglove_server import settings_from
 
 SRC = os.path.join(os.path.dirname(__file__), "..", "..", "src")
 
 
 def test_the_server_imports_only_the_standard_library_and_pyserial() -> None:
     code = (
-        "import sys; import cyberglove.bridge.server_cli; "
+        "import sys; import cyberglove.cli.cyberglove_server; "
         "bad = sorted(m for m in sys.modules if m.split('.')[0] in "
         "('numpy', 'yaml', 'jsonschema', 'rospy', 'roslib', 'bento_common', 'scipy', 'genpy')); print(bad)"
     )

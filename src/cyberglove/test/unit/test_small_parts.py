@@ -105,13 +105,3 @@ def test_recorded_hand_from_csv(tmp_path) -> None:
     path.write_text("t,other\n0,0\n")
     with pytest.raises(ValueError, match="'time' column"):
         RecordedHand.from_csv(str(path), GLOVE_18_JOINT_NAMES)
-
-
-def test_the_subject_hand_replays_the_virtual_subjects_glove() -> None:
-    """The emulated glove can carry a synthesized demonstration (it reads acrl_lfd's virtual subject)."""
-    from cyberglove.emulator.hand import SubjectHand
-
-    hand = SubjectHand.synthesize(GLOVE_18_JOINT_NAMES, seed=1)
-    first, later = hand.angles(1.0), hand.angles(20.0)
-    assert len(first) == len(GLOVE_18_JOINT_NAMES)
-    assert first != later, "the subject's hand moves during the session"

@@ -20,7 +20,7 @@ class ServerProcess:
         if os.path.exists(self.port_file):
             os.unlink(self.port_file)
         self.process = subprocess.Popen([
-            sys.executable, "-m", "cyberglove.bridge.server_cli", "--glove", self.link,
+            sys.executable, "-m", "cyberglove.cli.cyberglove_server", "--glove", self.link,
             "--calibration", self.calibration, "--host", "127.0.0.1", "--port", "0",
             "--port-file", self.port_file, "--log-level", "warning"])
 

@@ -5,17 +5,13 @@ one record per period until ``^C``. Each sensor is a linear bend sensor: the joi
 0..1 reading over the sensor's range (``sensor_ranges``), then to a byte 1..254. Faults:
 ``unplugged`` (every record ends ``e g``), ``sample_error`` (the next N records end ``e s``),
 ``silent`` (nothing is answered), ``corrupt`` (the next N records carry a 0 data byte).
-
-Command line: ``python -m cyberglove.emulator.glove_sim --link /tmp/glove`` prints the pty path.
 """
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import os
 import select
-import sys
 import termios
 import threading
 import time
@@ -23,7 +19,7 @@ import tty
 from typing import Mapping, Sequence
 
 from cyberglove.emulator import serial_codec
-from cyberglove.emulator.hand import HeldHand, RecordedHand, SubjectHand, SyntheticHand
+from cyberglove.emulator.hand import HeldHand, RecordedHand, SyntheticHand
 from cyberglove.joints import joint_names
 
 FAULTS = ("none", "unplugged", "sample_error", "silent", "corrupt")
@@ -183,42 +179,21 @@ class GloveSim:
                     next_record = time.monotonic()
 
 
-def hand_from(source: str, names: Sequence[str], path: str = "", seed: int = 0,
+HAND_SOURCES = ("synthetic", "file", "held")
+
+
+def hand_from(source: str, names: Sequence[str], path: str = "",
               synthetic: Mapping[str, object] | None = None):
-    """The hand the glove measures: ``synthetic``, ``file`` (CSV), ``subject`` or ``held``."""
+    """The hand the glove measures: ``synthetic``, ``file`` (CSV) or ``held`` (set at run time).
+
+    A consumer of the glove (a virtual subject, a test) drives the ``held`` hand, or writes its angles
+    to a CSV for ``file``: the emulator depends on nothing that uses it."""
     if source == "synthetic":
         return SyntheticHand(names, **dict(synthetic or {}))
     if source == "file":
         if not path:
             raise ValueError("signal source 'file' needs a CSV file path")
         return RecordedHand.from_csv(path, names)
-    if source == "subject":
-        return SubjectHand.synthesize(names, seed)
     if source == "held":
         return HeldHand(names)
-    raise ValueError(f"unknown hand source {source!r} (synthetic, file, subject, held)")
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="glove_sim", description="An emulated CyberGlove on a pty.")
-    parser.add_argument("--sensors", type=int, choices=(18, 22), default=18)
-    parser.add_argument("--source", default="synthetic", choices=("synthetic", "file", "subject", "held"))
-    parser.add_argument("--file", default="", help="CSV of time and G_* angles [rad] for --source file")
-    parser.add_argument("--link", default="", help="also make this symlink to the pty")
-    args = parser.parse_args(argv)
-    sim = GloveSim(args.sensors, hand_from(args.source, joint_names(args.sensors), args.file), link=args.link)
-    sim.start()
-    print(f"glove_sim: {args.sensors}-sensor glove on {sim.port}" + (f" ({args.link})" if args.link else ""),
-          flush=True)
-    try:
-        while True:
-            time.sleep(3600)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        sim.close()
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    raise ValueError(f"unknown hand source {source!r} ({', '.join(HAND_SOURCES)})")

@@ -4,9 +4,12 @@
   periodically, as in a bicep-curl demonstration.
 - ``RecordedHand``: angles from a CSV file (a ``time`` column in seconds, then a column per ``G_*``
   joint in radians), interpolated and looped; joints the file lacks stay at 0.
-- ``SubjectHand``: the virtual subject's glove angles (acrl_lfd), so a synthesized demonstration
-  can go through the real glove, server and client path.
-- ``HeldHand``: fixed angles, set at run time (tests and by hand).
+- ``HeldHand``: fixed angles, set at run time (by hand, by a test, or streamed by a virtual subject to
+  glove_sim's ``~hand`` topic, so a synthesized demonstration goes through the real glove, server and
+  client path).
+
+A hand is any object with ``names`` and ``angles(t)``; a consumer of the glove that has angles of its
+own builds a ``RecordedHand`` or drives a ``HeldHand``: the emulator imports nothing that uses it.
 """
 
 from __future__ import annotations
@@ -82,19 +85,6 @@ class RecordedHand:
             col = self.columns.get(name)
             out.append(0.0 if col is None else col[i - 1] + (col[i] - col[i - 1]) * w)
         return out
-
-
-class SubjectHand(RecordedHand):
-    """The glove angles of one virtual-subject session (needs numpy and the acrl_lfd package)."""
-
-    @classmethod
-    def synthesize(cls, names: Sequence[str], seed: int = 0) -> SubjectHand:
-        from acrl_lfd.config import load_config
-        from acrl_lfd.subject.virtual_subject import VirtualSubject
-
-        session = VirtualSubject(load_config("subject.yaml"), load_config("lfd.yaml")).synthesize(seed)
-        columns = {n: session.glove[:, i].tolist() for i, n in enumerate(session.glove_names)}
-        return cls(names, session.glove_times.tolist(), columns)
 
 
 class HeldHand:

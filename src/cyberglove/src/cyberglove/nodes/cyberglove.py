@@ -14,7 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 from cyberglove.bridge.client import BridgeClient, ClientSettings
 from cyberglove.calibration import CalibrationError, load_calibration
 from cyberglove.clock import ClockMapper
@@ -122,10 +122,4 @@ class CybergloveNode:
 
 
 def main() -> None:
-    rospy.init_node("cyberglove")
-    try:
-        CybergloveNode()
-    except (ConfigError, CalibrationError, ValueError) as error:
-        rospy.logfatal("cyberglove: %s", error)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("cyberglove", CybergloveNode, errors=(CalibrationError, ValueError))

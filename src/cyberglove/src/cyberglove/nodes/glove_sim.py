@@ -1,7 +1,7 @@
 """glove_sim: an emulated CyberTouch II on a pseudo-terminal, for the cyberglove_server or node.
 
-Parameters  ~sensors (18|22), ~source (synthetic|file|subject|held), ~file (CSV for source file),
-            ~seed (subject), ~synthetic (SyntheticHand settings), ~sensor_ranges ({G_*: [lo, hi] rad}),
+Parameters  ~sensors (18|22), ~source (synthetic|file|held), ~file (CSV for source file),
+            ~synthetic (SyntheticHand settings), ~sensor_ranges ({G_*: [lo, hi] rad}),
             ~link (symlink to the pty [default: $ROS_HOME/ttyCYBERGLOVE_SIM]), ~faults (at start-up)
 Sets        ~port_path: the pty path
 Subscribes  ~hand (sensor_msgs/JointState): the held hand's angles [rad] (source held)
@@ -17,6 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import OK, WARN, Status, to_diagnostic_array
+from bento_common.nodes.run import run_node
 from cyberglove.emulator.glove_sim import GloveSim, hand_from
 from cyberglove.emulator.hand import HeldHand
 from cyberglove.joints import joint_names
@@ -33,7 +34,7 @@ class GloveSimNode:
         sensors = int(rospy.get_param("~sensors", 18))
         names = joint_names(sensors)
         hand = hand_from(rospy.get_param("~source", "synthetic"), names, rospy.get_param("~file", ""),
-                         int(rospy.get_param("~seed", 0)), rospy.get_param("~synthetic", {}))
+                         rospy.get_param("~synthetic", {}))
         self.sim = GloveSim(sensors, hand, rospy.get_param("~sensor_ranges", {}),
                             link=rospy.get_param("~link", default_link()))
         self.sim.start()
@@ -76,10 +77,4 @@ class GloveSimNode:
 
 
 def main() -> None:
-    rospy.init_node("glove_sim")
-    try:
-        GloveSimNode()
-    except (ValueError, OSError) as error:
-        rospy.logfatal("glove_sim: %s", error)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("glove_sim", GloveSimNode, errors=(ValueError,), startup_errors=(OSError,))

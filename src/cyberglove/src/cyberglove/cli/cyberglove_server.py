@@ -1,7 +1,8 @@
 """cyberglove_server: read the glove, calibrate, and serve the bridge protocol (default port 5050).
 
 Runs where the glove is plugged in (in the lab, a Windows laptop) with Python 3.8+ and pyserial only:
-    python -m cyberglove.bridge.server_cli --glove COM3 --calibration right_hand.cal
+    python -m cyberglove.cli.cyberglove_server --glove COM3 --calibration right_hand.cal
+(``rosrun cyberglove cyberglove_server`` where ROS is).
 Settings come from the command line, or from a JSON file (``--config``) whose keys are the long
 option names with underscores; the command line wins.
 """
@@ -11,20 +12,14 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import os
 import signal
 import sys
 import threading
 from typing import Any
 
 from cyberglove.bridge import protocol
-from cyberglove.bridge.server import BridgeServer, ServerSettings
-from cyberglove.calibration import CalibrationError, load_calibration
-from cyberglove.glove.feed import GloveFeed
-from cyberglove.glove.reader import GloveInfo, ReaderSettings
-from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, SAMPLE_ERROR
-
-log = logging.getLogger("cyberglove_server")
+from cyberglove.bridge.glove_server import GloveServer, log
+from cyberglove.calibration import CalibrationError
 
 DEFAULTS: dict[str, Any] = {
     "glove": None, "baud_rate": 115200, "glove_rate": 100.0, "glove_mode": "stream", "status_byte": True,
@@ -78,61 +73,6 @@ def settings_from(argv: list[str]) -> dict[str, Any]:
         if not settings[required]:
             raise SystemExit(f"cyberglove_server: --{required} is required")
     return settings
-
-
-class GloveServer:
-    """The glove feed wired to the bridge server."""
-
-    def __init__(self, settings: dict[str, Any]) -> None:
-        self.calibration = load_calibration(settings["calibration"])
-        self.reader_settings = ReaderSettings(
-            port=settings["glove"], baud_rate=int(settings["baud_rate"]), rate=float(settings["glove_rate"]),
-            mode=settings["glove_mode"], status_byte=bool(settings["status_byte"]),
-            timeout=float(settings["glove_timeout"]))
-        self.server = BridgeServer(ServerSettings(
-            host=settings["host"], port=int(settings["port"]), rate=float(settings["rate"]),
-            allow=tuple(settings["allow"]), max_clients=int(settings["max_clients"]),
-            idle_timeout=float(settings["idle_timeout"]), stall_timeout=float(settings["stall_timeout"]),
-        ), self.describe)
-        self.info: GloveInfo | None = None
-        self.feed = GloveFeed(self.reader_settings, self.calibration, self.server.publish, self.on_condition,
-                              self.on_open)
-        self.port_file = settings["port_file"]
-
-    def describe(self) -> dict[str, Any]:
-        return {"sensors": list(self.feed.names), "glove_rate": self.reader_settings.rate,
-                "calibration": self.calibration.id}
-
-    def on_open(self, info: GloveInfo) -> None:
-        self.info = info
-        log.info("glove on %s: %d sensors, %g Hz, wrist toggle %s", self.reader_settings.port, info.sensors,
-                 1.0 / info.period, "on" if info.wrist_toggle else "off")
-
-    def on_condition(self, condition: int, text: str) -> None:
-        if condition == SAMPLE_ERROR:
-            log.debug("glove: %s", text)
-        elif condition == GLOVE_OK:
-            log.info("glove: %s", text)
-        else:
-            log.warning("glove: %s: %s", CONDITION_NAMES[condition], text)
-        self.server.set_condition(condition, text)
-
-    def start(self) -> None:
-        host, port = self.server.start()
-        log.info("serving %s version %d on %s:%d (calibration %s)", protocol.PROTOCOL_NAME, protocol.VERSION,
-                 host, port, self.calibration.id)
-        if host in ("0.0.0.0", "::"):
-            log.info("listening on every interface: any computer on this network can read the glove")
-        if self.port_file:
-            tmp = self.port_file + ".tmp"
-            with open(tmp, "w") as out:
-                out.write(f"{port}\n")
-            os.replace(tmp, self.port_file)
-        self.feed.start()
-
-    def stop(self) -> None:
-        self.feed.stop()
-        self.server.stop()
 
 
 def main(argv: list[str] | None = None) -> int:
