@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import socket
 import subprocess
 import sys
 import tempfile
@@ -35,6 +34,9 @@ WORKSPACE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__fi
 CONFIG_DIR = os.path.join(WORKSPACE, "src", "bento_controller", "config")
 sys.path.insert(0, os.path.join(WORKSPACE, "src", "bento_controller", "src"))
 
+from private_roslaunch import process_cpu_seconds  # noqa: E402
+
+from bento_common.testing.roscore import PrivateRoscore  # noqa: E402
 from bento_controller.config import load_arm_config  # noqa: E402
 from bento_controller.driver.bus import ServoBusDriver  # noqa: E402
 from bento_controller.driver.commands import POSITION, VELOCITY  # noqa: E402
@@ -101,105 +103,101 @@ def command_latency(tmp: str, config: str, seconds: float) -> None:
     print("  " + summary(f"P{arm.bus.protocol:.1f} command -> sync write done", latencies))
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
+class StateListener:
+    """Arrival times and header stamps of /bento/joint_states, from the subscriber's thread."""
+
+    def __init__(self) -> None:
+        self.arrivals: list = []
+        self.stamps: list = []
+        self.lock = threading.Lock()
+
+    def __call__(self, msg) -> None:
+        with self.lock:
+            self.arrivals.append(time.monotonic())
+            self.stamps.append(msg.header.stamp.to_sec())
+
+    def clear(self) -> None:
+        with self.lock:
+            self.arrivals.clear()
+            self.stamps.clear()
+
+    def intervals(self) -> tuple:
+        with self.lock:
+            return np.diff(self.arrivals), np.diff(self.stamps)
 
 
-def process_cpu_seconds(pid: int) -> float:
-    with open(f"/proc/{pid}/stat") as stat:
-        fields = stat.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+def measure_node(tmp: str, loop_rate: float, seconds: float, listener: StateListener) -> tuple:
+    """The driver node on the emulated bus at ``loop_rate``: (receive intervals, stamp intervals, CPU)."""
+    import rospy
+
+    data = arm_data("bento_arm.yaml", loop_rate=loop_rate, publish_rate=50)
+    link = os.path.join(tmp, f"ttyNODE_{int(loop_rate)}")
+    config = os.path.join(tmp, f"arm_{int(loop_rate)}.yaml")
+    with open(config, "w") as stream:
+        yaml.safe_dump(data, stream)
+    # The emulator in its own process, as the arm is: it must not share the listener's GIL.
+    emulator = subprocess.Popen(
+        [sys.executable, "-m", "bento_controller.cli.dynamixel_sim", "--config", config,
+         "--link", link, "--return-delay-us", "0"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    try:
+        rospy.set_param("/bento_controller/bus", data["bus"])
+        rospy.set_param("/bento_controller/joints", data["joints"])
+        rospy.set_param("/bento_controller/port", link)
+        executable = os.path.join(WORKSPACE, "src", "bento_controller", "nodes", "bento_controller")
+        node = subprocess.Popen([sys.executable, executable], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        try:
+            wait = time.monotonic() + 30.0
+            while not listener.arrivals and time.monotonic() < wait:
+                time.sleep(0.05)
+            time.sleep(1.0)
+            listener.clear()
+            cpu0, t0 = process_cpu_seconds(node.pid), time.monotonic()
+            time.sleep(seconds)
+            cpu = (process_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+            return (*listener.intervals(), cpu)
+        finally:
+            node.send_signal(2)
+            try:
+                node.wait(timeout=15.0)
+            except subprocess.TimeoutExpired:
+                node.kill()
+    finally:
+        emulator.terminate()
+        emulator.wait(timeout=15.0)
+
+
+def report_jitter(received: np.ndarray, stamped: np.ndarray, cpu: float) -> None:
+    period = 1.0 / 50.0
+    print(f"  joint_states at {1.0 / received.mean():.2f} Hz over {received.size} intervals (200 Hz loop)")
+    print("  " + summary("|receive interval - 20 ms|", np.abs(received - period)))
+    print("  " + summary("|header stamp interval - 20 ms|", np.abs(stamped - period)))
+    print(f"  receive interval std {received.std() * 1000.0:.3f} ms, "
+          f"stamp interval std {stamped.std() * 1000.0:.3f} ms")
+    print(f"  node CPU at a 200 Hz loop: {100.0 * cpu:.1f} % of one core")
 
 
 def node_checks(tmp: str, seconds: float) -> None:
     """joint_states jitter at 50 Hz (200 Hz loop) and node CPU at a 100 Hz loop, on a private roscore."""
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{free_port()}"
-    os.environ["ROS_HOME"] = tmp
-    port = int(os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1])
-    core = subprocess.Popen(["roscore", "-p", str(port)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    roscore = PrivateRoscore(tmp, timeout=20.0)
+    roscore.attach()
+    roscore.start(timeout=20.0)
     try:
         import rospy
         from sensor_msgs.msg import JointState
 
-        deadline = time.monotonic() + 20.0
-        while True:
-            try:
-                rospy.get_master().getPid()
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.2)
         rospy.init_node("bench_bento_controller", disable_signals=True)
-        arrivals: list = []
-        stamps: list = []
-        lock = threading.Lock()
-
-        def on_state(msg) -> None:
-            with lock:
-                arrivals.append(time.monotonic())
-                stamps.append(msg.header.stamp.to_sec())
-
-        rospy.Subscriber("/bento/joint_states", JointState, on_state, queue_size=100, tcp_nodelay=True)
-        for loop_rate, label in ((200.0, "jitter"), (100.0, "cpu")):
-            data = arm_data("bento_arm.yaml", loop_rate=loop_rate, publish_rate=50)
-            link = os.path.join(tmp, f"ttyNODE_{int(loop_rate)}")
-            config = os.path.join(tmp, f"arm_{int(loop_rate)}.yaml")
-            with open(config, "w") as stream:
-                yaml.safe_dump(data, stream)
-            # The emulator in its own process, as the arm is: it must not share the listener's GIL.
-            emulator = subprocess.Popen(
-                [sys.executable, "-m", "bento_controller.emulator.dynamixel_sim", "--config", config,
-                 "--link", link, "--return-delay-us", "0"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
-            try:
-                rospy.set_param("/bento_controller/bus", data["bus"])
-                rospy.set_param("/bento_controller/joints", data["joints"])
-                rospy.set_param("/bento_controller/port", link)
-                executable = os.path.join(WORKSPACE, "src", "bento_controller", "nodes", "bento_controller")
-                node = subprocess.Popen([sys.executable, executable], stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.DEVNULL)
-                try:
-                    wait = time.monotonic() + 30.0
-                    while not arrivals and time.monotonic() < wait:
-                        time.sleep(0.05)
-                    time.sleep(1.0)
-                    with lock:
-                        arrivals.clear()
-                        stamps.clear()
-                    cpu0, t0 = process_cpu_seconds(node.pid), time.monotonic()
-                    time.sleep(seconds)
-                    cpu = (process_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
-                    with lock:
-                        received, stamped = np.diff(arrivals), np.diff(stamps)
-                finally:
-                    node.send_signal(2)
-                    try:
-                        node.wait(timeout=15.0)
-                    except subprocess.TimeoutExpired:
-                        node.kill()
-            finally:
-                emulator.terminate()
-                emulator.wait(timeout=15.0)
-            if label == "jitter":
-                period = 1.0 / 50.0
-                print(f"  joint_states at {1.0 / received.mean():.2f} Hz over {received.size} intervals "
-                      f"(200 Hz loop)")
-                print("  " + summary("|receive interval - 20 ms|", np.abs(received - period)))
-                print("  " + summary("|header stamp interval - 20 ms|", np.abs(stamped - period)))
-                print(f"  receive interval std {received.std() * 1000.0:.3f} ms, "
-                      f"stamp interval std {stamped.std() * 1000.0:.3f} ms")
-                print(f"  node CPU at a 200 Hz loop: {100.0 * cpu:.1f} % of one core")
-            else:
-                print(f"  node CPU at a 100 Hz loop, 50 Hz publishing: {100.0 * cpu:.1f} % of one core")
+        listener = StateListener()
+        rospy.Subscriber("/bento/joint_states", JointState, listener, queue_size=100, tcp_nodelay=True)
+        received, stamped, cpu = measure_node(tmp, 200.0, seconds, listener)
+        report_jitter(received, stamped, cpu)
+        _, _, cpu = measure_node(tmp, 100.0, seconds, listener)
+        print(f"  node CPU at a 100 Hz loop, 50 Hz publishing: {100.0 * cpu:.1f} % of one core")
         rospy.signal_shutdown("benchmark done")
     finally:
-        core.terminate()
-        core.wait(timeout=15.0)
+        roscore.stop()
 
 
 def main() -> int:

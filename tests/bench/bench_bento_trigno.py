@@ -81,6 +81,76 @@ def main() -> int:
     return code
 
 
+class ChainProbe:
+    """What this process sees of the chain: EMG batches, elbow commands, and the emulated biceps."""
+
+    def __init__(self, set_activation) -> None:
+        self.set_activation = set_activation
+        self.lock = threading.Lock()
+        self.emg_ages: list = []
+        self.command_ages: list = []
+        self.command_times: list = []
+        self.hops: list = []
+        self.arrivals: dict = {}  # newest-sample time [us] -> when that batch reached this process
+        self.recording = threading.Event()
+
+    def on_emg(self, msg) -> None:
+        now = time.time()
+        if self.recording.is_set():
+            newest = msg.header.stamp.to_sec() + (msg.samples - 1) / msg.rate
+            with self.lock:
+                self.emg_ages.append(now - newest)
+                self.arrivals[round(newest * 1e6)] = now
+
+    def on_command(self, msg) -> None:
+        now = time.time()
+        if "elbow_flexion" not in msg.name:
+            return
+        velocity = msg.velocity[msg.name.index("elbow_flexion")]
+        with self.lock:
+            self.command_times.append((now, velocity))
+            if self.recording.is_set() and velocity != 0.0:
+                self.command_ages.append(now - msg.header.stamp.to_sec())
+                arrived = self.arrivals.get(round(msg.header.stamp.to_sec() * 1e6))
+                if arrived is not None:
+                    self.hops.append(now - arrived)
+
+    def activate(self, level: float) -> None:
+        reply = self.set_activation(sensors=BICEPS_AND_TRICEPS, levels=[level, level, 0.0, 0.0])
+        if not reply.success:
+            raise RuntimeError(reply.message)
+
+    def wait_velocity(self, predicate, timeout: float) -> float | None:
+        """When the first elbow command from now on that ``predicate`` accepts was received."""
+        end = time.monotonic() + timeout
+        with self.lock:
+            seen = len(self.command_times)
+        while time.monotonic() < end:
+            with self.lock:
+                fresh = self.command_times[seen:]
+                seen = len(self.command_times)
+            for received, velocity in fresh:
+                if predicate(velocity):
+                    return received
+            time.sleep(0.001)
+        return None
+
+    def onsets(self, steps: int) -> list:
+        """Contraction onset to the first non-zero command, ``steps`` times from rest."""
+        onsets = []
+        for _ in range(steps):
+            self.activate(0.0)
+            if self.wait_velocity(lambda v: v == 0.0, 10.0) is None:
+                break
+            time.sleep(0.3 + np.random.uniform(0.0, FRAME_S))
+            start = time.time()
+            self.activate(0.5)
+            received = self.wait_velocity(lambda v: v > 0.0, 10.0)
+            if received is not None:
+                onsets.append(received - start)
+        return onsets
+
+
 def run(args, launch: PrivateLaunch) -> int:
     import rosgraph
     import rospy
@@ -94,80 +164,26 @@ def run(args, launch: PrivateLaunch) -> int:
         return 1
     rospy.init_node("bench_bento_trigno", disable_signals=True)
     rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
-    set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
+    probe = ChainProbe(rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation))
+    rospy.Subscriber("/trigno/emg", EmgBatch, probe.on_emg, queue_size=100, tcp_nodelay=True)
+    rospy.Subscriber("/bento/joint_command", JointCommand, probe.on_command, queue_size=100, tcp_nodelay=True)
 
-    lock = threading.Lock()
-    emg_ages, command_ages, command_times, hops = [], [], [], []
-    arrivals = {}  # newest-sample time [us] -> when that batch reached this process
-    recording = threading.Event()
-
-    def on_emg(msg) -> None:
-        now = time.time()
-        if recording.is_set():
-            newest = msg.header.stamp.to_sec() + (msg.samples - 1) / msg.rate
-            with lock:
-                emg_ages.append(now - newest)
-                arrivals[round(newest * 1e6)] = now
-
-    def on_command(msg) -> None:
-        now = time.time()
-        if "elbow_flexion" not in msg.name:
-            return
-        velocity = msg.velocity[msg.name.index("elbow_flexion")]
-        with lock:
-            command_times.append((now, velocity))
-            if recording.is_set() and velocity != 0.0:
-                command_ages.append(now - msg.header.stamp.to_sec())
-                arrived = arrivals.get(round(msg.header.stamp.to_sec() * 1e6))
-                if arrived is not None:
-                    hops.append(now - arrived)
-
-    rospy.Subscriber("/trigno/emg", EmgBatch, on_emg, queue_size=100, tcp_nodelay=True)
-    rospy.Subscriber("/bento/joint_command", JointCommand, on_command, queue_size=100, tcp_nodelay=True)
-
-    def activate(level: float) -> None:
-        reply = set_activation(sensors=BICEPS_AND_TRICEPS, levels=[level, level, 0.0, 0.0])
-        if not reply.success:
-            raise RuntimeError(reply.message)
-
-    def wait_velocity(predicate, timeout: float) -> float | None:
-        end = time.monotonic() + timeout
-        with lock:
-            seen = len(command_times)  # only commands received from now on
-        while time.monotonic() < end:
-            with lock:
-                fresh = command_times[seen:]
-                seen = len(command_times)
-            for received, velocity in fresh:
-                if predicate(velocity):
-                    return received
-            time.sleep(0.001)
-        return None
-
-    activate(args.activation)
-    if wait_velocity(lambda v: v > 0.0, 60.0) is None:
+    probe.activate(args.activation)
+    if probe.wait_velocity(lambda v: v > 0.0, 60.0) is None:
         print(f"no elbow command from the chain; see {launch.log_path}")
         return 1
     uri = rosgraph.Master("/bench_bento_trigno").lookupNode("/bento_trigno")
     bento_pid = int(xmlrpc.client.ServerProxy(uri).getPid("/bench")[2])
     cpu0, wall0 = process_cpu_seconds(bento_pid), time.monotonic()
-    recording.set()
+    probe.recording.set()
     time.sleep(args.duration)
-    recording.clear()
+    probe.recording.clear()
     cpu = (process_cpu_seconds(bento_pid) - cpu0) / (time.monotonic() - wall0)
+    report(args, probe, probe.onsets(args.steps), cpu)
+    return 0
 
-    onsets = []
-    for _ in range(args.steps):
-        activate(0.0)
-        if wait_velocity(lambda v: v == 0.0, 10.0) is None:
-            break
-        time.sleep(0.3 + np.random.uniform(0.0, FRAME_S))
-        start = time.time()
-        activate(0.5)
-        received = wait_velocity(lambda v: v > 0.0, 10.0)
-        if received is not None:
-            onsets.append(received - start)
 
+def report(args, probe: ChainProbe, onsets: list, cpu: float) -> None:
     rate = args.rate
     print(
         "EMG -> JointCommand latency (trigno_sim -> trigno -> bento_trigno, loopback, shared 2-core machine)"
@@ -176,17 +192,17 @@ def run(args, launch: PrivateLaunch) -> int:
         f"  command period {1000.0 / rate:.1f} ms, EMG frame {FRAME_S * 1000.0:.1f} ms, "
         f"{args.duration:.0f} s run"
     )
-    with lock:
-        print("  " + summary("EMG newest-sample age at /trigno/emg", emg_ages))
-        print("  " + summary("EMG newest-sample age at /bento/joint_command", command_ages))
-        print("  " + summary("bento_trigno hop: EMG batch -> its command", hops))
+    with probe.lock:
+        print("  " + summary("EMG newest-sample age at /trigno/emg", probe.emg_ages))
+        print("  " + summary("EMG newest-sample age at /bento/joint_command", probe.command_ages))
+        print("  " + summary("bento_trigno hop: EMG batch -> its command", probe.hops))
     print("  " + summary("contraction onset -> first non-zero command", onsets))
     goal = FRAME_S + 1.0 / rate
-    with lock:
-        within = np.mean(np.asarray(command_ages) <= goal) * 100.0 if command_ages else 0.0
+    with probe.lock:
+        ages = probe.command_ages
+        within = np.mean(np.asarray(ages) <= goal) * 100.0 if ages else 0.0
     print(f"  goal: under {goal * 1000.0:.1f} ms (one frame + one command period): {within:.1f}% of commands")
     print(f"  bento_trigno CPU: {cpu * 100.0:.1f}% of one core")
-    return 0
 
 
 if __name__ == "__main__":

@@ -1,18 +1,18 @@
 """A launch file run on a roscore of the benchmark's own, and CPU time from /proc.
 
-A private master on a free port keeps a benchmark's nodes apart from anything else on the machine;
-its work directory (the launch file, the roslaunch log) is kept when a run fails, to say why.
+A private master on a free port (bento_common's) keeps a benchmark's nodes apart from anything else on
+the machine; its work directory (the launch file, the logs) is kept when a run fails, to say why.
 """
 
 from __future__ import annotations
 
 import os
 import shutil
-import signal
-import socket
-import subprocess
 import tempfile
-import time
+
+from bento_common.launcher import Child
+from bento_common.testing.roscore import PrivateRoscore
+from bento_common.waiting import WaitTimeoutError, wait_for
 
 
 def emulated_trigno_nodes(sim_params: str = "") -> str:
@@ -33,12 +33,6 @@ def emulated_trigno_nodes(sim_params: str = "") -> str:
   </node>
 """
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def cpu_seconds(stat_path: str) -> float:
     """User + system CPU time of a /proc/<pid>/stat or /proc/self/task/<tid>/stat entry."""
     with open(stat_path) as stat:
@@ -55,48 +49,33 @@ def thread_cpu_seconds(native_id: int) -> float:
 
 
 class PrivateLaunch:
-    """roslaunch of one launch text on its own master; this process becomes that master's client."""
+    """roslaunch of one launch text on a roscore of its own; this process becomes that master's client."""
 
     def __init__(self, prefix: str) -> None:
-        self.port = free_port()
-        os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{self.port}"
-        os.environ.setdefault("ROS_HOSTNAME", "127.0.0.1")
         self.work = tempfile.mkdtemp(prefix=prefix)
-        self.log_path = os.path.join(self.work, "roslaunch.log")
-        self._process: subprocess.Popen | None = None
-        self._log = None
+        self.roscore = PrivateRoscore(self.work)
+        self.roscore.attach()
+        self.log_path = os.path.join(self.roscore.log_dir, "roslaunch.log")
+        self._launch: Child | None = None
 
     def start(self, launch_text: str, name: str = "bench.launch") -> None:
         launch_file = os.path.join(self.work, name)
         with open(launch_file, "w") as out:
             out.write(launch_text)
-        self._log = open(self.log_path, "w")  # noqa: SIM115 (kept open for the child)
-        self._process = subprocess.Popen(
-            ["roslaunch", "--port", str(self.port), launch_file],
-            stdout=self._log,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
+        self.roscore.start()
+        self._launch = self.roscore.launch("roslaunch", "", launch_file, {})
 
     def wait_for_master(self, timeout: float = 60.0) -> bool:
-        import rosgraph
-
-        deadline = time.monotonic() + timeout
-        while not rosgraph.is_master_online():
-            if time.monotonic() > deadline:
-                return False
-            time.sleep(0.2)
+        try:
+            wait_for(self.roscore.online, "the roscore", timeout, interval=0.2)
+        except WaitTimeoutError:
+            return False
         return True
 
     def close(self, keep: bool) -> None:
-        """Stop the launch (SIGINT, then SIGKILL after 30 s); remove the work directory unless `keep`."""
-        if self._process is not None:
-            os.killpg(self._process.pid, signal.SIGINT)
-            try:
-                self._process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(self._process.pid, signal.SIGKILL)
-        if self._log is not None:
-            self._log.close()
+        """Stop the launch, then the roscore; remove the work directory unless ``keep``."""
+        if self._launch is not None:
+            self._launch.stop()
+        self.roscore.stop()
         if not keep:
             shutil.rmtree(self.work, ignore_errors=True)
