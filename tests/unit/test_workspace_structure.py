@@ -34,25 +34,20 @@ def test_no_import_cycle_between_packages():
     assert not problems, "\n".join(problems)
 
 
+#: the checks of one package's shape: what each holds the package to, and the check
+SHAPE_CHECKS = {
+    "top_level": ("a core's top level holds at most 8 base modules besides its rooms",
+                  layout.crowded_top_levels),
+    "mains": ("main is defined only in cli/ and nodes/", layout.mains_outside_rooms),
+    "scripts": ("every command in cli/ has its script in scripts/ or nodes/", layout.clis_without_stub),
+    "sizes": ("no module over 500 lines, class over 400, function over 80 (tests: functions only)",
+              layout.oversized_in),
+}
+
+
+@pytest.mark.parametrize("rule", sorted(SHAPE_CHECKS))
 @pytest.mark.parametrize("name", sorted(BY_NAME))
-def test_each_core_holds_a_few_base_modules_and_its_rooms(name):
-    problems = layout.crowded_top_levels(BY_NAME[name])
-    assert not problems, "\n".join(problems)
-
-
-@pytest.mark.parametrize("name", sorted(BY_NAME))
-def test_main_is_defined_only_in_cli_and_nodes(name):
-    problems = layout.mains_outside_rooms(BY_NAME[name])
-    assert not problems, "\n".join(problems)
-
-
-@pytest.mark.parametrize("name", sorted(BY_NAME))
-def test_every_command_has_its_script(name):
-    problems = layout.clis_without_stub(BY_NAME[name])
-    assert not problems, "\n".join(problems)
-
-
-@pytest.mark.parametrize("name", sorted(BY_NAME))
-def test_no_module_class_or_function_over_the_limits(name):
-    problems = layout.oversized_in(BY_NAME[name])
-    assert not problems, "\n".join(problems)
+def test_each_package_keeps_to_the_shape_of_a_package(name, rule):
+    what, check = SHAPE_CHECKS[rule]
+    problems = check(BY_NAME[name])
+    assert not problems, f"{what}:\n" + "\n".join(problems)

@@ -17,6 +17,7 @@ import re
 import signal
 import socket
 import subprocess
+import threading
 import time
 from typing import Callable, Sequence
 
@@ -186,3 +187,24 @@ def restore(previous: dict) -> None:
 
 def raise_stop_requested(signum: int, _frame: object) -> None:
     raise StopRequest(signal.Signals(signum).name)
+
+
+def wait_for_stop_signal(poll: float = 0.5) -> int:
+    """Block until SIGINT or SIGTERM arrives (a command line's Ctrl-C, a launcher's stop); return it.
+
+    The previous handlers are back on return, so the caller's clean-up runs as if no signal came.
+    """
+    done = threading.Event()
+    received: list = []
+
+    def handler(signum: int, _frame: object) -> None:
+        received.append(signum)
+        done.set()
+
+    previous = on_signals(handler)
+    try:
+        while not done.wait(poll):
+            pass
+    finally:
+        restore(previous)
+    return received[0]

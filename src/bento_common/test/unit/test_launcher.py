@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import signal
 import socket
+import threading
 
 import pytest
 
@@ -18,6 +19,7 @@ from bento_common.launcher import (
     raise_stop_requested,
     restore,
     tail,
+    wait_for_stop_signal,
 )
 from bento_common.waiting import wait_for
 
@@ -75,6 +77,14 @@ def test_sigint_and_sigterm_become_a_stop_request_until_restored():
     finally:
         restore(previous)
     assert signal.getsignal(signal.SIGTERM) == previous[signal.SIGTERM]
+
+
+def test_a_command_line_waits_for_a_stop_signal_and_gives_its_handlers_back():
+    before = signal.getsignal(signal.SIGINT)
+    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    assert wait_for_stop_signal(poll=0.05) == signal.SIGTERM
+    assert signal.getsignal(signal.SIGINT) == before
 
 
 def test_the_master_environment_points_at_its_own_port_and_log_directory(tmp_path):

@@ -46,12 +46,18 @@ def test_without_an_order_loss_is_found_from_time_only():
     assert missed == 0
 
 
-def test_after_a_reconnection_the_index_resumes_where_the_elapsed_time_puts_it():
+def reconnected_after_ten_samples() -> StreamCounter:
+    """A 50 Hz stream that delivered samples 0-9 from t = 5 s, then reconnected."""
     counter = StreamCounter(50.0, 1)
     counter.new_session()
     for n in range(10):
         counter.push(1, 5.0 + (n + 1) / 50.0)
     counter.new_session()
+    return counter
+
+
+def test_after_a_reconnection_the_index_resumes_where_the_elapsed_time_puts_it():
+    counter = reconnected_after_ten_samples()
     first, missed = counter.push(1, 100.0 + 0.005)
     assert first == round((100.0 - 5.0) * 50) - 1 and missed == first - 10
     assert counter.lost == missed and counter.gaps == 1
@@ -60,10 +66,6 @@ def test_after_a_reconnection_the_index_resumes_where_the_elapsed_time_puts_it()
 
 
 def test_a_quick_reconnection_loses_nothing_it_does_not_have_to():
-    counter = StreamCounter(50.0, 1)
-    counter.new_session()
-    for n in range(10):
-        counter.push(1, 5.0 + (n + 1) / 50.0)
-    counter.new_session()
+    counter = reconnected_after_ten_samples()
     first, missed = counter.push(1, 5.0 + 10.5 / 50.0)  # earlier than sample 10 could end
     assert (first, missed) == (10, 0)

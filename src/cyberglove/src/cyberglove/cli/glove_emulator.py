@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 
+from bento_common.launcher import wait_for_stop_signal
 from cyberglove.emulator.glove_sim import HAND_SOURCES, GloveSim, hand_from
 from cyberglove.joints import joint_names
 
@@ -28,10 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"glove_sim: {args.sensors}-sensor glove on {sim.port}" + (f" ({args.link})" if args.link else ""),
           flush=True)
     try:
-        while True:
-            time.sleep(3600)
-    except KeyboardInterrupt:
-        pass
+        wait_for_stop_signal()
     finally:
         sim.close()
     return 0

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from typing import Sequence
 
+from bento_common.launcher import wait_for_stop_signal
 from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.settings import DEFAULTS
 from delsys_trigno.emulator.trigno_sim import TrignoSim
@@ -77,10 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("trigno_sim listening on " + ", ".join(f"{name} {port}" for name, port in sim.ports.items()))
     sys.stdout.flush()
     try:
-        while True:
-            time.sleep(1.0)
-    except KeyboardInterrupt:
-        pass
+        wait_for_stop_signal()
     finally:
         sim.stop()
     return 0

@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
-import threading
 
+from bento_common.launcher import wait_for_stop_signal
 from myo_ros.emulator.dongle_sim import DongleSim
 from myo_ros.emulator.myo_model import MyoModel
 from myo_ros.emulator.signals import make_source
@@ -40,13 +39,10 @@ def main(argv: list[str] | None = None) -> int:
         if os.path.lexists(args.link):
             os.remove(args.link)
         os.symlink(sim.device, args.link)
-    done = threading.Event()
-    signal.signal(signal.SIGINT, lambda *_: done.set())
-    signal.signal(signal.SIGTERM, lambda *_: done.set())
     with sim:
         print(f"myo_sim: BLED112 with a Myo {args.address} on {sim.device}"
               + (f" (link {args.link})" if args.link else ""), flush=True)
-        done.wait()
+        wait_for_stop_signal()
     if args.link and os.path.islink(args.link):
         os.remove(args.link)
     return 0
