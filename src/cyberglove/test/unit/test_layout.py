@@ -1,5 +1,6 @@
 """The rooms of cyberglove: the glove emulator and the reader never import each other (a codec
-mistake must not hide in both), the bridge does not need the emulator, and only nodes import rospy."""
+mistake must not hide in both), the bridge does not need the emulator, no room needs a command line,
+and only nodes import rospy."""
 
 from __future__ import annotations
 
@@ -13,9 +14,10 @@ CORE = str(pathlib.Path(__file__).resolve().parents[2] / "src" / "cyberglove")
 
 
 @pytest.mark.parametrize("room, forbidden", [
-    ("glove", ("cyberglove.emulator", "cyberglove.bridge", "cyberglove.nodes")),
-    ("bridge", ("cyberglove.emulator", "cyberglove.nodes")),
-    ("emulator", ("cyberglove.glove", "cyberglove.bridge", "cyberglove.nodes")),
+    ("glove", ("cyberglove.emulator", "cyberglove.bridge", "cyberglove.nodes", "cyberglove.cli")),
+    ("bridge", ("cyberglove.emulator", "cyberglove.nodes", "cyberglove.cli")),
+    ("emulator", ("cyberglove.glove", "cyberglove.bridge", "cyberglove.nodes", "cyberglove.cli")),
+    ("cli", ("cyberglove.nodes",)),
 ])
 def test_rooms_keep_to_themselves(room: str, forbidden: tuple) -> None:
     assert room_violations(CORE, room, forbidden) == []

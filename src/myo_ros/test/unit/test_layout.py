@@ -13,8 +13,9 @@ CORE = str(pathlib.Path(__file__).resolve().parents[2] / "src" / "myo_ros")
 
 
 @pytest.mark.parametrize("room, forbidden", [
-    ("client", ("myo_ros.emulator", "myo_ros.nodes", "myo_ros.config")),
-    ("emulator", ("myo_ros.client", "myo_ros.nodes", "myo_ros.config")),
+    ("client", ("myo_ros.emulator", "myo_ros.nodes", "myo_ros.config", "myo_ros.cli")),
+    ("emulator", ("myo_ros.client", "myo_ros.nodes", "myo_ros.config", "myo_ros.cli")),
+    ("cli", ("myo_ros.client", "myo_ros.nodes")),
 ])
 def test_rooms_keep_to_themselves(room: str, forbidden: tuple) -> None:
     assert room_violations(CORE, room, forbidden) == []
