@@ -1,7 +1,7 @@
 """glove_emulator: an emulated CyberTouch II on a pseudo-terminal, without ROS, until Ctrl-C.
 
-    rosrun cyberglove glove_emulator --link /tmp/glove
-    python -m cyberglove.cli.glove_emulator --link /tmp/glove     (where the workspace is on PYTHONPATH)
+    rosrun cyberglove glove_emulator --link ~/ttyGLOVE
+    python -m cyberglove.cli.glove_emulator --link ~/ttyGLOVE     (where the workspace is on PYTHONPATH)
 
 It prints the pty path to give a reader or a cyberglove_server.
 """
