@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bento_common</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>roslib</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
