@@ -16,6 +16,7 @@
   <exec_depend>dynamic_reconfigure</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>bento_controller</exec_depend>
+  <exec_depend>bento_teleop</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
   <exec_depend>myo_ros</exec_depend>
   <exec_depend>cyberglove</exec_depend>

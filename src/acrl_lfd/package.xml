@@ -19,6 +19,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>bento_common</exec_depend>
   <exec_depend>bento_controller</exec_depend>
+  <exec_depend>bento_teleop</exec_depend>
   <exec_depend>delsys_trigno</exec_depend>
   <exec_depend>cyberglove</exec_depend>
   <exec_depend>genpy</exec_depend>

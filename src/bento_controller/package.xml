@@ -2,7 +2,7 @@
 <package format="3">
   <name>bento_controller</name>
   <version>0.1.0</version>
-  <description>The Bento Arm's central node: Dynamixel MX servo driver and bus emulator, and the EMG (bento_trigno) and data-glove (bento_cyberglove) mappings to joint commands.</description>
+  <description>The Bento Arm's central node: Dynamixel MX servo driver and bus emulator.</description>
   <maintainer email="bento-lfd@users.noreply.github.com">Bento Arm LfD maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -14,13 +14,8 @@
   <depend>sensor_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>std_srvs</depend>
-  <depend>dynamic_reconfigure</depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>delsys_trigno</exec_depend>
-  <exec_depend>cyberglove</exec_depend>
-  <exec_depend>myo_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-serial</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>

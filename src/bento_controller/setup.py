@@ -3,5 +3,5 @@ from setuptools import setup
 
 setup(**generate_distutils_setup(
     packages=["bento_controller", "bento_controller.driver", "bento_controller.emulator",
-              "bento_controller.mapping", "bento_controller.nodes"],
+              "bento_controller.nodes"],
     package_dir={"": "src"}))

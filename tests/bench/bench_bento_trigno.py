@@ -29,7 +29,7 @@ import numpy as np
 from private_roslaunch import PrivateLaunch, emulated_trigno_nodes, process_cpu_seconds
 from rospkg import RosPack
 
-from bento_controller.mapping.emg_config import load_mapping, save_mapping
+from bento_teleop.mapping.emg_config import load_mapping, save_mapping
 
 FRAME_S = 27 / 2000.0
 BICEPS_AND_TRICEPS = [1, 2, 3, 4]
@@ -37,7 +37,7 @@ BICEPS_AND_TRICEPS = [1, 2, 3, 4]
 LAUNCH = (
     "<launch>\n"
     + emulated_trigno_nodes()
-    + """  <node pkg="bento_controller" type="bento_trigno" name="bento_trigno">
+    + """  <node pkg="bento_teleop" type="bento_trigno" name="bento_trigno">
     <param name="config_file" value="{config_file}"/>
   </node>
 </launch>
@@ -65,7 +65,7 @@ def main() -> int:
     args = parser.parse_args()
 
     launch = PrivateLaunch("bench_bento_trigno.")
-    preset = os.path.join(RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
+    preset = os.path.join(RosPack().get_path("bento_teleop"), "config", "bento_trigno.yaml")
     mapping = load_mapping(preset)
     if args.rate is not None:
         mapping.rate = args.rate

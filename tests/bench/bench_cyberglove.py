@@ -51,7 +51,7 @@ LAUNCH = """<launch>
     <param name="expected_rate" value="{rate}"/>
     <param name="retry_max" value="0.5"/>
   </node>
-  <node pkg="bento_controller" type="bento_cyberglove" name="bento_cyberglove">
+  <node pkg="bento_teleop" type="bento_cyberglove" name="bento_cyberglove">
     <param name="config_file" value="{mapping}"/>
     <param name="arm_config" value="$(find bento_controller)/config/bento_arm.yaml"/>
   </node>
@@ -79,7 +79,7 @@ def run_rate(rate: float, duration: float) -> int:
     link = os.path.join(launch.work, "glove")
     port_file = os.path.join(launch.work, "port")
     packages = RosPack()
-    preset = os.path.join(packages.get_path("bento_controller"), "config", "bento_cyberglove.yaml")
+    preset = os.path.join(packages.get_path("bento_teleop"), "config", "bento_cyberglove.yaml")
     with open(preset) as stream:
         mapping = yaml.safe_load(stream)
     mapping["rate"] = rate

@@ -23,7 +23,7 @@
   <arg name="_free" value="$(eval sim and free_ports)"/>
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml" doc="the arm configuration"/>
   <arg name="host" default="127.0.0.1" doc="Trigno Control Utility host (without sim and bag)"/>
-  <arg name="emg_config" default="$(find bento_controller)/config/bento_trigno.yaml" doc="the elbow's EMG mapping"/>
+  <arg name="emg_config" default="$(find bento_teleop)/config/bento_trigno.yaml" doc="the elbow's EMG mapping"/>
   <arg name="bag" default="" doc="play this session's EMG and targets instead of the Trigno's"/>
   <arg name="start" default="0" doc="with bag: start this many seconds into it"/>
   <arg name="duration" default="0" doc="with bag: play only this many seconds (0: all)"/>
@@ -35,7 +35,7 @@
     <arg name="sim_link" value="$(arg sim_link)"/>
     <arg name="config" value="$(arg arm_config)"/>
   </include>
-  <include file="$(find bento_controller)/launch/bento_trigno.launch">
+  <include file="$(find bento_teleop)/launch/bento_trigno.launch">
     <arg name="config" value="$(arg emg_config)"/>
   </include>
   <include unless="$(eval bool(bag))" file="$(find delsys_trigno)/launch/trigno.launch">

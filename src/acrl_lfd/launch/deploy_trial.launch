@@ -43,7 +43,7 @@
     <param name="emg" value="trigno"/>
     <param name="config" value="$(arg subject_config)"/>
     <param name="seed" value="$(arg seed)"/>
-    <param name="emg_config" value="$(find bento_controller)/config/bento_trigno.yaml"/>
+    <param name="emg_config" value="$(find bento_teleop)/config/bento_trigno.yaml"/>
   </node>
 
   <node pkg="acrl_lfd" type="record_bag" name="record_trial" output="$(arg output)" required="true"

@@ -50,7 +50,7 @@
       <arg name="sim_link" value="$(arg sim_link)"/>
       <arg name="config" value="$(arg arm_config)"/>
     </include>
-    <include if="$(arg elbow)" file="$(find bento_controller)/launch/bento_trigno.launch"/>
+    <include if="$(arg elbow)" file="$(find bento_teleop)/launch/bento_trigno.launch"/>
     <node pkg="acrl_lfd" type="acrl_policy" name="acrl_policy" output="screen" clear_params="true">
       <param name="learning" value="true"/>
       <param name="policy" value="$(arg policy)"/>

@@ -47,7 +47,7 @@
 
   <include file="$(find acrl_lfd)/launch/include/hardware.launch" pass_all_args="true"/>
 
-  <include file="$(find bento_controller)/launch/bento_cyberglove.launch">
+  <include file="$(find bento_teleop)/launch/bento_cyberglove.launch">
     <arg name="arm_config" value="$(arg arm_config)"/>
   </include>
 

@@ -14,11 +14,11 @@ import rospy
 
 from bento_common.waiting import DEFAULT_TIMEOUT as TIMEOUT
 from bento_common.waiting import wait_for
-from bento_controller.mapping.emg_config import load_mapping
+from bento_teleop.mapping.emg_config import load_mapping
 
 __all__ = ["ACTIVE", "BICEPS", "ELBOW", "TIMEOUT", "TRICEPS", "Latest", "wait_for"]
 # The launch files run bento_trigno with the shipped preset: its first group is the elbow's.
-PRESET = os.path.join(rospkg.RosPack().get_path("bento_controller"), "config", "bento_trigno.yaml")
+PRESET = os.path.join(rospkg.RosPack().get_path("bento_teleop"), "config", "bento_trigno.yaml")
 _MAPPING = load_mapping(PRESET)
 _ELBOW_GROUP = _MAPPING.groups[0]
 ELBOW = _ELBOW_GROUP.joints[0].name

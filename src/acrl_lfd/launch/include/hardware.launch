@@ -63,7 +63,7 @@
   <arg name="_sim_link" value="$(eval (env('HOME') + '/.ros/ttyBENTO_' + arg('_tag')) if arg('_private') else (env('HOME') + '/.ros/ttyBENTO_SIM'))"/>
   <arg name="_glove_link" value="$(eval (env('HOME') + '/.ros/ttyCYBERGLOVE_' + arg('_tag')) if arg('_private') else (env('HOME') + '/.ros/ttyCYBERGLOVE_SIM'))"/>
   <arg name="_glove_port_file" value="$(eval (env('HOME') + '/.ros/cyberglove_port_' + arg('_tag')) if arg('_private') else '')"/>
-  <arg name="_emg_config" value="$(eval arg('emg_config') or (find('bento_controller') + ('/config/bento_myo.yaml' if arg('emg') == 'myo' else '/config/bento_trigno.yaml')))"/>
+  <arg name="_emg_config" value="$(eval arg('emg_config') or (find('bento_teleop') + ('/config/bento_myo.yaml' if arg('emg') == 'myo' else '/config/bento_trigno.yaml')))"/>
 
   <!-- a wrong emg:= stops the launch here, naming itself -->
   <include if="$(arg _bad_emg)" file="hardware.launch: emg must be trigno or myo, not $(arg emg)"/>
@@ -98,7 +98,7 @@
     <arg name="output" value="$(arg output)"/>
   </include>
 
-  <include file="$(find bento_controller)/launch/bento_trigno.launch">
+  <include file="$(find bento_teleop)/launch/bento_trigno.launch">
     <arg name="config" value="$(arg _emg_config)"/>
   </include>
 

@@ -1,1 +1,1 @@
-"""Bento Arm driver core: servo bus, arm configuration and the input mappings to joint commands."""
+"""Bento Arm driver core: servo bus, arm configuration and the servo-bus emulator."""

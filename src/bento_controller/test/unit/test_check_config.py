@@ -16,8 +16,7 @@ PACKAGE = os.path.join(os.path.dirname(__file__), "..", "..")
 CONFIG_DIR = os.path.join(PACKAGE, "config")
 SCRIPT = os.path.join(PACKAGE, "scripts", "check_config")
 DOCS = os.path.join(PACKAGE, "..", "..", "docs", "bento_controller.md")
-SHIPPED = [os.path.join(CONFIG_DIR, name) for name in
-           ("bento_arm.yaml", "mx2_arm.yaml", "wrist_hand_3dof.yaml", "bento_trigno.yaml")]
+SHIPPED = [os.path.join(CONFIG_DIR, name) for name in ("bento_arm.yaml", "mx2_arm.yaml", "wrist_hand_3dof.yaml")]
 
 
 def three_problems() -> dict:
@@ -38,9 +37,7 @@ def run(*args: str, cwd: str | None = None) -> subprocess.CompletedProcess:
 def test_shipped_files_pass(capsys) -> None:
     assert main(SHIPPED) == 0
     out = capsys.readouterr().out
-    assert out.count(": OK (") == len(SHIPPED)
-    assert ("bento_trigno configuration, channels biceps_1, biceps_2, triceps_1, triceps_2 -> "
-            "elbow_flexion") in out
+    assert out.count(": OK (arm configuration, ") == len(SHIPPED)
 
 
 def test_the_docs_example_is_what_prints(tmp_path) -> None:
@@ -55,22 +52,18 @@ def test_the_docs_example_is_what_prints(tmp_path) -> None:
 
 
 def test_a_bad_file_among_good_ones_fails_the_run_and_names_the_file(tmp_path) -> None:
-    preset = tmp_path / "trigno.yaml"
-    with open(os.path.join(CONFIG_DIR, "bento_trigno.yaml")) as stream:
-        data = yaml.safe_load(stream)
-    data["channels"][3]["sensor"] = 17
-    preset.write_text(yaml.safe_dump(data))
-    result = run(SHIPPED[0], str(preset))
+    bad = tmp_path / "my_arm.yaml"
+    bad.write_text(yaml.safe_dump(three_problems(), sort_keys=False))
+    result = run(SHIPPED[0], str(bad))
     assert result.returncode == EXIT_BAD_CONFIG
     assert ": OK (arm configuration, 5 joints" in result.stdout
-    assert result.stderr == (
-        f"invalid bento_trigno configuration {preset}:\n"
-        "  channels[3] (triceps_2).sensor: must be a Trigno sensor number 1-16, got 17\n")
+    assert str(bad) in result.stderr and ": OK" not in result.stderr
 
 
-def test_kind_can_be_forced_and_unreadable_files_are_reported(tmp_path) -> None:
-    trigno = os.path.join(CONFIG_DIR, "bento_trigno.yaml")
-    result = run("--kind", "arm", trigno)
+def test_unreadable_files_and_other_keys_are_reported(tmp_path) -> None:
+    other = tmp_path / "other.yaml"
+    other.write_text("channels: []\n")
+    result = run(str(other))
     assert result.returncode == EXIT_BAD_CONFIG and "channels: unknown key" in result.stderr
     result = run(str(tmp_path / "absent.yaml"))
     assert result.returncode == EXIT_BAD_CONFIG and "cannot read it" in result.stderr

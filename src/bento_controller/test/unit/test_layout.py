@@ -1,5 +1,5 @@
 """The rooms of the package: the driver and the emulator never import each other (a codec bug must
-not hide in both), and the mapping needs neither."""
+not hide in both)."""
 
 from __future__ import annotations
 
@@ -13,9 +13,8 @@ CORE = str(pathlib.Path(__file__).resolve().parents[2] / "src" / "bento_controll
 
 
 @pytest.mark.parametrize("room, forbidden", [
-    ("driver", ("bento_controller.emulator", "bento_controller.mapping", "bento_controller.nodes")),
-    ("emulator", ("bento_controller.driver", "bento_controller.mapping", "bento_controller.nodes")),
-    ("mapping", ("bento_controller.driver", "bento_controller.emulator", "bento_controller.nodes")),
+    ("driver", ("bento_controller.emulator", "bento_controller.nodes")),
+    ("emulator", ("bento_controller.driver", "bento_controller.nodes")),
 ])
 def test_rooms_keep_to_themselves(room: str, forbidden: tuple) -> None:
     assert room_violations(CORE, room, forbidden) == []

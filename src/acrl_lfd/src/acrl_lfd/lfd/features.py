@@ -19,8 +19,8 @@ import numpy as np
 
 from acrl_lfd.config import package_config_path
 from bento_common.validation import ConfigError
-from bento_controller.mapping.emg_config import load_mapping
-from bento_controller.mapping.emg_mapping import make_filter
+from bento_teleop.mapping.emg_config import load_mapping
+from bento_teleop.mapping.emg_mapping import make_filter
 
 #: The order of the signals in a learner's state vector.
 STATE_SIGNALS = ("emg_differential", "elbow_angle", "elbow_velocity", "joint_angle")

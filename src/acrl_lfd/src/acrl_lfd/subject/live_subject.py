@@ -17,7 +17,7 @@ import numpy as np
 
 from acrl_lfd.subject.muscles import MuscleControl
 from acrl_lfd.subject.virtual_subject import VirtualSubject, glove_from_posture
-from bento_controller.mapping.emg_config import load_mapping
+from bento_teleop.mapping.emg_config import load_mapping
 
 
 @dataclass

@@ -3,7 +3,7 @@
 The subject curls the training arm: during elbow flexion the wrist supinates, the hand closes and the
 wrist flexes; during extension the wrist pronates, the hand opens and the wrist extends. Each curl varies
 in tempo, amplitude and posture. The subject drives the Bento's elbow with biceps/triceps EMG through the
-same proportional mapping the arm uses (``bento_controller.mapping.emg_mapping``): it knows roughly what
+same proportional mapping the arm uses (``bento_teleop.mapping.emg_mapping``): it knows roughly what
 effort gives what speed (feedforward) and corrects what it sees (feedback on the elbow angle). The Bento's
 wrist and hand mirror the training arm by position control, as in the record phase.
 
@@ -30,7 +30,7 @@ from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.muscles import MuscleControl
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_controller.mapping.emg_config import load_mapping
+from bento_teleop.mapping.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 

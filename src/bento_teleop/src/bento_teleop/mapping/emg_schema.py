@@ -1,0 +1,197 @@
+"""What a bento_trigno mapping preset (``config/bento_trigno.yaml``) must hold.
+
+Checked with ``bento_common.validation``: :data:`MAPPING_SCHEMA` says the structure, types and ranges;
+:data:`MAPPING_RULES` what relates two keys (a group naming a channel that is not there, a joint
+driven by two groups, max not above threshold). Every problem is listed at once, in file order.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Iterator, Mapping
+
+from bento_common.validation import Problem, check
+
+WHAT = "bento_trigno configuration"
+FILTER_TYPES = ("exponential", "window")
+COMBINE_MODES = ("mean", "max")
+SENSOR_MIN, SENSOR_MAX = 1, 16  # Trigno sensor numbers
+MYO_SENSOR_MAX = 8  # a Myo's pods
+SOURCE_TYPES = ("trigno", "myo")
+
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+_CHANNEL_NAMES = {
+    "anyOf": [{"type": "string"}, {"type": "null"}, {"type": "array", "items": {"type": "string"}}],
+    "message": "must be a channel name or a list of channel names, got {value!r}",
+}
+
+FILTER_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "additionalProperties": False,
+    "properties": {
+        "type": {"enum": list(FILTER_TYPES)},
+        "tau": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
+                "message": "must be in (0, 1], got {value!r}"},
+        "window": {"type": "integer", "minimum": 1,
+                   "message": "must be a whole number of samples >= 1, got {value!r}"},
+    },
+}
+
+MAPPING_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["channels", "groups"],
+    "additionalProperties": False,
+    "properties": {
+        "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
+        "stale_timeout": {**_POSITIVE, "message": "must be > 0 s, got {value!r}"},
+        "filter": FILTER_SCHEMA,
+        "source": {
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["type"],
+            "properties": {
+                "type": {"enum": list(SOURCE_TYPES),
+                         "message": "must be trigno or myo, got {value!r}"},
+                "topic": {"type": "string", "minLength": 1},
+                "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
+            },
+        },
+        "channels": {
+            "type": "array", "minItems": 1, "message": "at least one EMG channel is needed",
+            "items": {
+                "type": "object",
+                "required": ["name", "sensor", "gain", "threshold", "max"],
+                "additionalProperties": False,
+                "properties": {
+                    "name": {"type": "string", "minLength": 1},
+                    "sensor": {"type": "integer", "minimum": SENSOR_MIN, "maximum": SENSOR_MAX,
+                               "message": f"must be a Trigno sensor number {SENSOR_MIN}-{SENSOR_MAX}, "
+                                          "got {value!r}"},
+                    "gain": _POSITIVE,
+                    "threshold": {"type": "number", "minimum": 0},
+                    "max": {"type": "number"},
+                },
+            },
+        },
+        "groups": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["name", "joints"],
+                "additionalProperties": False,
+                "properties": {
+                    "name": {"type": "string", "minLength": 1},
+                    "positive": _CHANNEL_NAMES,
+                    "negative": _CHANNEL_NAMES,
+                    "combine": {"enum": list(COMBINE_MODES)},
+                    "joints": {
+                        "type": "array", "minItems": 1, "message": "needs at least one joint",
+                        "items": {
+                            "type": "object",
+                            "required": ["name", "scale", "bound"],
+                            "additionalProperties": False,
+                            "properties": {
+                                "name": {"type": "string", "minLength": 1},
+                                "scale": {"type": "number"},
+                                "bound": {**_POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
+                            },
+                        },
+                    },
+                },
+            },
+        },
+    },
+}
+
+
+def channel_names(value: Any) -> list[str]:
+    """A group side as a list: one name, a list of names, or nothing."""
+    if isinstance(value, str):
+        return [value]
+    return [v for v in value if isinstance(v, str)] if isinstance(value, list) else []
+
+
+def _entries(data: Any, key: str) -> list[tuple[int, Mapping[str, Any]]]:
+    entries = data.get(key) if isinstance(data, Mapping) else None
+    if not isinstance(entries, list):
+        return []
+    return [(i, entry) for i, entry in enumerate(entries) if isinstance(entry, Mapping)]
+
+
+def _real(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def filter_rules(spec: Any) -> Iterator[Problem]:
+    if isinstance(spec, Mapping) and spec.get("type") == "window" and "window" not in spec:
+        yield Problem(("window",), "missing (filter type 'window' needs it, in samples)")
+
+
+def _filter_rule(data: Any) -> Iterator[Problem]:
+    spec = data.get("filter") if isinstance(data, Mapping) else None
+    for problem in filter_rules(spec):
+        yield Problem(("filter", *problem.path), problem.message)
+
+
+def _source_rule(data: Any) -> Iterator[Problem]:
+    source = data.get("source") if isinstance(data, Mapping) else None
+    if not (isinstance(source, Mapping) and source.get("type") == "myo"):
+        return
+    for index, channel in _entries(data, "channels"):
+        sensor = channel.get("sensor")
+        pod = isinstance(sensor, int) and not isinstance(sensor, bool)
+        if pod and not SENSOR_MIN <= sensor <= MYO_SENSOR_MAX:
+            yield Problem(("channels", index, "sensor"),
+                          f"must be a Myo pod {SENSOR_MIN}-{MYO_SENSOR_MAX} (source myo), got {sensor!r}")
+
+
+def _channel_rules(data: Any) -> Iterator[Problem]:
+    seen: dict[str, int] = {}
+    for index, channel in _entries(data, "channels"):
+        low, high = channel.get("threshold"), channel.get("max")
+        if _real(low) and _real(high) and not high > low:
+            yield Problem(("channels", index, "max"), f"{high!r} must be greater than threshold {low!r}")
+        name = channel.get("name")
+        if isinstance(name, str):
+            if name in seen:
+                yield Problem(("channels", index, "name"), f"duplicate channel name {name!r} "
+                                                           f"(also channels[{seen[name]}])")
+            else:
+                seen[name] = index
+
+
+def _group_rules(data: Any) -> Iterator[Problem]:
+    known = [c.get("name") for _, c in _entries(data, "channels")]
+    if not known:
+        return  # no channels to name: the schema says so once, not once per group
+    driven: dict[str, str] = {}
+    for index, group in _entries(data, "groups"):
+        sides = {side: channel_names(group.get(side)) for side in ("positive", "negative")}
+        for side, names in sides.items():
+            unknown = [n for n in names if n not in known]
+            if unknown:
+                yield Problem(("groups", index, side), f"names unknown channels {unknown} "
+                                                       f"(known: {[n for n in known if n]})")
+        if not sides["positive"] and not sides["negative"]:
+            yield Problem(("groups", index), "needs at least one positive or negative channel")
+        for k, joint in _entries(group, "joints"):
+            name = joint.get("name")
+            if not isinstance(name, str):
+                continue
+            if name in driven:
+                yield Problem(("groups", index, "joints", k, "name"),
+                              f"joint {name!r} is driven by more than one group (also {driven[name]})")
+            else:
+                driven[name] = f"groups[{index}]"
+
+
+MAPPING_RULES = (_filter_rule, _source_rule, _channel_rules, _group_rules)
+
+
+def validate_mapping(config: Any, source: str | None = None) -> None:
+    """Raise a ConfigError listing every problem of a mapping preset."""
+    check(config, MAPPING_SCHEMA, MAPPING_RULES, source=source, what=WHAT)
+
+
+def validate_filter(spec: Any) -> None:
+    check(spec, FILTER_SCHEMA, (filter_rules,), what="EMG filter")
