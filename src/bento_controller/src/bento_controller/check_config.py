@@ -25,8 +25,8 @@ def check_file(path: str) -> tuple[bool, str]:
         arm = load_arm_config(read_yaml_mapping(path), path)
     except ConfigError as error:
         return False, str(error)
-    summary = f"arm configuration, {len(arm.joints)} joints on {arm.bus.port} (Protocol {arm.bus.protocol:.1f})"
-    return True, f"{path}: OK ({summary})"
+    return True, (f"{path}: OK (arm configuration, {len(arm.joints)} joints on {arm.bus.port} "
+                  f"(Protocol {arm.bus.protocol:.1f}))")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -16,7 +16,8 @@ PACKAGE = os.path.join(os.path.dirname(__file__), "..", "..")
 CONFIG_DIR = os.path.join(PACKAGE, "config")
 SCRIPT = os.path.join(PACKAGE, "scripts", "check_config")
 DOCS = os.path.join(PACKAGE, "..", "..", "docs", "bento_controller.md")
-SHIPPED = [os.path.join(CONFIG_DIR, name) for name in ("bento_arm.yaml", "mx2_arm.yaml", "wrist_hand_3dof.yaml")]
+SHIPPED = [os.path.join(CONFIG_DIR, name) for name in
+           ("bento_arm.yaml", "mx2_arm.yaml", "wrist_hand_3dof.yaml")]
 
 
 def three_problems() -> dict:

@@ -18,8 +18,8 @@ from dynamic_reconfigure.client import Client
 from std_srvs.srv import Trigger
 
 from bento_common.waiting import Inbox
-from bento_teleop.mapping.emg_config import load_mapping
 from bento_controller.msg import EmgProcessed, JointCommand
+from bento_teleop.mapping.emg_config import load_mapping
 from delsys_trigno.msg import EmgBatch
 
 RATE = 2000.0

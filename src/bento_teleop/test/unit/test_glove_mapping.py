@@ -19,7 +19,7 @@ from bento_teleop.mapping.glove_loop import (
 from bento_teleop.mapping.glove_mapping import GloveMapping, joint_limits, load_glove_mapping
 
 CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
-ARM = load_arm_config(os.path.join(CONFIG, "bento_arm.yaml"))
+ARM = load_arm_config(os.path.join(CONFIG, "..", "..", "bento_controller", "config", "bento_arm.yaml"))
 PRESET = os.path.join(CONFIG, "bento_cyberglove.yaml")
 FINGERS = ["G_IndexMPJ", "G_IndexPIJ", "G_MiddleMPJ", "G_MiddlePIJ", "G_RingMPJ", "G_RingPIJ",
            "G_PinkieMPJ", "G_PinkiePIJ"]

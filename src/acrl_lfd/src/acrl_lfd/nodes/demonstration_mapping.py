@@ -21,8 +21,8 @@ from acrl_lfd.lfd.live_mapping import LiveDemonstrationMapping
 from bento_common.diagnostics import OK, WARN, Status, to_diagnostic_array
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_teleop.mapping.glove_mapping import joint_limits
 from bento_controller.msg import JointCommand
+from bento_teleop.mapping.glove_mapping import joint_limits
 from delsys_trigno.msg import AuxBatch
 
 

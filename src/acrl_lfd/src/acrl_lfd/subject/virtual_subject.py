@@ -30,8 +30,8 @@ from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.muscles import MuscleControl
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_teleop.mapping.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
+from bento_teleop.mapping.emg_config import load_mapping
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 LEARNED_JOINTS = DemonstrationMapping.JOINTS

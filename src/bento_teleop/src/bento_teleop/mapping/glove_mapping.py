@@ -14,8 +14,8 @@ from typing import Any, Mapping, Sequence
 
 from bento_common.validation import ConfigError, read_yaml_mapping
 from bento_controller.config import ArmConfig
-from bento_teleop.mapping.glove_schema import WHAT, validate_glove_mapping
 from bento_controller.units import ticks_to_rad
+from bento_teleop.mapping.glove_schema import WHAT, validate_glove_mapping
 
 DEFAULT_TOPIC = "/cyberglove/calibrated/joint_states"
 

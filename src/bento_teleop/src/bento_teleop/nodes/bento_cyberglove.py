@@ -19,9 +19,10 @@ from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
-from bento_teleop.cfg import BentoCybergloveConfig
 from bento_controller.config import load_arm_config
 from bento_controller.exit_status import EXIT_BAD_CONFIG
+from bento_controller.msg import JointCommand
+from bento_teleop.cfg import BentoCybergloveConfig
 from bento_teleop.mapping.glove_loop import (
     GloveCommandLoop,
     apply_reconfigure,
@@ -29,7 +30,6 @@ from bento_teleop.mapping.glove_loop import (
     reconfigure_values,
 )
 from bento_teleop.mapping.glove_mapping import load_glove_mapping
-from bento_controller.msg import JointCommand
 
 
 class BentoCybergloveNode:

@@ -22,8 +22,9 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
-from bento_teleop.cfg import BentoTrignoConfig
 from bento_controller.exit_status import EXIT_BAD_CONFIG
+from bento_controller.msg import EmgProcessed, JointCommand
+from bento_teleop.cfg import BentoTrignoConfig
 from bento_teleop.mapping.emg_config import load_mapping, save_mapping
 from bento_teleop.mapping.emg_sources import MYO
 from bento_teleop.mapping.trigno_loop import (
@@ -32,7 +33,6 @@ from bento_teleop.mapping.trigno_loop import (
     channel_slots,
     reconfigure_values,
 )
-from bento_controller.msg import EmgProcessed, JointCommand
 from delsys_trigno.msg import EmgBatch
 from myo_ros.msg import EmgArray
 
