@@ -1,7 +1,7 @@
 # The virtual subject: a synthesized bicep-curl demonstration session, recorded with the record phase's
 # topics and types. During elbow flexion the training wrist supinates, the hand closes and the wrist
 # flexes; during extension it pronates, opens and extends. The elbow is moved by proportional EMG control
-# (lfd.yaml's proportional_control, a bento_controller bento_trigno mapping) through bento_controller's
+# (lfd.yaml's proportional_control, a bento_teleop bento_trigno mapping) through bento_controller's
 # simulated MX servo; the Bento's wrist and hand mirror the training arm by position control. The arm
 # (joints, limits, speeds) is lfd.yaml's arm_config. A YAML file given to synthesize_demonstration
 # --config overrides the keys it holds; the common ones also have their own options.

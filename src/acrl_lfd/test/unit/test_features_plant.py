@@ -41,7 +41,7 @@ def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():
 
 
 def _bento_trigno():
-    path = package_config_path("bento_controller", "bento_trigno.yaml")
+    path = package_config_path("bento_teleop", "bento_trigno.yaml")
     with open(path) as stream:
         return path, yaml.safe_load(stream)
 

@@ -22,7 +22,7 @@ def subject():
 
 @pytest.fixture(scope="module")
 def trigno_control():
-    return package_config_path("bento_controller", "bento_trigno.yaml")
+    return package_config_path("bento_teleop", "bento_trigno.yaml")
 
 
 def test_it_rests_until_it_sees_the_elbow(subject, trigno_control):

@@ -4,7 +4,7 @@ The state of the learner for joint j is the thesis's ``<s_1, theta_e, dtheta_e, 
 differential biceps - triceps EMG, the elbow angle and velocity, and the joint's own angle, each mapped
 to [0, 1] by configured ranges. The EMG is rectified and smoothed exactly as the elbow's proportional
 control smooths it: the filter and the biceps/triceps sensors are read from that control's own mapping
-file (``proportional_control`` in lfd.yaml, a bento_controller ``bento_trigno.yaml``), so the learner
+file (``proportional_control`` in lfd.yaml, a bento_teleop ``bento_trigno.yaml``), so the learner
 sees the signal that moved the elbow and the two cannot disagree. The reward is
 ``r_j = -|theta*_j - theta_j|`` [rad]. The reactive baseline sees the target and moves toward it as fast
 as the velocity bound allows; it is what a learned policy has to beat by anticipating the target from the
@@ -70,7 +70,7 @@ class EmgDifferential:
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> EmgDifferential:
         """From lfd.yaml's ``proportional_control`` file and ``elbow_joint``."""
-        path = package_config_path("bento_controller", config["proportional_control"])
+        path = package_config_path("bento_teleop", config["proportional_control"])
         return cls.from_mapping_file(path, config["elbow_joint"])
 
     @classmethod

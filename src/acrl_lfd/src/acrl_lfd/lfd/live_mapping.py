@@ -4,7 +4,7 @@ Each calibrated glove sample, with the training wrist's latest orientation, give
 targets through :class:`~acrl_lfd.lfd.demonstration_mapping.DemonstrationMapping` (the code the offline
 pipeline uses on a bag without ``/lfd/targets``), published as ``/lfd/targets``. The Bento's wrist
 rotation mirrors the training wrist's roll by position control here; its wrist flexion and hand are
-bento_cyberglove's (the same mapping's values, in bento_controller's bento_cyberglove.yaml). The wrist
+bento_cyberglove's (the same mapping's values, in bento_teleop's bento_cyberglove.yaml). The wrist
 command is clamped to the joint's limits and moves at most ``max_rate``; with a stale orientation no
 target is given and the wrist is not commanded (the arm holds). Freshness is reckoned in the time the
 messages arrived, so that a busy machine delaying a whole batch does not count its samples as old twice.

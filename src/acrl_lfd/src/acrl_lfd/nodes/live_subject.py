@@ -37,7 +37,7 @@ class LiveSubjectNode:
         lfd = load_config("lfd.yaml")
         subject = VirtualSubject(load_config("subject.yaml", rospy.get_param("~config", "") or None), lfd)
         control = rospy.get_param("~emg_config", "") or package_config_path(
-            "bento_controller", lfd["proportional_control"])
+            "bento_teleop", lfd["proportional_control"])
         seed = int(rospy.get_param("~seed", -1))
         self.subject = LiveSubject(subject, control, None if seed < 0 else seed)
         self.elbow_joint = subject.elbow_joint

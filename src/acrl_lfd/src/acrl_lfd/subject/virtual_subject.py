@@ -237,7 +237,7 @@ class VirtualSubject:
         if missing:
             raise ConfigError([f"has no joints {missing}"], lfd_config["arm_config"], "arm configuration")
         self.limits = arm_joint_limits(lfd_config["arm_config"], self.joint_names)
-        self.control_path = package_config_path("bento_controller", lfd_config["proportional_control"])
+        self.control_path = package_config_path("bento_teleop", lfd_config["proportional_control"])
 
     def synthesize(self, seed: int | None = None) -> Session:
         cfg = self.config
