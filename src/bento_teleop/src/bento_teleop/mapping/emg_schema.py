@@ -7,10 +7,11 @@ driven by two groups, max not above threshold). Every problem is listed at once,
 
 from __future__ import annotations
 
-import math
 from typing import Any, Iterator, Mapping
 
+from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE
 from bento_common.validation import Problem, check
+from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair
 
 WHAT = "bento_trigno configuration"
 FILTER_TYPES = ("exponential", "window")
@@ -19,7 +20,6 @@ SENSOR_MIN, SENSOR_MAX = 1, 16  # Trigno sensor numbers
 MYO_SENSOR_MAX = 8  # a Myo's pods
 SOURCE_TYPES = ("trigno", "myo")
 
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 _CHANNEL_NAMES = {
     "anyOf": [{"type": "string"}, {"type": "null"}, {"type": "array", "items": {"type": "string"}}],
     "message": "must be a channel name or a list of channel names, got {value!r}",
@@ -42,8 +42,8 @@ MAPPING_SCHEMA: dict[str, Any] = {
     "required": ["channels", "groups"],
     "additionalProperties": False,
     "properties": {
-        "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
-        "stale_timeout": {**_POSITIVE, "message": "must be > 0 s, got {value!r}"},
+        "rate": RATE,
+        "stale_timeout": STALE_TIMEOUT,
         "filter": FILTER_SCHEMA,
         "source": {
             "type": "object",
@@ -52,8 +52,8 @@ MAPPING_SCHEMA: dict[str, Any] = {
             "properties": {
                 "type": {"enum": list(SOURCE_TYPES),
                          "message": "must be trigno or myo, got {value!r}"},
-                "topic": {"type": "string", "minLength": 1},
-                "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
+                "topic": NAME,
+                "rate": {**POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
             },
         },
         "channels": {
@@ -63,13 +63,13 @@ MAPPING_SCHEMA: dict[str, Any] = {
                 "required": ["name", "sensor", "gain", "threshold", "max"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
+                    "name": NAME,
                     "sensor": {"type": "integer", "minimum": SENSOR_MIN, "maximum": SENSOR_MAX,
                                "message": f"must be a Trigno sensor number {SENSOR_MIN}-{SENSOR_MAX}, "
                                           "got {value!r}"},
-                    "gain": _POSITIVE,
-                    "threshold": {"type": "number", "minimum": 0},
-                    "max": {"type": "number"},
+                    "gain": POSITIVE,
+                    "threshold": NON_NEGATIVE,
+                    "max": NUMBER,
                 },
             },
         },
@@ -80,7 +80,7 @@ MAPPING_SCHEMA: dict[str, Any] = {
                 "required": ["name", "joints"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
+                    "name": NAME,
                     "positive": _CHANNEL_NAMES,
                     "negative": _CHANNEL_NAMES,
                     "combine": {"enum": list(COMBINE_MODES)},
@@ -91,9 +91,9 @@ MAPPING_SCHEMA: dict[str, Any] = {
                             "required": ["name", "scale", "bound"],
                             "additionalProperties": False,
                             "properties": {
-                                "name": {"type": "string", "minLength": 1},
-                                "scale": {"type": "number"},
-                                "bound": {**_POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
+                                "name": NAME,
+                                "scale": NUMBER,
+                                "bound": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
                             },
                         },
                     },
@@ -111,17 +111,6 @@ def channel_names(value: Any) -> list[str]:
     return [v for v in value if isinstance(v, str)] if isinstance(value, list) else []
 
 
-def _entries(data: Any, key: str) -> list[tuple[int, Mapping[str, Any]]]:
-    entries = data.get(key) if isinstance(data, Mapping) else None
-    if not isinstance(entries, list):
-        return []
-    return [(i, entry) for i, entry in enumerate(entries) if isinstance(entry, Mapping)]
-
-
-def _real(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def filter_rules(spec: Any) -> Iterator[Problem]:
     if isinstance(spec, Mapping) and spec.get("type") == "window" and "window" not in spec:
         yield Problem(("window",), "missing (filter type 'window' needs it, in samples)")
@@ -137,7 +126,7 @@ def _source_rule(data: Any) -> Iterator[Problem]:
     source = data.get("source") if isinstance(data, Mapping) else None
     if not (isinstance(source, Mapping) and source.get("type") == "myo"):
         return
-    for index, channel in _entries(data, "channels"):
+    for index, channel in entries(data, "channels"):
         sensor = channel.get("sensor")
         pod = isinstance(sensor, int) and not isinstance(sensor, bool)
         if pod and not SENSOR_MIN <= sensor <= MYO_SENSOR_MAX:
@@ -146,26 +135,21 @@ def _source_rule(data: Any) -> Iterator[Problem]:
 
 
 def _channel_rules(data: Any) -> Iterator[Problem]:
-    seen: dict[str, int] = {}
-    for index, channel in _entries(data, "channels"):
-        low, high = channel.get("threshold"), channel.get("max")
-        if _real(low) and _real(high) and not high > low:
-            yield Problem(("channels", index, "max"), f"{high!r} must be greater than threshold {low!r}")
-        name = channel.get("name")
-        if isinstance(name, str):
-            if name in seen:
-                yield Problem(("channels", index, "name"), f"duplicate channel name {name!r} "
-                                                           f"(also channels[{seen[name]}])")
-            else:
-                seen[name] = index
+    names = FirstUse()
+    for index, channel in entries(data, "channels"):
+        yield from ordered_pair(channel, ("channels", index), "threshold", "max")
+        first = names.again(channel.get("name"), f"channels[{index}]")
+        if first:
+            yield Problem(("channels", index, "name"),
+                          f"duplicate channel name {channel['name']!r} (also {first})")
 
 
 def _group_rules(data: Any) -> Iterator[Problem]:
-    known = [c.get("name") for _, c in _entries(data, "channels")]
+    known = [c.get("name") for _, c in entries(data, "channels")]
     if not known:
         return  # no channels to name: the schema says so once, not once per group
-    driven: dict[str, str] = {}
-    for index, group in _entries(data, "groups"):
+    driven = FirstUse()
+    for index, group in entries(data, "groups"):
         sides = {side: channel_names(group.get(side)) for side in ("positive", "negative")}
         for side, names in sides.items():
             unknown = [n for n in names if n not in known]
@@ -174,15 +158,11 @@ def _group_rules(data: Any) -> Iterator[Problem]:
                                                        f"(known: {[n for n in known if n]})")
         if not sides["positive"] and not sides["negative"]:
             yield Problem(("groups", index), "needs at least one positive or negative channel")
-        for k, joint in _entries(group, "joints"):
-            name = joint.get("name")
-            if not isinstance(name, str):
-                continue
-            if name in driven:
+        for k, joint in entries(group, "joints"):
+            first = driven.again(joint.get("name"), f"groups[{index}]")
+            if first:
                 yield Problem(("groups", index, "joints", k, "name"),
-                              f"joint {name!r} is driven by more than one group (also {driven[name]})")
-            else:
-                driven[name] = f"groups[{index}]"
+                              f"joint {joint['name']!r} is driven by more than one group (also {first})")
 
 
 MAPPING_RULES = (_filter_rule, _source_rule, _channel_rules, _group_rules)

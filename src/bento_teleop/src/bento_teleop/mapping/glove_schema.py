@@ -6,23 +6,22 @@ relates keys (``min`` below ``max``, a joint driven twice, weights that sum to z
 
 from __future__ import annotations
 
-import math
 from typing import Any, Iterator, Mapping
 
+from bento_common.schema import NAME, NUMBER, POSITIVE
 from bento_common.validation import Problem, check
+from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair, real
 
 WHAT = "bento_cyberglove configuration"
-
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 
 GLOVE_SCHEMA: dict[str, Any] = {
     "type": "object",
     "required": ["channels"],
     "additionalProperties": False,
     "properties": {
-        "glove_topic": {"type": "string", "minLength": 1},
-        "rate": {**_POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
-        "stale_timeout": {**_POSITIVE, "message": "must be > 0 s, got {value!r}"},
+        "glove_topic": NAME,
+        "rate": RATE,
+        "stale_timeout": STALE_TIMEOUT,
         "channels": {
             "type": "array", "minItems": 1, "message": "at least one glove channel is needed",
             "items": {
@@ -30,7 +29,7 @@ GLOVE_SCHEMA: dict[str, Any] = {
                 "required": ["joint", "glove", "scale", "offset", "min", "max", "max_rate"],
                 "additionalProperties": False,
                 "properties": {
-                    "joint": {"type": "string", "minLength": 1},
+                    "joint": NAME,
                     "glove": {
                         "anyOf": [
                             {"type": "string", "pattern": "^G_"},
@@ -41,11 +40,11 @@ GLOVE_SCHEMA: dict[str, Any] = {
                         "message": "must be a G_* glove joint or a mapping of G_* joints to weights >= 0, "
                                    "got {value!r}",
                     },
-                    "scale": {"type": "number"},
-                    "offset": {"type": "number"},
-                    "min": {"type": "number"},
-                    "max": {"type": "number"},
-                    "max_rate": {**_POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
+                    "scale": NUMBER,
+                    "offset": NUMBER,
+                    "min": NUMBER,
+                    "max": NUMBER,
+                    "max_rate": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
                 },
             },
         },
@@ -53,31 +52,17 @@ GLOVE_SCHEMA: dict[str, Any] = {
 }
 
 
-def _real(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def _channel_rules(data: Any) -> Iterator[Problem]:
-    channels = data.get("channels") if isinstance(data, Mapping) else None
-    if not isinstance(channels, list):
-        return
-    driven: dict[str, int] = {}
-    for index, channel in enumerate(channels):
-        if not isinstance(channel, Mapping):
-            continue
-        low, high = channel.get("min"), channel.get("max")
-        if _real(low) and _real(high) and not high > low:
-            yield Problem(("channels", index, "max"), f"{high!r} must be greater than min {low!r}")
+    driven = FirstUse()
+    for index, channel in entries(data, "channels"):
+        yield from ordered_pair(channel, ("channels", index), "min", "max")
         glove = channel.get("glove")
-        if isinstance(glove, Mapping) and all(_real(w) for w in glove.values()) and sum(glove.values()) <= 0:
+        if isinstance(glove, Mapping) and all(real(w) for w in glove.values()) and sum(glove.values()) <= 0:
             yield Problem(("channels", index, "glove"), "the weights must not all be 0")
-        joint = channel.get("joint")
-        if isinstance(joint, str):
-            if joint in driven:
-                yield Problem(("channels", index, "joint"), f"joint {joint!r} is driven by more than one "
-                                                            f"channel (also channels[{driven[joint]}])")
-            else:
-                driven[joint] = index
+        first = driven.again(channel.get("joint"), f"channels[{index}]")
+        if first:
+            yield Problem(("channels", index, "joint"),
+                          f"joint {channel['joint']!r} is driven by more than one channel (also {first})")
 
 
 GLOVE_RULES = (_channel_rules,)
