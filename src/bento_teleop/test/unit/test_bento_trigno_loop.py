@@ -9,12 +9,7 @@ import pytest
 
 from bento_common.diagnostics import OK, WARN
 from bento_teleop.mapping.emg_config import load_mapping
-from bento_teleop.mapping.trigno_loop import (
-    TrignoCommandLoop,
-    apply_reconfigure,
-    channel_slots,
-    reconfigure_values,
-)
+from bento_teleop.mapping.trigno_loop import RECONFIGURE_SLOTS, TrignoCommandLoop
 
 PRESET = os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_trigno.yaml")
 RATE = 2000.0
@@ -95,11 +90,11 @@ def test_sample_discontinuities_are_counted(loop):
 
 
 def test_reconfigure_applies_and_refuses_invalid(loop):
-    values = reconfigure_values(loop.mapping, 16)
-    assert channel_slots({"ch0_gain": 1, "ch15_max": 2, "groups": {}}) == 16
+    values = RECONFIGURE_SLOTS.values(loop.mapping, 16)
+    assert RECONFIGURE_SLOTS.count({"ch0_gain": 1, "ch15_max": 2, "groups": {}}) == 16
     assert values["ch0_gain"] == 1000.0 and "ch4_gain" not in values
     request = dict(values, ch0_threshold=0.2, ch1_max=0.01)
-    accepted, errors = apply_reconfigure(loop.mapping, request, 16)
+    accepted, errors = RECONFIGURE_SLOTS.apply(loop.mapping, request, 16)
     assert loop.mapping.channels[0].threshold == 0.2
     assert loop.mapping.channels[1].maximum == 1.0  # refused: max below threshold
     assert accepted["ch1_max"] == 1.0

@@ -10,12 +10,7 @@ import yaml
 
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_teleop.mapping.glove_loop import (
-    GloveCommandLoop,
-    apply_reconfigure,
-    channel_slots,
-    reconfigure_values,
-)
+from bento_teleop.mapping.glove_loop import RECONFIGURE_SLOTS, GloveCommandLoop
 from bento_teleop.mapping.glove_mapping import GloveMapping, joint_limits, load_glove_mapping
 
 CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
@@ -133,12 +128,12 @@ def test_the_loop_commands_fresh_samples_at_the_rate_and_stops_when_stale() -> N
 def test_reconfigure_applies_valid_gains_and_keeps_the_rest() -> None:
     mapping = load_glove_mapping(PRESET, ARM)
     defaults = {f"ch{i}_{k}": 0.0 for i in range(5) for k in ("scale", "offset", "max_rate")}
-    slots = channel_slots(defaults)
+    slots = RECONFIGURE_SLOTS.count(defaults)
     assert slots == 5
-    values = reconfigure_values(mapping, slots)
+    values = RECONFIGURE_SLOTS.values(mapping, slots)
     assert values["ch1_scale"] == pytest.approx(0.9090909)
     config = dict(values, ch0_scale=0.5, ch1_max_rate=-1.0)
-    config, errors = apply_reconfigure(mapping, config, slots)
+    config, errors = RECONFIGURE_SLOTS.apply(mapping, config, slots)
     assert mapping.channels[0].scale == 0.5
     assert len(errors) == 1 and "slot 1 (hand)" in errors[0]
     assert config["ch1_max_rate"] == mapping.channels[1].max_rate == 2.0

@@ -1,4 +1,4 @@
-"""The bento_cyberglove command loop without ROS: glove samples in, position targets out, and a watchdog.
+"""The bento_cyberglove command loop without ROS: glove samples in, position targets out.
 
 Each glove sample yields a command unless the sample is stale (older than ``stale_timeout`` when it
 arrives) or comes sooner than the command rate allows; when no fresh sample has come for the timeout,
@@ -7,15 +7,17 @@ the loop stops commanding (the arm holds its last position target) and says so i
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
-from typing import Any, Mapping, MutableMapping, Sequence
+from typing import Sequence
 
 from bento_common.diagnostics import OK, WARN, Status
-from bento_common.validation import ConfigError
 from bento_teleop.mapping.glove_mapping import GloveMapping
+from bento_teleop.mapping.input_watch import InputWatch
+from bento_teleop.mapping.reconfigure import ChannelSlots
 
-_SLOT_PARAM = re.compile(r"^ch(\d+)_(scale|offset|max_rate)$")
+#: bento_cyberglove's tuning: scale, offset and max_rate of each channel (cfg/BentoCyberglove.cfg).
+RECONFIGURE_SLOTS = ChannelSlots((("scale", "scale"), ("offset", "offset"), ("max_rate", "max_rate")),
+                                 "joint")
 
 
 @dataclass
@@ -25,27 +27,23 @@ class GloveCommand:
     stamp: float  # the glove sample's time [s]
 
 
-class GloveCommandLoop:
+class GloveCommandLoop(InputWatch):
     def __init__(self, mapping: GloveMapping) -> None:
+        super().__init__(mapping.stale_timeout)
         self.mapping = mapping
         self.samples = 0
         self.commands = 0
-        self.rejected = 0
         self.stale_samples = 0
-        self.stalls = 0
-        self.last_error = ""
-        self.last_fresh: float | None = None  # arrival time of the last fresh sample
         self._last_stamp: float | None = None
         self._next_due: float | None = None
         self._previous: float | None = None  # the last sample's stamp
         self._interval: float | None = None  # [s] the glove's sample interval (moving average)
-        self.live = False
 
     def on_sample(self, names: Sequence[str], positions: Sequence[float], stamp: float,
                   now: float) -> GloveCommand | None:
         """The command for one glove sample, or None (stale, too soon, or rejected)."""
         self.samples += 1
-        if now - stamp > self.mapping.stale_timeout:
+        if self.too_old(now - stamp):
             self.stale_samples += 1
             return None
         period = 1.0 / self.mapping.rate
@@ -59,16 +57,15 @@ class GloveCommandLoop:
         # the glove's jitter from skipping a sample that is due.
         slack = 0.5 * min(period, self._interval or period)
         if self._next_due is not None and stamp < self._next_due - slack:
-            self.last_fresh = now
+            self.arrived(now)
             return None
         dt = stamp - self._last_stamp if self._last_stamp is not None else 0.0
         try:
             positions = self.mapping.targets(names, positions, dt)
         except ValueError as error:
-            self.rejected += 1
-            self.last_error = str(error)
+            self.refuse(error)
             return None
-        self.last_fresh = now
+        self.arrived(now)
         self._last_stamp = stamp
         self._next_due = stamp + period if self._next_due is None else self._next_due + period
         if self._next_due <= stamp - slack:  # after a pause: restart the schedule
@@ -78,23 +75,20 @@ class GloveCommandLoop:
         return GloveCommand(self.mapping.joint_names, positions, stamp)
 
     def check(self, now: float) -> bool:
-        """Watchdog tick: True when the glove just went stale (commands stop until it is fresh again)."""
-        fresh = self.last_fresh is not None and now - self.last_fresh <= self.mapping.stale_timeout
-        went_stale = self.live and not fresh
-        if went_stale:
-            self.stalls += 1
+        """Stale-input tick: True when the glove just went stale (commands stop until it is fresh again)."""
+        stalled = self.went_stale(now)
+        if stalled:
             self._next_due = None
-        self.live = fresh
-        return went_stale
+        return stalled
 
     def status(self, now: float) -> Status:
         name = "bento_cyberglove: glove mapping"
         if self.live:
             status = Status(name, OK, "position control from the glove", "cyberglove")
-        elif self.last_fresh is None:
+        elif self.last_arrival is None:
             status = Status(name, WARN, f"waiting for the glove on {self.mapping.glove_topic}", "cyberglove")
         else:
-            status = Status(name, WARN, f"glove stale for {now - self.last_fresh:.1f} s: not commanding",
+            status = Status(name, WARN, f"glove stale for {now - self.last_arrival:.1f} s: not commanding",
                             "cyberglove")
         if self.rejected:
             status.add("last rejection", self.last_error)
@@ -103,34 +97,3 @@ class GloveCommandLoop:
         status.add("joints", ", ".join(self.mapping.joint_names))
         return status
 
-
-def channel_slots(config_defaults: Mapping[str, Any]) -> int:
-    """How many channel slots the generated dynamic_reconfigure config has (``chN_scale`` ...)."""
-    slots = {int(m.group(1)) for m in (_SLOT_PARAM.match(k) for k in config_defaults) if m}
-    return max(slots) + 1 if slots else 0
-
-
-def reconfigure_values(mapping: GloveMapping, slots: int) -> dict[str, float]:
-    values = {}
-    for i, channel in enumerate(mapping.channels[:slots]):
-        values[f"ch{i}_scale"] = channel.scale
-        values[f"ch{i}_offset"] = channel.offset
-        values[f"ch{i}_max_rate"] = channel.max_rate
-    return values
-
-
-def apply_reconfigure(mapping: GloveMapping, config: MutableMapping[str, Any],
-                      slots: int) -> tuple[MutableMapping[str, Any], list[str]]:
-    """Apply a dynamic_reconfigure request; an invalid slot keeps (and reports back) its previous values."""
-    errors = []
-    for i, channel in enumerate(mapping.channels[:slots]):
-        keys = (f"ch{i}_scale", f"ch{i}_offset", f"ch{i}_max_rate")
-        if not all(k in config for k in keys):
-            continue
-        try:
-            mapping.set_gains(i, *(float(config[k]) for k in keys))
-        except ConfigError as error:
-            errors.append(f"slot {i} ({channel.joint}): {error}; kept the previous values")
-        current = mapping.channels[i]
-        config[keys[0]], config[keys[1]], config[keys[2]] = current.scale, current.offset, current.max_rate
-    return config, errors

@@ -114,7 +114,7 @@ class GloveMapping:
         self.last = list(out)
         return out
 
-    def set_gains(self, index: int, scale: float, offset: float, max_rate: float) -> None:
+    def set_channel(self, index: int, scale: float, offset: float, max_rate: float) -> None:
         """Retune one channel (dynamic_reconfigure); invalid values raise ConfigError and change nothing."""
         if not all(math.isfinite(v) for v in (scale, offset, max_rate)) or not max_rate > 0:
             raise ConfigError([f"scale and offset must be finite and max_rate > 0 rad/s, got "

@@ -12,54 +12,31 @@ Parameters  ~config_file (the preset YAML), ~save_file (read at each save; empty
 
 from __future__ import annotations
 
-import threading
-
 import rospy
-from diagnostic_msgs.msg import DiagnosticArray
-from dynamic_reconfigure.server import Server
 from rospy.numpy_msg import numpy_msg
 from std_srvs.srv import Trigger, TriggerResponse
 
-from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
-from bento_controller.exit_status import EXIT_BAD_CONFIG
+from bento_common.nodes.run import run_node
 from bento_controller.msg import EmgProcessed, JointCommand
 from bento_teleop.cfg import BentoTrignoConfig
 from bento_teleop.mapping.emg_config import load_mapping, save_mapping
 from bento_teleop.mapping.emg_sources import MYO
-from bento_teleop.mapping.trigno_loop import (
-    TrignoCommandLoop,
-    apply_reconfigure,
-    channel_slots,
-    reconfigure_values,
-)
+from bento_teleop.mapping.trigno_loop import RECONFIGURE_SLOTS, TrignoCommandLoop
+from bento_teleop.nodes.mapping_node import MappingNode
 from delsys_trigno.msg import EmgBatch
 from myo_ros.msg import EmgArray
 
 
-class BentoTrignoNode:
-    def __init__(self) -> None:
-        if not rospy.has_param("~config_file"):
-            raise ConfigError(["parameter ~config_file (the bento_trigno preset YAML) is not set"])
-        self.config_file = rospy.get_param("~config_file")
-        self.mapping = load_mapping(self.config_file)
-        diagnostics_rate = float(rospy.get_param("~diagnostics_rate", 1.0))
-        if not diagnostics_rate > 0:
-            raise ConfigError([f"parameter ~diagnostics_rate must be > 0 Hz, got {diagnostics_rate!r}"])
-        self.loop = TrignoCommandLoop(self.mapping)
-        self.lock = threading.Lock()
-        self.slots = channel_slots(BentoTrignoConfig.defaults)
-        if len(self.mapping.channels) > self.slots:
-            rospy.logwarn("bento_trigno: only the first %d channels are tunable online", self.slots)
+class BentoTrignoNode(MappingNode):
+    name = "bento_trigno"
 
+    def __init__(self) -> None:
+        super().__init__()
+        self.mapping = load_mapping(self.config_file)
+        self.loop = TrignoCommandLoop(self.mapping)
         self.command_pub = rospy.Publisher("/bento/joint_command", JointCommand, queue_size=1)
         self.processed_pub = rospy.Publisher("~processed", EmgProcessed, queue_size=1)
-        self.diagnostics_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
-        # The YAML is the start-up truth: seed the reconfigure parameters from it before the server
-        # reads them, so values left on the parameter server by an earlier run do not win.
-        for name, value in reconfigure_values(self.mapping, self.slots).items():
-            rospy.set_param("~" + name, value)
-        self.reconfigure = Server(BentoTrignoConfig, self.on_reconfigure)
+        self.start_tuning(BentoTrignoConfig, RECONFIGURE_SLOTS)
         self.save_service = rospy.Service("~save_config", Trigger, self.on_save)
         source = self.mapping.source
         if source.type == MYO:
@@ -70,10 +47,10 @@ class BentoTrignoNode:
                 source.topic, numpy_msg(EmgBatch), self.on_emg, queue_size=50, tcp_nodelay=True
             )
         self.command_timer = rospy.Timer(rospy.Duration(1.0 / self.mapping.rate), self.on_command_tick)
-        self.diagnostics_timer = rospy.Timer(rospy.Duration(1.0 / diagnostics_rate), self.on_diagnostics)
+        self.start_diagnostics()
         rospy.on_shutdown(self.on_shutdown)
         rospy.loginfo(
-            "bento_trigno: %s on %s -> %s at %.0f Hz, watchdog %.3f s (preset %s)",
+            "bento_trigno: %s on %s -> %s at %.0f Hz, stale after %.3f s (preset %s)",
             ", ".join(self.mapping.channel_names),
             source.topic,
             ", ".join(self.mapping.joint_names),
@@ -140,13 +117,6 @@ class BentoTrignoNode:
         processed.threshold, processed.maximum = list(thresholds), list(maxima)
         self.processed_pub.publish(processed)
 
-    def on_reconfigure(self, config, _level):
-        with self.lock:
-            config, errors = apply_reconfigure(self.mapping, config, self.slots)
-        for error in errors:
-            rospy.logwarn("bento_trigno: reconfigure refused: %s", error)
-        return config
-
     def on_save(self, _request) -> TriggerResponse:
         # Read at call time, so `rosparam set /bento_trigno/save_file ...` picks another target.
         target = rospy.get_param("~save_file", "") or self.config_file
@@ -158,11 +128,6 @@ class BentoTrignoNode:
                 return TriggerResponse(success=False, message=f"could not save {target}: {error}")
         rospy.loginfo("bento_trigno: saved the tuned mapping to %s", target)
         return TriggerResponse(success=True, message=f"saved {target}")
-
-    def on_diagnostics(self, _event: rospy.timer.TimerEvent) -> None:
-        with self.lock:
-            status = self.loop.status(rospy.get_time())
-        self.diagnostics_pub.publish(to_diagnostic_array([status], rospy.Time.now()))
 
     def on_shutdown(self) -> None:
         self.command_timer.shutdown()
@@ -177,10 +142,4 @@ class BentoTrignoNode:
 
 
 def main() -> None:
-    rospy.init_node("bento_trigno")
-    try:
-        BentoTrignoNode()
-    except ConfigError as error:
-        rospy.logfatal("bento_trigno: %s", error)
-        raise SystemExit(EXIT_BAD_CONFIG) from None
-    rospy.spin()
+    run_node("bento_trigno", BentoTrignoNode)
