@@ -4,23 +4,14 @@ from __future__ import annotations
 
 import os
 
-import pytest
-
-roslaunch = pytest.importorskip("roslaunch.config")
-xmlloader = pytest.importorskip("roslaunch.xmlloader")
-rospkg = pytest.importorskip("rospkg")
+from bento_common.testing import load_launch
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
 
 
 def load(name: str, *args: str):
-    try:
-        rospkg.RosPack().get_path("delsys_trigno")
-    except rospkg.ResourceNotFound:
-        pytest.skip("the workspace environment is not sourced (run under tools/env.sh)")
-    config = roslaunch.ROSLaunchConfig()
-    xmlloader.XmlLoader().load(os.path.join(LAUNCH, name), config, argv=["roslaunch", *args], verbose=False)
-    return sorted(n.name for n in config.nodes), {k: p.value for k, p in config.params.items()}
+    launch = load_launch(os.path.join(LAUNCH, name), *args)
+    return [node.lstrip("/") for node in launch.names], launch.params
 
 
 def test_bento_trigno_alone_and_with_the_emulated_base_station():

@@ -6,12 +6,11 @@ mid-save never leaves a truncated preset where a good one was.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from typing import Any
 
 import yaml
 
+from bento_common.files import write_text_atomically
 from bento_common.validation import read_yaml_mapping
 from bento_teleop.mapping.emg_mapping import EmgMapping
 from bento_teleop.mapping.emg_schema import WHAT
@@ -34,15 +33,4 @@ def load_mapping(path: str) -> EmgMapping:
 def save_mapping(path: str, mapping: EmgMapping) -> None:
     """Write the mapping's current configuration (tuned gains, thresholds, maxima) to ``path``."""
     text = SAVED_HEADER + yaml.safe_dump(mapping.to_config(), default_flow_style=None, sort_keys=False)
-    directory = os.path.dirname(os.path.abspath(path))
-    handle, temporary = tempfile.mkstemp(prefix=".bento_trigno.", suffix=".yaml", dir=directory)
-    try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
+    write_text_atomically(path, text)
