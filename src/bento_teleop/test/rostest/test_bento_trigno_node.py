@@ -75,6 +75,10 @@ class TestBentoTrignoNode(unittest.TestCase):
         return store.wait_for(lambda messages: messages and predicate(messages[-1]) and messages[-1],
                               what, TIMEOUT)
 
+    def status_with(self, predicate, what: str) -> DiagnosticArray:
+        """The newest /diagnostics message once one of its statuses satisfies ``predicate``."""
+        return self.wait_for(lambda m: any(predicate(s) for s in m.status), self.diagnostics, what)
+
     def elbow(self, predicate, what: str) -> JointCommand:
         def check(msg):
             return (
@@ -128,16 +132,13 @@ class TestBentoTrignoNode(unittest.TestCase):
             self.reconfigure.update_configuration({"ch0_threshold": 0.05, "ch1_threshold": 0.05})
         self.elbow(lambda v: v > 0.4, "positive elbow velocity after restoring")
 
-    def test_5_watchdog_zeroes_on_stall_and_recovers(self):
+    def test_5_stale_emg_zeroes_and_control_recovers(self):
         self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity")
         self.source.running = False
         self.elbow(lambda v: v == 0.0, "zero velocity after the EMG stalls")
-        self.wait_for(
-            lambda m: any(s.name.startswith("bento_trigno") and "no EMG" in s.message for s in m.status),
-            self.diagnostics,
-            "a diagnostics warning about the stall",
-        )
+        self.status_with(lambda s: s.name.startswith("bento_trigno") and "no EMG" in s.message,
+                         "a diagnostics warning about the stall")
         self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "control resumed")
 
@@ -146,11 +147,7 @@ class TestBentoTrignoNode(unittest.TestCase):
         self.elbow(lambda v: v > 0.4, "positive elbow velocity")
         self.source.malformed = True
         self.elbow(lambda v: v == 0.0, "zero velocity while every batch is malformed")
-        status = self.wait_for(
-            lambda m: any("rejected" in s.message for s in m.status),
-            self.diagnostics,
-            "rejected batches reported",
-        )
+        status = self.status_with(lambda s: "rejected" in s.message, "rejected batches reported")
         values = {kv.key: kv.value for s in status.status for kv in s.values}
         self.assertIn("100 values", values["last rejection"])
         self.activate(0.0006, 0.0)

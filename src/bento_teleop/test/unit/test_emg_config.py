@@ -45,6 +45,12 @@ def test_save_failure_keeps_the_old_file(tmp_path):
     assert target.read_text() == "kept: true\n"
 
 
+def test_save_into_a_missing_directory_fails_and_makes_nothing(tmp_path):
+    with pytest.raises(FileNotFoundError, match="no such directory"):
+        save_mapping(str(tmp_path / "missing" / "tuned.yaml"), load_mapping(PRESET))
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_load_errors_name_the_file(tmp_path):
     with pytest.raises(ConfigError, match="cannot read"):
         read_mapping_config(str(tmp_path / "absent.yaml"))

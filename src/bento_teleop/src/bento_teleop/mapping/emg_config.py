@@ -6,6 +6,8 @@ mid-save never leaves a truncated preset where a good one was.
 
 from __future__ import annotations
 
+import errno
+import os
 from typing import Any
 
 import yaml
@@ -33,4 +35,7 @@ def load_mapping(path: str) -> EmgMapping:
 def save_mapping(path: str, mapping: EmgMapping) -> None:
     """Write the mapping's current configuration (tuned gains, thresholds, maxima) to ``path``."""
     text = SAVED_HEADER + yaml.safe_dump(mapping.to_config(), default_flow_style=None, sort_keys=False)
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):  # a mistyped ~save_file must fail the save, not make a new tree
+        raise FileNotFoundError(errno.ENOENT, "no such directory", directory)
     write_text_atomically(path, text)

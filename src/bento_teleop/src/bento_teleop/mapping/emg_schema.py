@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE
+from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, POSITIVE_INT
 from bento_common.validation import Problem, check
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair
 
@@ -30,10 +30,8 @@ FILTER_SCHEMA: dict[str, Any] = {
     "additionalProperties": False,
     "properties": {
         "type": {"enum": list(FILTER_TYPES)},
-        "tau": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
-                "message": "must be in (0, 1], got {value!r}"},
-        "window": {"type": "integer", "minimum": 1,
-                   "message": "must be a whole number of samples >= 1, got {value!r}"},
+        "tau": {**POSITIVE, "maximum": 1, "message": "must be in (0, 1], got {value!r}"},
+        "window": {**POSITIVE_INT, "message": "must be a whole number of samples >= 1, got {value!r}"},
     },
 }
 
