@@ -132,26 +132,32 @@ class TestBentoTrignoNode(unittest.TestCase):
             self.reconfigure.update_configuration({"ch0_threshold": 0.05, "ch1_threshold": 0.05})
         self.elbow(lambda v: v > 0.4, "positive elbow velocity after restoring")
 
-    def test_5_stale_emg_zeroes_and_control_recovers(self):
+    def interrupted(self, fault: dict, reported, what: str) -> DiagnosticArray:
+        """Drive the elbow, set the ``fault`` attributes of the EMG source, and see the command zeroed
+        and the fault ``reported`` on /diagnostics; then good EMG again, and control resumes.
+
+        Returns that report."""
         self.activate(0.0006, 0.0)
         self.elbow(lambda v: v > 0.4, "positive elbow velocity")
-        self.source.running = False
-        self.elbow(lambda v: v == 0.0, "zero velocity after the EMG stalls")
-        self.status_with(lambda s: s.name.startswith("bento_trigno") and "no EMG" in s.message,
-                         "a diagnostics warning about the stall")
+        for name, value in fault.items():
+            setattr(self.source, name, value)
+        self.elbow(lambda v: v == 0.0, f"zero velocity: {what}")
+        status = self.status_with(reported, f"diagnostics report: {what}")
         self.activate(0.0006, 0.0)
-        self.elbow(lambda v: v > 0.4, "control resumed")
+        self.elbow(lambda v: v > 0.4, f"control resumed after: {what}")
+        return status
+
+    def test_5_stale_emg_zeroes_and_control_recovers(self):
+        def stalled(status) -> bool:
+            return status.name.startswith("bento_trigno") and "no EMG" in status.message
+
+        self.interrupted({"running": False}, stalled, "the EMG stalls")
 
     def test_6_malformed_batches_are_rejected_and_reported(self):
-        self.activate(0.0006, 0.0)
-        self.elbow(lambda v: v > 0.4, "positive elbow velocity")
-        self.source.malformed = True
-        self.elbow(lambda v: v == 0.0, "zero velocity while every batch is malformed")
-        status = self.status_with(lambda s: "rejected" in s.message, "rejected batches reported")
+        status = self.interrupted({"malformed": True}, lambda s: "rejected" in s.message,
+                                  "every batch is malformed")
         values = {kv.key: kv.value for s in status.status for kv in s.values}
         self.assertIn("100 values", values["last rejection"])
-        self.activate(0.0006, 0.0)
-        self.elbow(lambda v: v > 0.4, "control resumed after good batches")
 
     def test_7_save_config_writes_tuned_values(self):
         self.reconfigure.update_configuration({"ch2_gain": 1500.0})

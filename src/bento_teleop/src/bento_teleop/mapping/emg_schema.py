@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, POSITIVE_INT
+from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, POSITIVE_INT, section
 from bento_common.validation import Problem, check
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair
 
@@ -25,81 +25,50 @@ _CHANNEL_NAMES = {
     "message": "must be a channel name or a list of channel names, got {value!r}",
 }
 
-FILTER_SCHEMA: dict[str, Any] = {
-    "type": "object",
-    "additionalProperties": False,
-    "properties": {
-        "type": {"enum": list(FILTER_TYPES)},
-        "tau": {**POSITIVE, "maximum": 1, "message": "must be in (0, 1], got {value!r}"},
-        "window": {**POSITIVE_INT, "message": "must be a whole number of samples >= 1, got {value!r}"},
-    },
-}
+FILTER_SCHEMA: dict[str, Any] = section({
+    "type": {"enum": list(FILTER_TYPES)},
+    "tau": {**POSITIVE, "maximum": 1, "message": "must be in (0, 1], got {value!r}"},
+    "window": {**POSITIVE_INT, "message": "must be a whole number of samples >= 1, got {value!r}"},
+}, optional=("type", "tau", "window"))
 
-MAPPING_SCHEMA: dict[str, Any] = {
-    "type": "object",
-    "required": ["channels", "groups"],
-    "additionalProperties": False,
-    "properties": {
-        "rate": RATE,
-        "stale_timeout": STALE_TIMEOUT,
-        "filter": FILTER_SCHEMA,
-        "source": {
-            "type": "object",
-            "additionalProperties": False,
-            "required": ["type"],
-            "properties": {
-                "type": {"enum": list(SOURCE_TYPES),
-                         "message": "must be trigno or myo, got {value!r}"},
-                "topic": NAME,
-                "rate": {**POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
-            },
-        },
-        "channels": {
-            "type": "array", "minItems": 1, "message": "at least one EMG channel is needed",
-            "items": {
-                "type": "object",
-                "required": ["name", "sensor", "gain", "threshold", "max"],
-                "additionalProperties": False,
-                "properties": {
-                    "name": NAME,
-                    "sensor": {"type": "integer", "minimum": SENSOR_MIN, "maximum": SENSOR_MAX,
-                               "message": f"must be a Trigno sensor number {SENSOR_MIN}-{SENSOR_MAX}, "
-                                          "got {value!r}"},
-                    "gain": POSITIVE,
-                    "threshold": NON_NEGATIVE,
-                    "max": NUMBER,
-                },
-            },
-        },
-        "groups": {
-            "type": "array",
-            "items": {
-                "type": "object",
-                "required": ["name", "joints"],
-                "additionalProperties": False,
-                "properties": {
-                    "name": NAME,
-                    "positive": _CHANNEL_NAMES,
-                    "negative": _CHANNEL_NAMES,
-                    "combine": {"enum": list(COMBINE_MODES)},
-                    "joints": {
-                        "type": "array", "minItems": 1, "message": "needs at least one joint",
-                        "items": {
-                            "type": "object",
-                            "required": ["name", "scale", "bound"],
-                            "additionalProperties": False,
-                            "properties": {
-                                "name": NAME,
-                                "scale": NUMBER,
-                                "bound": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
-                            },
-                        },
-                    },
-                },
-            },
-        },
-    },
-}
+_SOURCE = section({
+    "type": {"enum": list(SOURCE_TYPES), "message": "must be trigno or myo, got {value!r}"},
+    "topic": NAME,
+    "rate": {**POSITIVE, "message": "must be > 0 Hz, got {value!r}"},
+}, optional=("topic", "rate"))
+
+_CHANNEL = section({
+    "name": NAME,
+    "sensor": {"type": "integer", "minimum": SENSOR_MIN, "maximum": SENSOR_MAX,
+               "message": f"must be a Trigno sensor number {SENSOR_MIN}-{SENSOR_MAX}, got {{value!r}}"},
+    "gain": POSITIVE,
+    "threshold": NON_NEGATIVE,
+    "max": NUMBER,
+})
+
+_JOINT = section({
+    "name": NAME,
+    "scale": NUMBER,
+    "bound": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
+})
+
+_GROUP = section({
+    "name": NAME,
+    "positive": _CHANNEL_NAMES,
+    "negative": _CHANNEL_NAMES,
+    "combine": {"enum": list(COMBINE_MODES)},
+    "joints": {"type": "array", "minItems": 1, "message": "needs at least one joint", "items": _JOINT},
+}, optional=("positive", "negative", "combine"))
+
+MAPPING_SCHEMA: dict[str, Any] = section({
+    "rate": RATE,
+    "stale_timeout": STALE_TIMEOUT,
+    "filter": FILTER_SCHEMA,
+    "source": _SOURCE,
+    "channels": {"type": "array", "minItems": 1, "message": "at least one EMG channel is needed",
+                 "items": _CHANNEL},
+    "groups": {"type": "array", "items": _GROUP},
+}, optional=("rate", "stale_timeout", "filter", "source"))
 
 
 def channel_names(value: Any) -> list[str]:

@@ -8,48 +8,38 @@ from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import NAME, NUMBER, POSITIVE
+from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, section
 from bento_common.validation import Problem, check
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair, real
 
 WHAT = "bento_cyberglove configuration"
 
-GLOVE_SCHEMA: dict[str, Any] = {
-    "type": "object",
-    "required": ["channels"],
-    "additionalProperties": False,
-    "properties": {
-        "glove_topic": NAME,
-        "rate": RATE,
-        "stale_timeout": STALE_TIMEOUT,
-        "channels": {
-            "type": "array", "minItems": 1, "message": "at least one glove channel is needed",
-            "items": {
-                "type": "object",
-                "required": ["joint", "glove", "scale", "offset", "min", "max", "max_rate"],
-                "additionalProperties": False,
-                "properties": {
-                    "joint": NAME,
-                    "glove": {
-                        "anyOf": [
-                            {"type": "string", "pattern": "^G_"},
-                            {"type": "object", "minProperties": 1,
-                             "propertyNames": {"pattern": "^G_"},
-                             "additionalProperties": {"type": "number", "minimum": 0}},
-                        ],
-                        "message": "must be a G_* glove joint or a mapping of G_* joints to weights >= 0, "
-                                   "got {value!r}",
-                    },
-                    "scale": NUMBER,
-                    "offset": NUMBER,
-                    "min": NUMBER,
-                    "max": NUMBER,
-                    "max_rate": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
-                },
-            },
-        },
-    },
+_GLOVE_JOINTS = {
+    "anyOf": [
+        {"type": "string", "pattern": "^G_"},
+        {"type": "object", "minProperties": 1, "propertyNames": {"pattern": "^G_"},
+         "additionalProperties": NON_NEGATIVE},
+    ],
+    "message": "must be a G_* glove joint or a mapping of G_* joints to weights >= 0, got {value!r}",
 }
+
+_CHANNEL = section({
+    "joint": NAME,
+    "glove": _GLOVE_JOINTS,
+    "scale": NUMBER,
+    "offset": NUMBER,
+    "min": NUMBER,
+    "max": NUMBER,
+    "max_rate": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
+})
+
+GLOVE_SCHEMA: dict[str, Any] = section({
+    "glove_topic": NAME,
+    "rate": RATE,
+    "stale_timeout": STALE_TIMEOUT,
+    "channels": {"type": "array", "minItems": 1, "message": "at least one glove channel is needed",
+                 "items": _CHANNEL},
+}, optional=("glove_topic", "rate", "stale_timeout"))
 
 
 def _channel_rules(data: Any) -> Iterator[Problem]:
