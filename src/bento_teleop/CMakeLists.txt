@@ -10,7 +10,7 @@ generate_dynamic_reconfigure_options(cfg/BentoTrigno.cfg cfg/BentoCyberglove.cfg
 
 catkin_package(CATKIN_DEPENDS dynamic_reconfigure)
 
-catkin_install_python(PROGRAMS nodes/bento_cyberglove nodes/bento_trigno
+catkin_install_python(PROGRAMS nodes/bento_cyberglove nodes/bento_trigno scripts/check_config
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
