@@ -31,6 +31,7 @@ from bento_common.validation import ConfigError
 from bento_teleop.mapping.emg_schema import (
     COMBINE_MODES,
     channel_names,
+    validate_channel,
     validate_filter,
     validate_mapping,
 )
@@ -73,8 +74,7 @@ class ExponentialMav:
         n_channels = int(n_channels)
         if n_channels < 1:
             raise ConfigError(f"filter needs at least one channel, got {n_channels}")
-        if not (0.0 < float(tau) <= 1.0):
-            raise ConfigError(f"filter tau must be in (0, 1], got {tau!r}")
+        validate_filter({"type": "exponential", "tau": tau})
         self.n_channels = n_channels
         self.tau = float(tau)
         self._b = np.array([self.tau])
@@ -119,8 +119,7 @@ class WindowedMav:
         n_channels = int(n_channels)
         if n_channels < 1:
             raise ConfigError(f"filter needs at least one channel, got {n_channels}")
-        if int(window) != window or int(window) < 1:
-            raise ConfigError(f"filter window must be a whole number of samples >= 1, got {window!r}")
+        validate_filter({"type": "window", "window": window})
         self.n_channels = n_channels
         self.window = int(window)
         self.reset()
@@ -196,17 +195,8 @@ class ChannelSettings:
     maximum: float
 
     def validate(self) -> None:
-        where = f"channel {self.name!r}"
-        if not (1 <= self.sensor <= 16):
-            raise ConfigError(f"{where}: sensor must be a Trigno sensor number 1-16, got {self.sensor!r}")
-        if not self.gain > 0:
-            raise ConfigError(f"{where}: gain must be > 0, got {self.gain!r}")
-        if not self.threshold >= 0:
-            raise ConfigError(f"{where}: threshold must be >= 0, got {self.threshold!r}")
-        if not self.maximum > self.threshold:
-            raise ConfigError(
-                f"{where}: max ({self.maximum!r}) must be greater than threshold ({self.threshold!r})"
-            )
+        """The preset's own check of a channel, so a retuned channel meets the rules a loaded one does."""
+        validate_channel(self.to_config())
 
     def to_config(self) -> dict[str, Any]:
         return {
@@ -274,24 +264,14 @@ class ProportionalGroup:
         return np.clip(self._scales * self.drive(outputs), -self._bounds, self._bounds)
 
 
-def _check_channels(channels: Sequence[ChannelSettings]) -> None:
-    if not channels:
-        raise ConfigError("channels: at least one EMG channel is needed")
-    names = [c.name for c in channels]
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise ConfigError(f"channels: duplicate channel names {duplicates}")
-    for channel in channels:
-        channel.validate()
-
-
 class EmgMapping:
     """The whole bento_trigno mapping: channel filters, per-channel scaling, and the groups.
 
     Feed it EMG batches with :meth:`update`; read :attr:`amplified`, :meth:`outputs` and
     :meth:`joint_velocities` whenever a command is due. Build it from a configuration dict (the YAML in
-    ``config/bento_trigno.yaml``) with :meth:`from_config`; :meth:`to_config` gives the dict back with the
-    current (tuned) gains, thresholds and maxima.
+    ``config/bento_trigno.yaml``) with :meth:`from_config`, which checks every setting against the
+    preset's schema (the one check of each); :meth:`to_config` gives the dict back with the current
+    (tuned) gains, thresholds and maxima.
     """
 
     def __init__(
@@ -303,19 +283,10 @@ class EmgMapping:
         stale_timeout: float = DEFAULT_STALE_TIMEOUT,
         source: EmgSource | None = None,
     ) -> None:
-        _check_channels(channels)
-        joint_names = [j.name for g in groups for j in g.joints]
-        duplicates = sorted({n for n in joint_names if joint_names.count(n) > 1})
-        if duplicates:
-            raise ConfigError(f"groups: joints {duplicates} are driven by more than one group")
         for group in groups:
             for index in list(group.positive) + list(group.negative):
                 if not (0 <= index < len(channels)):
                     raise ConfigError(f"group {group.name!r}: channel index {index} out of range")
-        if not rate > 0:
-            raise ConfigError(f"rate must be > 0 Hz, got {rate!r}")
-        if not stale_timeout > 0:
-            raise ConfigError(f"stale_timeout must be > 0 s, got {stale_timeout!r}")
         self.channels = list(channels)
         self.groups = list(groups)
         self.source = source or EmgSource()

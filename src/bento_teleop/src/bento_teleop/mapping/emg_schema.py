@@ -140,5 +140,16 @@ def validate_mapping(config: Any, source: str | None = None) -> None:
     check(config, MAPPING_SCHEMA, MAPPING_RULES, source=source, what=WHAT)
 
 
+def _pair_rule(channel: Any) -> Iterator[Problem]:
+    if isinstance(channel, Mapping):
+        yield from ordered_pair(channel, (), "threshold", "max")
+
+
+def validate_channel(channel: Any) -> None:
+    """Raise a ConfigError listing every problem of one channel (a retuned one)."""
+    name = channel.get("name") if isinstance(channel, Mapping) else None
+    check(channel, _CHANNEL, (_pair_rule,), what=f"bento_trigno channel {name!r}")
+
+
 def validate_filter(spec: Any) -> None:
     check(spec, FILTER_SCHEMA, (filter_rules,), what="EMG filter")

@@ -15,7 +15,7 @@ from typing import Any, Mapping, Sequence
 from bento_common.validation import ConfigError, read_yaml_mapping
 from bento_controller.config import ArmConfig
 from bento_controller.units import ticks_to_rad
-from bento_teleop.mapping.glove_schema import WHAT, validate_glove_mapping
+from bento_teleop.mapping.glove_schema import WHAT, validate_glove_mapping, validate_tuning
 
 DEFAULT_TOPIC = "/cyberglove/calibrated/joint_states"
 
@@ -116,9 +116,7 @@ class GloveMapping:
 
     def set_channel(self, index: int, scale: float, offset: float, max_rate: float) -> None:
         """Retune one channel (dynamic_reconfigure); invalid values raise ConfigError and change nothing."""
-        if not all(math.isfinite(v) for v in (scale, offset, max_rate)) or not max_rate > 0:
-            raise ConfigError([f"scale and offset must be finite and max_rate > 0 rad/s, got "
-                               f"{scale!r}, {offset!r}, {max_rate!r}"], what=WHAT)
+        validate_tuning({"scale": scale, "offset": offset, "max_rate": max_rate}, self.channels[index].joint)
         self.channels[index] = replace(self.channels[index], scale=scale, offset=offset, max_rate=max_rate)
 
 

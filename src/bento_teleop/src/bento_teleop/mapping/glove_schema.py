@@ -33,6 +33,9 @@ _CHANNEL = section({
     "max_rate": {**POSITIVE, "message": "must be > 0 rad/s, got {value!r}"},
 })
 
+#: What dynamic_reconfigure may change of a channel, checked as the preset checks it.
+_TUNING = section({key: _CHANNEL["properties"][key] for key in ("scale", "offset", "max_rate")})
+
 GLOVE_SCHEMA: dict[str, Any] = section({
     "glove_topic": NAME,
     "rate": RATE,
@@ -61,3 +64,8 @@ GLOVE_RULES = (_channel_rules,)
 def validate_glove_mapping(config: Any, source: str | None = None) -> None:
     """Raise a ConfigError listing every problem of a bento_cyberglove preset."""
     check(config, GLOVE_SCHEMA, GLOVE_RULES, source=source, what=WHAT)
+
+
+def validate_tuning(values: Mapping[str, Any], joint: str) -> None:
+    """Raise a ConfigError when retuned values of ``joint``'s channel break the preset's rules."""
+    check(dict(values), _TUNING, what=f"bento_cyberglove channel {joint!r}")
