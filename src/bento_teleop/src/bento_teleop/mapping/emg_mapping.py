@@ -63,6 +63,13 @@ def _as_batch(batch: np.ndarray, n_channels: int) -> np.ndarray:
     return data
 
 
+def _channel_count(n_channels: int) -> int:
+    count = int(n_channels)
+    if count < 1:
+        raise ConfigError(f"filter needs at least one channel, got {n_channels}")
+    return count
+
+
 class ExponentialMav:
     """Rectify and smooth with the thesis's exponential average ``s = (1 - tau) s + tau |x|``.
 
@@ -71,11 +78,8 @@ class ExponentialMav:
     """
 
     def __init__(self, n_channels: int, tau: float = DEFAULT_TAU) -> None:
-        n_channels = int(n_channels)
-        if n_channels < 1:
-            raise ConfigError(f"filter needs at least one channel, got {n_channels}")
         validate_filter({"type": "exponential", "tau": tau})
-        self.n_channels = n_channels
+        self.n_channels = _channel_count(n_channels)
         self.tau = float(tau)
         self._b = np.array([self.tau])
         self._a = np.array([1.0, -(1.0 - self.tau)])
@@ -116,11 +120,8 @@ class WindowedMav:
     """
 
     def __init__(self, n_channels: int, window: int) -> None:
-        n_channels = int(n_channels)
-        if n_channels < 1:
-            raise ConfigError(f"filter needs at least one channel, got {n_channels}")
         validate_filter({"type": "window", "window": window})
-        self.n_channels = n_channels
+        self.n_channels = _channel_count(n_channels)
         self.window = int(window)
         self.reset()
 
