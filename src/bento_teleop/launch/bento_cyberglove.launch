@@ -5,7 +5,7 @@
                                                                           glove_sim -> cyberglove_server -> cyberglove,
                                                                           dynamixel_sim -> bento_controller) -->
   <arg name="config" default="$(find bento_teleop)/config/bento_cyberglove.yaml"
-       doc="mapping preset YAML: channels (glove joints, scale, offset, limits, max_rate), rate, watchdog"/>
+       doc="mapping preset YAML: channels (glove joints, scale, offset, limits, max_rate), rate, stale_timeout"/>
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml" doc="arm configuration (joint limits)"/>
   <arg name="sim" default="false" doc="also start the emulated glove path and the emulated arm"/>
   <arg name="glove_port" default="5050" doc="sim: the glove server's port (0 with glove_port_file: a free one)"/>

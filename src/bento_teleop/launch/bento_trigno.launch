@@ -4,7 +4,7 @@
        roslaunch bento_teleop bento_trigno.launch sim:=true       (also the Trigno emulator + driver)
        roslaunch bento_teleop bento_trigno.launch config:=$HOME/tuned.yaml -->
   <arg name="config" default="$(find bento_teleop)/config/bento_trigno.yaml"
-       doc="mapping preset YAML: channels (gain/threshold/max), groups, rate, watchdog"/>
+       doc="mapping preset YAML: channels (gain/threshold/max), groups, rate, stale_timeout"/>
   <arg name="save_file" default="" doc="where ~save_config writes the tuned mapping (empty: the config file)"/>
   <arg name="sim" default="false" doc="also start the Trigno base-station emulator and the trigno driver"/>
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """bento_cyberglove: the thesis's wrist flexion and hand mapping, limits, refusal of stale and bad
-samples, the watchdog, and dynamic_reconfigure of the gains."""
+samples, stopping on stale input, and dynamic_reconfigure of the gains."""
 
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ class BentoCybergloveNodeTest(unittest.TestCase):
 
     def test_2_stale_and_bad_samples_command_nothing(self) -> None:
         mark = self.commands.mark()
-        self.send(0.8, 1.0, age=2.0)  # stale: older than the watchdog
+        self.send(0.8, 1.0, age=2.0)  # stale: older than stale_timeout
         self.send(0.8, [float("nan")] * 8)  # bad: NaN
         self.send(0.8, 1.0, names=["G_WristPitch"] + ["G_Other"] * 8)  # lacks the finger joints
         self.pose = (-0.2, 0.15)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""bento_trigno as a node: EMG batches in over ROS, JointCommand out, watchdog, reconfigure, save."""
+"""bento_trigno as a node: EMG batches in over ROS, JointCommand out, stale EMG, reconfigure, save."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The bento_trigno command loop: live commands, the EMG watchdog, rejected batches, reconfigure."""
+"""The bento_trigno command loop: live commands, stale EMG, rejected batches, reconfigure."""
 
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ def test_biceps_positive_triceps_negative(loop):
     assert loop.command(now).velocities[0] < -0.3
 
 
-def test_watchdog_zeroes_and_restarts_from_rest(loop):
+def test_stale_emg_zeroes_and_restarts_from_rest(loop):
     now = stream(loop, {1: 0.001, 2: 0.001}, 20)
     assert loop.command(now).velocities[0] > 0
     stalled = loop.command(now + loop.mapping.stale_timeout + 0.01)
@@ -80,7 +80,7 @@ def test_bad_batches_are_rejected_and_counted(loop):
     assert not loop.on_batch(np.zeros(FRAME * 2), FRAME, [7, 8], 0, RATE, 0.0, 0.0)
     assert "sensors [1, 2, 3, 4]" in loop.last_error
     assert loop.rejected == 3 and loop.batches == 0
-    assert not loop.command(0.0).live  # rejected batches do not feed the watchdog
+    assert not loop.command(0.0).live  # rejected batches are not fresh EMG
 
 
 def test_sample_discontinuities_are_counted(loop):

@@ -40,7 +40,7 @@ from bento_teleop.mapping.emg_sources import EmgSource
 #: The thesis's exponential-average weight per EMG sample (2 kHz): a time constant of ~27 samples.
 DEFAULT_TAU = 0.037
 
-#: Command rate [Hz] and EMG watchdog [s] when a configuration leaves them out (as in the shipped preset).
+#: Command rate [Hz] and stale-EMG timeout [s] when a configuration leaves them out (as shipped).
 DEFAULT_RATE = 50.0
 DEFAULT_STALE_TIMEOUT = 0.1
 
