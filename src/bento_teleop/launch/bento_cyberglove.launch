@@ -11,7 +11,7 @@
   <arg name="glove_port" default="5050" doc="sim: the glove server's port (0 with glove_port_file: a free one)"/>
   <arg name="glove_port_file" default="" doc="sim: where the glove server writes its port"/>
   <arg name="glove_link" default="$(env HOME)/.ros/ttyCYBERGLOVE_SIM" doc="sim: the emulated glove's pty link"/>
-  <arg name="glove_source" default="synthetic" doc="sim: the emulated hand: synthetic, file, subject or held"/>
+  <arg name="glove_source" default="synthetic" doc="sim: the emulated hand: synthetic, file or held"/>
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="sim: the emulated servo bus's pty link"/>
 
   <group if="$(arg sim)">
