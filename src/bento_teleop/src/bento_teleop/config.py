@@ -11,8 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import POSITIVE
-from bento_common.validation import Problem
+from bento_common.validation import POSITIVE, Problem
 
 #: JointCommand publish rate [Hz].
 RATE = {**POSITIVE, "message": "must be > 0 Hz, got {value!r}"}

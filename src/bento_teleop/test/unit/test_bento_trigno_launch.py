@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from bento_common.testing import load_launch
+from bento_common.testing.launch_files import load_launch
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
 

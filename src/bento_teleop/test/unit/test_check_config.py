@@ -8,7 +8,7 @@ import sys
 
 import yaml
 
-from bento_common.exit_status import EXIT_BAD_CONFIG
+from bento_common.errors import EXIT_BAD_CONFIG
 from bento_teleop.cli.check_config import main
 
 PACKAGE = os.path.join(os.path.dirname(__file__), "..", "..")

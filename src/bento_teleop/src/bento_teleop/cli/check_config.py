@@ -15,7 +15,7 @@ import argparse
 import sys
 from typing import Any, Mapping, Sequence
 
-from bento_common.exit_status import EXIT_BAD_CONFIG
+from bento_common.errors import EXIT_BAD_CONFIG
 from bento_common.validation import ConfigError, read_yaml_mapping
 from bento_controller.config import ArmConfig, load_arm_config
 from bento_teleop.mapping.emg_mapping import EmgMapping

@@ -9,8 +9,16 @@ from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, POSITIVE_INT, section
-from bento_common.validation import Problem, check
+from bento_common.validation import (
+    NAME,
+    NON_NEGATIVE,
+    NUMBER,
+    POSITIVE,
+    POSITIVE_INT,
+    Problem,
+    check,
+    section,
+)
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair
 
 WHAT = "bento_trigno configuration"

@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from typing import Any, Iterator, Mapping
 
-from bento_common.schema import NAME, NON_NEGATIVE, NUMBER, POSITIVE, section
-from bento_common.validation import Problem, check
+from bento_common.validation import NAME, NON_NEGATIVE, NUMBER, POSITIVE, Problem, check, section
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair, real
 
 WHAT = "bento_cyberglove configuration"
