@@ -20,13 +20,12 @@ from bento_common.validation import (
     section,
 )
 from bento_teleop.config import RATE, STALE_TIMEOUT, FirstUse, entries, ordered_pair
+from bento_teleop.mapping.emg_sources import MYO, MYO_POD_IDS, MYO_PODS, SOURCE_TYPES
 
 WHAT = "bento_trigno configuration"
 FILTER_TYPES = ("exponential", "window")
 COMBINE_MODES = ("mean", "max")
 SENSOR_MIN, SENSOR_MAX = 1, 16  # Trigno sensor numbers
-MYO_SENSOR_MAX = 8  # a Myo's pods
-SOURCE_TYPES = ("trigno", "myo")
 
 _CHANNEL_NAMES = {
     "anyOf": [{"type": "string"}, {"type": "null"}, {"type": "array", "items": {"type": "string"}}],
@@ -99,14 +98,14 @@ def _filter_rule(data: Any) -> Iterator[Problem]:
 
 def _source_rule(data: Any) -> Iterator[Problem]:
     source = data.get("source") if isinstance(data, Mapping) else None
-    if not (isinstance(source, Mapping) and source.get("type") == "myo"):
+    if not (isinstance(source, Mapping) and source.get("type") == MYO):
         return
     for index, channel in entries(data, "channels"):
         sensor = channel.get("sensor")
         pod = isinstance(sensor, int) and not isinstance(sensor, bool)
-        if pod and not SENSOR_MIN <= sensor <= MYO_SENSOR_MAX:
+        if pod and sensor not in MYO_POD_IDS:
             yield Problem(("channels", index, "sensor"),
-                          f"must be a Myo pod {SENSOR_MIN}-{MYO_SENSOR_MAX} (source myo), got {sensor!r}")
+                          f"must be a Myo pod 1-{MYO_PODS} (source myo), got {sensor!r}")
 
 
 def _channel_rules(data: Any) -> Iterator[Problem]:
