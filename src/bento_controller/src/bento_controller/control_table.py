@@ -1,8 +1,9 @@
-"""Dynamixel MX control tables, units and error bits (Protocol 1.0 and MX(2.0) firmware on Protocol 2.0).
+"""Dynamixel MX control tables and units (Protocol 1.0 and MX(2.0) firmware on Protocol 2.0).
 
-The driver, the bus emulator and the servo plant model all read their register addresses, sizes,
-units and error bits from here, so each fact lives in exactly one place. The values are those of the
-ROBOTIS e-manual pages for the MX-28/64/106 (Protocol 1.0) and MX-28/64/106(2.0) servos.
+The driver, the bus emulator and the servo plant model all read their register addresses, sizes and
+units from here (the registers themselves from :mod:`bento_controller.registers`, the error bits
+from :mod:`bento_controller.servo_errors`), so each fact lives in exactly one place. The values are
+those of the ROBOTIS e-manual pages for the MX-28/64/106 (Protocol 1.0) and MX-28/64/106(2.0) servos.
 
 Registers are looked up by their e-manual name in snake_case (``"moving_speed"``,
 ``"profile_velocity"``) or by a protocol-neutral role that names the same register on both
@@ -15,6 +16,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import Mapping
+
+from bento_controller.registers import P1_LAYOUT, P2_LAYOUT, Layout, Register
 
 PROTOCOL_1 = 1.0
 PROTOCOL_2 = 2.0
@@ -38,89 +41,9 @@ P1_MAGNITUDE_MASK = 0x3FF
 P1_MAX_MOVING_SPEED = 1023  # joint mode; 0 means "maximum, no speed control"
 P1_MAX_TORQUE_LIMIT = 1023
 
-# Protocol 1.0 status packet error bits.
-ERROR_INPUT_VOLTAGE = 0x01
-ERROR_ANGLE_LIMIT = 0x02
-ERROR_OVERHEATING = 0x04
-ERROR_RANGE = 0x08
-ERROR_CHECKSUM = 0x10
-ERROR_OVERLOAD = 0x20
-ERROR_INSTRUCTION = 0x40
-P1_ERROR_BITS: Mapping[int, str] = {
-    ERROR_INPUT_VOLTAGE: "input voltage",
-    ERROR_ANGLE_LIMIT: "angle limit",
-    ERROR_OVERHEATING: "overheating",
-    ERROR_RANGE: "range",
-    ERROR_CHECKSUM: "checksum",
-    ERROR_OVERLOAD: "overload",
-    ERROR_INSTRUCTION: "instruction",
-}
-
-# Protocol 2.0 status packet error byte: bit 7 = alert (read Hardware Error Status), bits 0-6 = a code.
-P2_ERROR_ALERT = 0x80
-P2_ERROR_CODE_MASK = 0x7F
-P2_ERROR_RESULT_FAIL = 1
-P2_ERROR_INSTRUCTION = 2
-P2_ERROR_CRC = 3
-P2_ERROR_DATA_RANGE = 4
-P2_ERROR_DATA_LENGTH = 5
-P2_ERROR_DATA_LIMIT = 6
-P2_ERROR_ACCESS = 7
-P2_ERROR_CODES: Mapping[int, str] = {
-    P2_ERROR_RESULT_FAIL: "result fail",
-    P2_ERROR_INSTRUCTION: "instruction",
-    P2_ERROR_CRC: "crc",
-    P2_ERROR_DATA_RANGE: "data range",
-    P2_ERROR_DATA_LENGTH: "data length",
-    P2_ERROR_DATA_LIMIT: "data limit",
-    P2_ERROR_ACCESS: "access",
-}
-
-# Protocol 2.0 Hardware Error Status (70) and Shutdown (63) bits.
-HW_ERROR_INPUT_VOLTAGE = 0x01
-HW_ERROR_OVERHEATING = 0x04
-HW_ERROR_MOTOR_ENCODER = 0x08
-HW_ERROR_ELECTRICAL_SHOCK = 0x10
-HW_ERROR_OVERLOAD = 0x20
-P2_HARDWARE_ERROR_BITS: Mapping[int, str] = {
-    HW_ERROR_INPUT_VOLTAGE: "input voltage",
-    HW_ERROR_OVERHEATING: "overheating",
-    HW_ERROR_MOTOR_ENCODER: "motor encoder",
-    HW_ERROR_ELECTRICAL_SHOCK: "electrical shock",
-    HW_ERROR_OVERLOAD: "overload",
-}
-
-# Alarm kinds shared by the emulator's fault injection and the driver's diagnostics, with the bit
-# each sets on either protocol (P1 status error / Shutdown; P2 Hardware Error Status / Shutdown).
-ALARMS: Mapping[str, tuple[int, int]] = {
-    "voltage": (ERROR_INPUT_VOLTAGE, HW_ERROR_INPUT_VOLTAGE),
-    "overheat": (ERROR_OVERHEATING, HW_ERROR_OVERHEATING),
-    "overload": (ERROR_OVERLOAD, HW_ERROR_OVERLOAD),
-    "angle": (ERROR_ANGLE_LIMIT, 0),
-    "electrical_shock": (0, HW_ERROR_ELECTRICAL_SHOCK),
-    "encoder": (0, HW_ERROR_MOTOR_ENCODER),
-}
-
 # Baud Rate register encodings.
 _P1_BAUD_SPECIAL = {250: 2250000, 251: 2500000, 252: 3000000}
 _P2_BAUD = {0: 9600, 1: 57600, 2: 115200, 3: 1000000, 4: 2000000, 5: 3000000, 6: 4000000, 7: 4500000}
-
-
-@dataclass(frozen=True)
-class Register:
-    """One control-table item. ``default`` is the factory value (None where the servo sets it)."""
-
-    name: str
-    address: int
-    size: int
-    writable: bool = True
-    eeprom: bool = False
-    default: int | None = None
-    signed: bool = False
-
-    @property
-    def end(self) -> int:
-        return self.address + self.size
 
 
 @dataclass(frozen=True)
@@ -188,6 +111,13 @@ class ControlTable:
         """The fastest the servo turns: its no-load speed (what goal speed 0 means)."""
         return self.spec.no_load_speed_rpm
 
+    @property
+    def goal_speed_limit(self) -> int:
+        """The largest goal speed (Moving Speed / Profile Velocity) a joint-mode command sends [units]."""
+        if self.protocol == PROTOCOL_1:
+            return P1_MAX_MOVING_SPEED
+        return int(self.registers["velocity_limit"].default or P1_MAX_MOVING_SPEED)
+
     def decode_speed(self, raw: int) -> int:
         """Present Speed / Present Velocity as read to a signed value in raw units."""
         if self.protocol == PROTOCOL_1:
@@ -242,172 +172,14 @@ class ControlTable:
         return bytes(data)
 
 
-# Roles the per-cycle state read decodes, per protocol (all inside ``state_block``).
-STATE_ROLES: Mapping[float, tuple[str, ...]] = {
-    PROTOCOL_1: (
-        "torque_limit",
-        "present_position",
-        "present_speed",
-        "present_load",
-        "present_voltage",
-        "present_temperature",
-    ),
-    PROTOCOL_2: (
-        "moving",
-        "present_load",
-        "present_speed",
-        "present_position",
-        "present_voltage",
-        "present_temperature",
-    ),
-}
-
-
-def _p1_registers(model: str) -> list[Register]:
-    model_number = {"MX-28": 29, "MX-64": 310, "MX-106": 320}[model]
-    regs = [
-        Register("model_number", 0, 2, False, True, model_number),
-        Register("firmware_version", 2, 1, False, True, None),
-        Register("id", 3, 1, True, True, 1),
-        Register("baud_rate", 4, 1, True, True, 34),
-        Register("return_delay_time", 5, 1, True, True, 250),
-        Register("cw_angle_limit", 6, 2, True, True, 0),
-        Register("ccw_angle_limit", 8, 2, True, True, 4095),
-        Register("temperature_limit", 11, 1, True, True, 80),
-        Register("min_voltage_limit", 12, 1, True, True, 60),
-        Register("max_voltage_limit", 13, 1, True, True, 240),
-        Register("max_torque", 14, 2, True, True, 1023),
-        Register("status_return_level", 16, 1, True, True, 2),
-        Register("alarm_led", 17, 1, True, True, 36),
-        Register("shutdown", 18, 1, True, True, 36),
-        Register("multi_turn_offset", 20, 2, True, True, 0),
-        Register("resolution_divider", 22, 1, True, True, 1),
-        Register("torque_enable", 24, 1, True, False, 0),
-        Register("led", 25, 1, True, False, 0),
-        Register("d_gain", 26, 1, True, False, 0),
-        Register("i_gain", 27, 1, True, False, 0),
-        Register("p_gain", 28, 1, True, False, 32),
-        Register("goal_position", 30, 2, True, False, None),
-        Register("moving_speed", 32, 2, True, False, 0),
-        Register("torque_limit", 34, 2, True, False, None),
-        Register("present_position", 36, 2, False, False, None),
-        Register("present_speed", 38, 2, False, False, 0),
-        Register("present_load", 40, 2, False, False, 0),
-        Register("present_voltage", 42, 1, False, False, None),
-        Register("present_temperature", 43, 1, False, False, None),
-        Register("registered", 44, 1, False, False, 0),
-        Register("moving", 46, 1, False, False, 0),
-        Register("lock", 47, 1, True, False, 0),
-        Register("punch", 48, 2, True, False, 0),
-        Register("realtime_tick", 50, 2, False, False, 0),
-    ]
-    if model != "MX-28":
-        regs += [
-            Register("current", 68, 2, True, False, 2048),
-            Register("torque_control_mode_enable", 70, 1, True, False, 0),
-            Register("goal_torque", 71, 2, True, False, 0),
-        ]
-    regs.append(Register("goal_acceleration", 73, 1, True, False, 0))
-    return regs
-
-
-def _p2_registers(model: str) -> list[Register]:
-    model_number = {"MX-28": 30, "MX-64": 311, "MX-106": 321}[model]
-    velocity_limit = {"MX-28": 380, "MX-64": 435, "MX-106": 360}[model]
-    regs = [
-        Register("model_number", 0, 2, False, True, model_number),
-        Register("model_information", 2, 4, False, True, 0),
-        Register("firmware_version", 6, 1, False, True, None),
-        Register("id", 7, 1, True, True, 1),
-        Register("baud_rate", 8, 1, True, True, 1),
-        Register("return_delay_time", 9, 1, True, True, 250),
-        Register("drive_mode", 10, 1, True, True, 0),
-        Register("operating_mode", 11, 1, True, True, 3),
-        Register("secondary_id", 12, 1, True, True, 255),
-        Register("protocol_type", 13, 1, True, True, 2),
-        Register("homing_offset", 20, 4, True, True, 0, signed=True),
-        Register("moving_threshold", 24, 4, True, True, 10),
-        Register("temperature_limit", 31, 1, True, True, 80),
-        Register("max_voltage_limit", 32, 2, True, True, 160),
-        Register("min_voltage_limit", 34, 2, True, True, 95),
-        Register("pwm_limit", 36, 2, True, True, 885),
-    ]
-    if model != "MX-28":
-        regs.append(Register("current_limit", 38, 2, True, True, {"MX-64": 1941, "MX-106": 2047}[model]))
-    regs += [
-        Register("acceleration_limit", 40, 4, True, True, 32767),
-        Register("velocity_limit", 44, 4, True, True, velocity_limit),
-        Register("max_position_limit", 48, 4, True, True, 4095),
-        Register("min_position_limit", 52, 4, True, True, 0),
-        Register("shutdown", 63, 1, True, True, 52),
-        Register("torque_enable", 64, 1, True, False, 0),
-        Register("led", 65, 1, True, False, 0),
-        Register("status_return_level", 68, 1, True, False, 2),
-        Register("registered_instruction", 69, 1, False, False, 0),
-        Register("hardware_error_status", 70, 1, False, False, 0),
-        Register("velocity_i_gain", 76, 2, True, False, 1920),
-        Register("velocity_p_gain", 78, 2, True, False, 100),
-        Register("position_d_gain", 80, 2, True, False, 0),
-        Register("position_i_gain", 82, 2, True, False, 0),
-        Register("position_p_gain", 84, 2, True, False, 850),
-        Register("feedforward_2nd_gain", 88, 2, True, False, 0),
-        Register("feedforward_1st_gain", 90, 2, True, False, 0),
-        Register("bus_watchdog", 98, 1, True, False, 0),
-        Register("goal_pwm", 100, 2, True, False, 0, signed=True),
-    ]
-    if model != "MX-28":
-        regs.append(Register("goal_current", 102, 2, True, False, 0, signed=True))
-    regs += [
-        Register("goal_velocity", 104, 4, True, False, 0, signed=True),
-        Register("profile_acceleration", 108, 4, True, False, 0),
-        Register("profile_velocity", 112, 4, True, False, 0),
-        Register("goal_position", 116, 4, True, False, None),
-        Register("realtime_tick", 120, 2, False, False, 0),
-        Register("moving", 122, 1, False, False, 0),
-        Register("moving_status", 123, 1, False, False, 0),
-        Register("present_pwm", 124, 2, False, False, 0, signed=True),
-        Register(
-            "present_current" if model != "MX-28" else "present_load", 126, 2, False, False, 0, signed=True
-        ),
-        Register("present_velocity", 128, 4, False, False, 0, signed=True),
-        Register("present_position", 132, 4, False, False, None, signed=True),
-        Register("velocity_trajectory", 136, 4, False, False, 0, signed=True),
-        Register("position_trajectory", 140, 4, False, False, 0, signed=True),
-        Register("present_input_voltage", 144, 2, False, False, None),
-        Register("present_temperature", 146, 1, False, False, None),
-    ]
-    return regs
-
-
-# Protocol-neutral role -> e-manual register name, per protocol.
-_ROLES: Mapping[float, Mapping[str, str]] = {
-    PROTOCOL_1: {
-        "min_position_limit": "cw_angle_limit",
-        "max_position_limit": "ccw_angle_limit",
-        "goal_speed": "moving_speed",
-        "alarm_shutdown": "shutdown",
-    },
-    PROTOCOL_2: {
-        "goal_speed": "profile_velocity",
-        "present_speed": "present_velocity",
-        "present_voltage": "present_input_voltage",
-        "alarm_shutdown": "shutdown",
-    },
-}
-
-# Emulated firmware versions (the e-manual gives none; Realtime Tick needs P1 firmware >= 40).
-_FIRMWARE_VERSION = {PROTOCOL_1: 41, PROTOCOL_2: 46}
-
-_STATE_BLOCK = {PROTOCOL_1: (34, 10), PROTOCOL_2: (122, 25)}
-_COMMAND_BLOCK = {PROTOCOL_1: (30, 4), PROTOCOL_2: (112, 8)}
-_TABLE_SIZE = {PROTOCOL_1: 74, PROTOCOL_2: 147}
-_SPEED_UNIT_RPM = {PROTOCOL_1: 0.114, PROTOCOL_2: 0.229}
+_LAYOUTS = {PROTOCOL_1: P1_LAYOUT, PROTOCOL_2: P2_LAYOUT}
+STATE_ROLES: Mapping[float, tuple[str, ...]] = {p: layout.state_roles for p, layout in _LAYOUTS.items()}
 
 
 def _build(model: str, protocol: float) -> ControlTable:
-    regs = _p1_registers(model) if protocol == PROTOCOL_1 else _p2_registers(model)
-    by_name: dict[str, Register] = {r.name: r for r in regs}
-    for role, name in _ROLES[protocol].items():
+    layout: Layout = _LAYOUTS[protocol]
+    by_name: dict[str, Register] = {r.name: r for r in layout.registers(model)}
+    for role, name in layout.roles.items():
         by_name[role] = by_name[name]
     if "present_load" not in by_name:
         by_name["present_load"] = by_name["present_current"]
@@ -415,13 +187,13 @@ def _build(model: str, protocol: float) -> ControlTable:
         model=model,
         protocol=protocol,
         model_number=int(by_name["model_number"].default or 0),
-        firmware_version=_FIRMWARE_VERSION[protocol],
-        size=_TABLE_SIZE[protocol],
+        firmware_version=layout.firmware_version,
+        size=layout.size,
         registers=by_name,
-        speed_unit_rpm=_SPEED_UNIT_RPM[protocol],
+        speed_unit_rpm=layout.speed_unit_rpm,
         spec=MODEL_SPECS[model],
-        state_block=_STATE_BLOCK[protocol],
-        command_block=_COMMAND_BLOCK[protocol],
+        state_block=layout.state_block,
+        command_block=layout.command_block,
     )
 
 
@@ -474,27 +246,6 @@ def encode_p1_signed(value: int) -> int:
     """Inverse of :func:`decode_p1_signed`; the magnitude saturates at 1023."""
     magnitude = min(abs(int(value)), P1_MAGNITUDE_MASK)
     return magnitude | P1_SIGN_BIT if value < 0 else magnitude
-
-
-def describe_p1_error(error: int) -> list[str]:
-    """Names of the Protocol 1.0 status error bits set in ``error``."""
-    return [name for bit, name in P1_ERROR_BITS.items() if error & bit]
-
-
-def describe_p2_error(error: int) -> list[str]:
-    """Names for a Protocol 2.0 status error byte (the alert bit and the error code)."""
-    out = []
-    if error & P2_ERROR_ALERT:
-        out.append("hardware alert")
-    code = error & P2_ERROR_CODE_MASK
-    if code:
-        out.append(P2_ERROR_CODES.get(code, f"error code {code}"))
-    return out
-
-
-def describe_hardware_error(status: int) -> list[str]:
-    """Names of the Protocol 2.0 Hardware Error Status (or Shutdown) bits set in ``status``."""
-    return [name for bit, name in P2_HARDWARE_ERROR_BITS.items() if status & bit]
 
 
 def baud_from_register(protocol: object, value: int) -> int:

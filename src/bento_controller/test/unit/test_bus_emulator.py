@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from bento_controller import control_table as ct
+from bento_controller import servo_errors as se
 from bento_controller.emulator import protocol as pr
 from bento_controller.emulator.bus_emulator import EmulatedServoBus
 from bento_controller.emulator.servo_model import SimulatedServo
@@ -51,12 +52,12 @@ def test_reg_write_waits_for_action():
     assert ask(bus, ct.BROADCAST_ID, pr.ACTION)[0] == []
     assert bus.servo(2).goal_position == 0xA00
     statuses, _ = ask(bus, 2, pr.ACTION)
-    assert statuses[0].error & ct.ERROR_INSTRUCTION  # nothing registered
+    assert statuses[0].error & se.ERROR_INSTRUCTION  # nothing registered
 
 
 def test_unknown_instruction_and_status_return_level():
     bus = make_bus(1.0)
-    assert ask(bus, 1, pr.FACTORY_RESET)[0][0].error & ct.ERROR_INSTRUCTION
+    assert ask(bus, 1, pr.FACTORY_RESET)[0][0].error & se.ERROR_INSTRUCTION
     ask(bus, 1, pr.WRITE, bytes([16, 1]))  # Status Return Level 1: answer PING and READ only
     assert ask(bus, 1, pr.WRITE, bytes([25, 1]))[0] == []
     assert len(ask(bus, 1, pr.READ, bytes([25, 1]))[0]) == 1
@@ -84,8 +85,8 @@ def test_p2_sync_and_bulk_read_and_bulk_write():
     assert [(s.id, s.params) for s in statuses] == [(2, (1000).to_bytes(4, "little")), (1, b"\x01")]
     statuses, _ = ask(bus, ct.BROADCAST_ID, pr.PING)
     assert [s.id for s in statuses] == [1, 2, 3] and statuses[0].params == bytes([30, 0, 46])
-    assert ask(bus, 1, pr.READ, bytes([0, 0]))[0][0].error == ct.P2_ERROR_DATA_LENGTH
-    assert ask(bus, 1, 0x7E)[0][0].error == ct.P2_ERROR_INSTRUCTION
+    assert ask(bus, 1, pr.READ, bytes([0, 0]))[0][0].error == se.P2_ERROR_DATA_LENGTH
+    assert ask(bus, 1, 0x7E)[0][0].error == se.P2_ERROR_INSTRUCTION
 
 
 def test_faults_drop_corrupt_latency_missing():
@@ -117,7 +118,7 @@ def test_refused_read_answers_with_the_error_and_zeros(protocol):
     bus = make_bus(protocol)
     params = bytes([70, 10]) if protocol == 1.0 else bytes([250, 0, 10, 0])
     status = ask(bus, 1, pr.READ, params)[0][0]
-    assert status.error == (ct.ERROR_RANGE if protocol == 1.0 else ct.P2_ERROR_DATA_RANGE)
+    assert status.error == (se.ERROR_RANGE if protocol == 1.0 else se.P2_ERROR_DATA_RANGE)
     assert status.params == bytes(10)
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from bento_controller import control_table as ct
+from bento_controller import servo_errors as se
 
 
 @pytest.mark.parametrize(
@@ -148,8 +149,8 @@ def test_p2_signed_values():
 
 
 def test_error_bits():
-    assert ct.describe_p1_error(0x24) == ["overheating", "overload"]
-    assert ct.describe_p1_error(0x7F) == [
+    assert se.describe_p1_error(0x24) == ["overheating", "overload"]
+    assert se.describe_p1_error(0x7F) == [
         "input voltage",
         "angle limit",
         "overheating",
@@ -158,8 +159,8 @@ def test_error_bits():
         "overload",
         "instruction",
     ]
-    assert ct.describe_p2_error(0x83) == ["hardware alert", "crc"]
-    assert ct.describe_hardware_error(52) == ["overheating", "electrical shock", "overload"]
+    assert se.describe_p2_error(0x83) == ["hardware alert", "crc"]
+    assert se.describe_hardware_error(52) == ["overheating", "electrical shock", "overload"]
 
 
 def test_baud_registers():

@@ -8,7 +8,7 @@ import pytest
 
 from bento_common.diagnostics import ERROR, OK, WARN
 from bento_controller.config import load_arm_config
-from bento_controller.driver.bus import BusSnapshot, ServoState
+from bento_controller.driver.bus_state import BusSnapshot, ServoState
 from bento_controller.driver.diagnostics import ALARM_CLEARING, driver_statuses
 
 ARM = load_arm_config(os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_arm.yaml"))

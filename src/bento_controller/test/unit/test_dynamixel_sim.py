@@ -24,6 +24,7 @@ from bento_common.waiting import wait_for
 dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
+from bento_controller import servo_errors as se  # noqa: E402
 from bento_controller.emulator import protocol as pr  # noqa: E402
 from bento_controller.emulator.dynamixel_sim import DynamixelSim, main  # noqa: E402
 from bento_controller.emulator.faults import parse_fault  # noqa: E402
@@ -119,12 +120,12 @@ def test_p1_read_write_and_torque(p1):
                     "ph.read2ByteTxRx(port, 2, 36)[0] == 2400")
     # Out-of-range values and read-only registers answer with the range error bit.
     comm, error = ph.write2ByteTxRx(port, 2, 32, 1500)
-    assert comm == dxl.COMM_SUCCESS and error & ct.ERROR_RANGE
+    assert comm == dxl.COMM_SUCCESS and error & se.ERROR_RANGE
     comm, error = ph.write2ByteTxRx(port, 2, 36, 100)
-    assert comm == dxl.COMM_SUCCESS and error & ct.ERROR_RANGE
+    assert comm == dxl.COMM_SUCCESS and error & se.ERROR_RANGE
     # A goal outside the angle limits sets the angle-limit bit.
     comm, error = ph.write2ByteTxRx(port, 2, 30, 3000)
-    assert comm == dxl.COMM_SUCCESS and error & ct.ERROR_ANGLE_LIMIT
+    assert comm == dxl.COMM_SUCCESS and error & se.ERROR_ANGLE_LIMIT
 
 
 def test_p1_sync_write_and_bulk_read_of_five_servos(p1):
@@ -203,7 +204,7 @@ def test_p1_checksum_error_bit_for_a_corrupt_instruction(p1):
     port.ser.write(bytes.fromhex("FF FF 01 02 01 FA"))  # ping with a wrong checksum
     port.setPacketTimeoutMillis(2000)  # the reply is due at once; the margin is for a loaded machine
     packet, result = ph.rxPacket(port)
-    assert result == dxl.COMM_SUCCESS and packet[4] & ct.ERROR_CHECKSUM
+    assert result == dxl.COMM_SUCCESS and packet[4] & se.ERROR_CHECKSUM
 
 
 def test_p1_alarm_shutdown_is_visible_in_the_state_block(p1):
@@ -211,7 +212,7 @@ def test_p1_alarm_shutdown_is_visible_in_the_state_block(p1):
     ph.write1ByteTxRx(port, 2, 24, 1)
     sim.inject("alarm", servo_id=2, alarm="overload")
     data, comm, error = ph.readTxRx(port, 2, 34, 10)
-    assert comm == dxl.COMM_SUCCESS and error & ct.ERROR_OVERLOAD
+    assert comm == dxl.COMM_SUCCESS and error & se.ERROR_OVERLOAD
     assert data[0] | (data[1] << 8) == 0  # Torque Limit 0 after the shutdown
     sim.inject("clear_alarm", servo_id=2)
     assert ph.write2ByteTxRx(port, 2, 34, 1023) == (dxl.COMM_SUCCESS, 0)
@@ -287,10 +288,10 @@ def test_p2_four_byte_value_that_needs_byte_stuffing(p2):
 def test_p2_errors_missing_servo_and_broadcast_ping(p2):
     sim, port, ph = p2
     comm, error = ph.write4ByteTxRx(port, 2, 116, 4000)  # outside the position limits
-    assert comm == dxl.COMM_SUCCESS and error == ct.P2_ERROR_DATA_LIMIT
+    assert comm == dxl.COMM_SUCCESS and error == se.P2_ERROR_DATA_LIMIT
     ph.write1ByteTxRx(port, 2, 64, 1)
     comm, error = ph.write1ByteTxRx(port, 2, 9, 0)  # EEPROM with torque on
-    assert comm == dxl.COMM_SUCCESS and error == ct.P2_ERROR_ACCESS
+    assert comm == dxl.COMM_SUCCESS and error == se.P2_ERROR_ACCESS
     sim.inject("missing", servo_id=5)
     found, comm = ph.broadcastPing(port)
     assert comm == dxl.COMM_SUCCESS and sorted(found) == [1, 2, 3, 4]
@@ -306,10 +307,10 @@ def test_p2_alarm_sets_the_alert_bit_and_needs_a_reboot(p2):
     ph.write1ByteTxRx(port, 1, 64, 1)
     sim.inject("alarm", servo_id=1, alarm="overheat")
     value, comm, error = ph.read1ByteTxRx(port, 1, 70)
-    assert comm == dxl.COMM_SUCCESS and error & ct.P2_ERROR_ALERT and value == ct.HW_ERROR_OVERHEATING
+    assert comm == dxl.COMM_SUCCESS and error & se.P2_ERROR_ALERT and value == se.HW_ERROR_OVERHEATING
     assert ph.read1ByteTxRx(port, 1, 64)[0] == 0
     sim.inject("clear_alarm", servo_id=1)
-    assert ph.reboot(port, 1) == (dxl.COMM_SUCCESS, ct.P2_ERROR_ALERT)
+    assert ph.reboot(port, 1) == (dxl.COMM_SUCCESS, se.P2_ERROR_ALERT)
     assert ph.read1ByteTxRx(port, 1, 70) == (0, dxl.COMM_SUCCESS, 0)
 
 

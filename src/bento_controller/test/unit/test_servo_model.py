@@ -5,13 +5,9 @@ from __future__ import annotations
 import pytest
 
 from bento_controller import control_table as ct
-from bento_controller.emulator.servo_model import (
-    ACCESS_DENIED,
-    ACCESS_LIMIT,
-    ACCESS_RANGE,
-    AccessError,
-    SimulatedServo,
-)
+from bento_controller import servo_errors as se
+from bento_controller.emulator.servo_memory import ACCESS_DENIED, ACCESS_LIMIT, ACCESS_RANGE, AccessError
+from bento_controller.emulator.servo_model import SimulatedServo
 
 TICKS_PER_RPM_S = 4096 / 60.0
 
@@ -61,7 +57,7 @@ def test_goal_outside_angle_limits_is_clamped_with_the_angle_limit_bit():
     servo = SimulatedServo("MX-28", min_position=1928, max_position=2800, position=2000)
     servo.set_torque(True)
     servo.set_goal(4000, 0)
-    assert servo.status_error() & ct.ERROR_ANGLE_LIMIT
+    assert servo.status_error() & se.ERROR_ANGLE_LIMIT
     run(servo, 1.0)
     assert servo.present_position == 2800
     servo.set_goal(2500)
@@ -97,7 +93,7 @@ def test_p1_alarm_shutdown_zeroes_torque_limit_until_rewritten():
     servo = SimulatedServo("MX-28", position=2048)
     servo.set_torque(True)
     servo.inject_alarm("overload")
-    assert servo.status_error() & ct.ERROR_OVERLOAD
+    assert servo.status_error() & se.ERROR_OVERLOAD
     assert servo.get("torque_limit") == 0
     servo.set_goal(3000, 100)
     run(servo, 0.2)
@@ -114,7 +110,7 @@ def test_p1_alarm_not_in_shutdown_mask_only_reports():
     servo = SimulatedServo("MX-64", position=2048)
     servo.set_torque(True)
     servo.inject_alarm("voltage")  # Shutdown default 36 = overheat + overload
-    assert servo.status_error() & ct.ERROR_INPUT_VOLTAGE
+    assert servo.status_error() & se.ERROR_INPUT_VOLTAGE
     assert servo.get("torque_limit") == 1023
     assert servo.get("present_voltage") < servo.get("min_voltage_limit")
     servo.clear_alarm()
@@ -126,20 +122,20 @@ def test_injected_overheat_reads_above_the_temperature_limit():
     servo.set_torque(True)
     servo.inject_alarm("overheat")
     assert servo.get("present_temperature") > servo.get("temperature_limit")
-    assert servo.status_error() & ct.ERROR_OVERHEATING and servo.get("torque_limit") == 0
+    assert servo.status_error() & se.ERROR_OVERHEATING and servo.get("torque_limit") == 0
 
 
 def test_p2_shutdown_latches_until_reboot():
     servo = SimulatedServo("MX-64", protocol=2.0, position=2048)
     servo.set_torque(True)
     servo.inject_alarm("overheat")
-    assert servo.get("hardware_error_status") == ct.HW_ERROR_OVERHEATING
+    assert servo.get("hardware_error_status") == se.HW_ERROR_OVERHEATING
     assert not servo.torque_enabled
-    assert servo.status_error() == ct.P2_ERROR_ALERT
+    assert servo.status_error() == se.P2_ERROR_ALERT
     servo.set_torque(True)
     assert not servo.torque_enabled
     servo.clear_alarm()
-    assert servo.status_error() == ct.P2_ERROR_ALERT
+    assert servo.status_error() == se.P2_ERROR_ALERT
     servo.reboot()
     assert servo.status_error() == 0
     servo.set_torque(True)
@@ -153,7 +149,7 @@ def test_sustained_overload_trips_after_overload_time():
     run(servo, 0.5)
     assert servo.status_error() == 0 and servo.load == pytest.approx(1.0)
     run(servo, 0.6)
-    assert servo.status_error() & ct.ERROR_OVERLOAD
+    assert servo.status_error() & se.ERROR_OVERLOAD
     assert servo.get("torque_limit") == 0
 
 

@@ -15,7 +15,8 @@ from typing import Callable
 import dynamixel_sdk as sdk
 
 from bento_controller.config import ArmConfig
-from bento_controller.driver.bus import BusSnapshot, ServoBusDriver, StartupError
+from bento_controller.driver.bus import ServoBusDriver, StartupError
+from bento_controller.driver.bus_state import BusSnapshot
 
 LOG = logging.getLogger("bento_controller.driver")
 

@@ -24,95 +24,20 @@ import dynamixel_sdk as sdk
 
 from bento_controller import control_table as ct
 from bento_controller.config import ArmConfig
+from bento_controller.driver import startup
+from bento_controller.driver.bus_state import BusSnapshot, ServoState
 from bento_controller.driver.commands import CommandState
-from bento_controller.driver.servo_link import P1_ALARM_BITS, PORT_ERRORS, ServoLink, StartupError, StateReply
-from bento_controller.units import load_fraction, rad_s_per_unit, ticks_to_rad, units_to_speed
+from bento_controller.driver.cycle_timing import PublishSchedule, RateMeter
+from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink, StartupError, StateReply
+from bento_controller.units import rad_s_per_unit
 
 LOG = logging.getLogger("bento_controller.driver.bus")
 
-# A servo is declared missing only after it has not answered for this long [s].
-_PING_WINDOW_S = 1.0
 _REQUEST_TIMEOUT_S = 5.0
 _REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
 # StartupError is part of this module's interface: the node catches it from here.
-__all__ = ["BusSnapshot", "PublishSchedule", "ServoBusDriver", "ServoState", "StartupError"]
-
-
-class PublishSchedule:
-    """Which bus cycles publish: those scheduled once a publish period has passed.
-
-    Kept on the times the loop scheduled its cycles for (not when they actually woke up), so an
-    on-time loop publishes exactly every loop_rate/publish_rate-th cycle however late one of them
-    wakes, and a loop slowed down by reply timeouts (which reschedules from "now") still publishes
-    at the publish rate as far as its cycles allow; counting cycles would divide the rate too.
-    """
-
-    def __init__(self, period: float, loop_period: float):
-        self.period = period
-        self._early = 0.5 * loop_period  # rounding of the scheduled times: never a whole cycle early
-        self._next = float("-inf")
-
-    def due(self, scheduled: float) -> bool:
-        if scheduled + self._early < self._next:
-            return False
-        self._next += self.period
-        if self._next <= scheduled:  # fell behind (a stall): restart the schedule, no burst
-            self._next = scheduled + self.period
-        return True
-
-
-@dataclass
-class ServoState:
-    """One servo as last read, in raw and joint units."""
-
-    name: str
-    id: int
-    model_number: int = 0
-    position: int | None = None  # [ticks]
-    speed: int = 0  # [raw, signed]
-    load: float = 0.0  # [fraction, joint direction]
-    voltage: float = 0.0  # [V]
-    temperature: float = 0.0  # [degC]
-    error: int = 0  # P1 status error bits; P2 Hardware Error Status
-    torque_limit: int = ct.P1_MAX_TORQUE_LIMIT
-    torque_enabled: bool = False
-    moving: bool = False
-    goal_position: int | None = None
-    goal_speed: int = 0
-    angle: float = 0.0  # [rad]
-    velocity: float = 0.0  # [rad/s]
-    alarm: bool = False
-    alarm_reasons: tuple[str, ...] = ()
-    stale: bool = True
-    timeouts: int = 0
-    corrupt: int = 0
-    reached: bool = False
-    mode: str = "HOLD"
-    alert: bool = False  # Protocol 2.0 status alert bit: Hardware Error Status has the reason
-
-    @property
-    def comm_errors(self) -> int:
-        return self.timeouts + self.corrupt
-
-
-@dataclass
-class BusSnapshot:
-    """Everything the node publishes, copied out of the bus thread in one piece."""
-
-    stamp: float  # wall-clock time of the state read [s since the epoch]
-    servos: list[ServoState]
-    connected: bool
-    loop_rate: float  # measured full cycles per second
-    cycles: int
-    reconnects: int
-    rejected: int
-    last_rejection: str
-    watchdog_expiries: int
-    port: str
-    protocol: float
-    shutdown: str
-    last_error: str = ""
+__all__ = ["ServoBusDriver", "StartupError"]
 
 
 @dataclass
@@ -140,7 +65,7 @@ class ServoBusDriver:
         self.reconnects = 0
         self.cycles = 0
         self.last_error = ""
-        self._rate_window: collections.deque[float] = collections.deque()
+        self._rate = RateMeter()
         self._pending_since: float | None = None
         # Command-to-bus latency samples [s]: from submit() to the sync write carrying it.
         self.latencies: collections.deque[float] = collections.deque(maxlen=_LATENCY_SAMPLES)
@@ -152,11 +77,9 @@ class ServoBusDriver:
         self.protocol = arm.bus.protocol
         self.link = ServoLink(arm, self._port_factory, self._clock)
         self.tables = self.link.tables
-        reference = self.tables[0]
-        self.speed_unit = rad_s_per_unit(reference)
-        max_units = ct.P1_MAX_MOVING_SPEED if self.protocol == ct.PROTOCOL_1 else \
-            int(reference["velocity_limit"].default or ct.P1_MAX_MOVING_SPEED)
-        self.commands = CommandState(arm, self.speed_unit, max_units, arm.bus.watchdog_timeout)
+        self.speed_unit = rad_s_per_unit(self.tables[0])
+        self.commands = CommandState(arm, self.speed_unit, self.tables[0].goal_speed_limit,
+                                     arm.bus.watchdog_timeout)
         self.servos = [ServoState(name=j.name, id=j.id) for j in arm.joints]
         self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
         self._period = 1.0 / arm.bus.loop_rate
@@ -191,27 +114,11 @@ class ServoBusDriver:
 
         Raises StartupError naming the joint for a missing servo or a wrong model.
         """
-        deadline = self._clock() + timeout
-        backoff = self.arm.bus.reconnect_backoff[0]
-        waited = False
-        while True:
-            try:
-                self.link.open()
-                break
-            except PORT_ERRORS as exc:
-                if self._clock() + backoff > deadline:
-                    raise StartupError(f"cannot open {self.arm.bus.port}: {exc} (is the adapter plugged in "
-                                       "and its udev rule installed? another device: port:=...)") from exc
-                # Normal while an emulator or a freshly plugged adapter comes up: say it once.
-                (LOG.debug if waited else LOG.info)("waiting up to %.0f s for %s: %s", timeout,
-                                                    self.arm.bus.port, exc)
-                waited = True
-                time.sleep(backoff)
-                backoff = min(2 * backoff, self.arm.bus.reconnect_backoff[1])
+        startup.open_port(self.link, timeout, self._clock)
         try:
             with self.lock:
-                self._check_servos(strict=True)
-                self._configure_servos()
+                startup.check_servos(self.link, self.servos, self._clock, strict=True)
+                startup.configure_servos(self.link, self.servos, self._max_torque)
                 self._torque_wanted = any(s.torque_enabled for s in self.servos)
                 self._read_state()
                 self.commands.hold(self._present())
@@ -350,19 +257,14 @@ class ServoBusDriver:
         self._update_alarms()
         self._write_goals()
         self.cycles += 1
-        now = self._clock()
-        self._rate_window.append(now)
-        while self._rate_window and now - self._rate_window[0] > 1.0:
-            self._rate_window.popleft()
+        self._rate.tick(self._clock())
         if self._on_publish is not None and self._publishing.due(scheduled):
             self._on_publish(self._snapshot(time.time()))
 
     @property
     def loop_rate(self) -> float:
-        window = self._rate_window
-        if len(window) < 2:
-            return 0.0
-        return (len(window) - 1) / max(window[-1] - window[0], 1e-9)
+        """Full cycles per second over the last second."""
+        return self._rate.rate
 
     def _snapshot(self, stamp: float) -> BusSnapshot:
         for index, servo in enumerate(self.servos):
@@ -399,7 +301,7 @@ class ServoBusDriver:
             try:
                 with self.lock:
                     self.link.open()
-                    self._check_servos(strict=False)
+                    startup.check_servos(self.link, self.servos, self._clock, strict=False)
                     self._read_state()
                     self.commands.hold(self._present())
                     self.connected = True
@@ -424,67 +326,6 @@ class ServoBusDriver:
             backoff = min(2.0 * backoff, high)
 
     # -- start-up checks -----------------------------------------------------------------------
-    def _check_servos(self, strict: bool) -> None:
-        problems = []
-        for index, (joint, table, servo) in enumerate(zip(self.arm.joints, self.tables, self.servos)):
-            # Reading Model Number is the SDK's ping without its unchecked second reply.
-            deadline = self._clock() + _PING_WINDOW_S
-            while True:
-                model, result = self.link.read(index, "model_number")
-                if model is not None or self._clock() > deadline:
-                    break
-            if model is None:
-                problems.append(f"joint '{joint.name}' (id {joint.id}): no reply to ping "
-                                f"({self.link.result_text(result)})")
-                continue
-            servo.model_number = model
-            if model != table.model_number:
-                try:
-                    found = ct.table_for_model_number(model)
-                    reported = f"{found.model} on Protocol {found.protocol:.1f}"
-                except ValueError:
-                    reported = "an unknown model"
-                problems.append(f"joint '{joint.name}' (id {joint.id}): configured {joint.model} "
-                                f"(model number {table.model_number}) but the servo reports {model} "
-                                f"({reported})")
-        if problems and strict:
-            raise StartupError("servo check failed:\n  " + "\n  ".join(problems))
-        for problem in problems:
-            LOG.warning(problem)
-
-    def _configure_servos(self) -> None:
-        """Torque state, Max Torque, angle-limit sanity and the optional Return Delay Time."""
-        delay = self.arm.bus.return_delay_us
-        for index, joint in enumerate(self.arm.joints):
-            enabled = self.link.read_register(index, "torque_enable")
-            self.servos[index].torque_enabled = bool(enabled)
-            if self.protocol == ct.PROTOCOL_1:
-                max_torque = self.link.read_register(index, "max_torque")
-                if max_torque:
-                    self._max_torque[index] = max_torque
-            low = self.link.read_register(index, "min_position_limit")
-            high = self.link.read_register(index, "max_position_limit")
-            if low is not None and high is not None and (joint.min < low or joint.max > high):
-                LOG.warning("joint '%s' (id %d): configured limits %d-%d exceed the servo's own %d-%d; "
-                            "goals outside them raise the angle-limit alarm", joint.name, joint.id,
-                            joint.min, joint.max, low, high)
-            if delay is None:
-                continue
-            units = int(delay / (ct.RETURN_DELAY_UNIT_S * 1e6))
-            current = self.link.read_register(index, "return_delay_time")
-            if current == units:
-                continue
-            if self.protocol == ct.PROTOCOL_2 and enabled:
-                LOG.warning("joint '%s': Return Delay Time left at %s units (an EEPROM write on "
-                            "Protocol 2.0 needs torque off)", joint.name, current)
-                continue
-            ok, message = self.link.write_register(index, "return_delay_time", units)
-            if ok:
-                LOG.info("joint '%s': Return Delay Time %s -> %d us", joint.name,
-                         "?" if current is None else int(current * ct.RETURN_DELAY_UNIT_S * 1e6), delay)
-            else:
-                LOG.warning(message)
-
     # -- torque --------------------------------------------------------------------------------
     def _torque_on(self) -> tuple[bool, str]:
         """Safe torque-on: goal = present position at a slow speed first, then Torque Enable."""
@@ -550,44 +391,13 @@ class ServoBusDriver:
     def _read_state(self) -> None:
         """One state read for every servo; each reply is decoded, each missing one counted."""
         replies: list[StateReply] = self.link.read_state()
-        for index, reply in enumerate(replies):
+        for servo, table, joint, reply in zip(self.servos, self.tables, self.arm.joints, replies):
             if reply.block is None:
-                self._mark_failed(index, corrupt=reply.corrupt)
+                servo.mark_failed(corrupt=reply.corrupt)
             else:
-                self._decode(index, reply.block, reply.error)
+                servo.decode(table, joint, reply.block, reply.error, self.speed_unit)
         if self.protocol == ct.PROTOCOL_2:
             self._read_hardware_errors()
-
-    def _mark_failed(self, index: int, corrupt: bool) -> None:
-        servo = self.servos[index]
-        servo.stale = True
-        if corrupt:
-            servo.corrupt += 1
-        else:
-            servo.timeouts += 1
-
-    def _decode(self, index: int, block: bytes, status_error: int) -> None:
-        table, joint, servo = self.tables[index], self.arm.joints[index], self.servos[index]
-        raw = table.decode_state(block)
-        servo.position = raw["present_position"] & 0xFFFF if self.protocol == ct.PROTOCOL_1 else \
-            ct.to_signed(raw["present_position"], 32)
-        servo.speed = table.decode_speed(raw["present_speed"])
-        servo.load = load_fraction(table, raw["present_load"], joint.direction)
-        servo.voltage = raw["present_voltage"] * ct.VOLTAGE_UNIT_V
-        servo.temperature = float(raw["present_temperature"])
-        servo.angle = ticks_to_rad(servo.position, joint.direction, joint.offset)
-        servo.velocity = units_to_speed(servo.speed, self.speed_unit, joint.direction)
-        if self.protocol == ct.PROTOCOL_1:
-            servo.torque_limit = raw["torque_limit"]
-            servo.error = status_error
-            servo.moving = servo.speed != 0
-        else:
-            servo.moving = bool(raw["moving"])
-            if not status_error & ct.P2_ERROR_ALERT:
-                servo.error = 0
-            servo.torque_limit = 0 if status_error & ct.P2_ERROR_ALERT else ct.P1_MAX_TORQUE_LIMIT
-            servo.alert = bool(status_error & ct.P2_ERROR_ALERT)
-        servo.stale = False
 
     def _read_hardware_errors(self) -> None:
         """Protocol 2.0 alert: the reason, and whether the alarm shutdown switched torque off."""
@@ -604,14 +414,7 @@ class ServoBusDriver:
         for index, servo in enumerate(self.servos):
             if servo.stale:
                 continue
-            if self.protocol == ct.PROTOCOL_1:
-                reasons = ct.describe_p1_error(servo.error & P1_ALARM_BITS)
-                if servo.torque_limit == 0:
-                    reasons.append("alarm shutdown (Torque Limit 0)")
-            else:
-                reasons = ct.describe_hardware_error(servo.error)
-                if servo.alert and not reasons:
-                    reasons = ["hardware alert"]
+            reasons = servo.alarm_causes(self.protocol)
             if reasons and not servo.alarm:
                 LOG.error("joint '%s' (id %d) alarm: %s; it is held and takes no commands until the servo "
                           "reports clear (after an alarm shutdown: remove the cause, then torque on)",

@@ -9,9 +9,9 @@ only converts these statuses to a ``DiagnosticArray``.
 from __future__ import annotations
 
 from bento_common.diagnostics import ERROR, OK, WARN, Status
-from bento_controller import control_table
+from bento_controller import control_table, servo_errors
 from bento_controller.config import ArmConfig
-from bento_controller.driver.bus import BusSnapshot, ServoState
+from bento_controller.driver.bus_state import BusSnapshot, ServoState
 
 PREFIX = "bento_controller: "
 # How a latched joint comes back, in every alarm report (the servo keeps a shutdown until told).
@@ -43,8 +43,8 @@ def bus_level(snap: BusSnapshot, arm: ArmConfig) -> tuple[int, str]:
 
 def error_names(protocol: float, error: int) -> str:
     if protocol == control_table.PROTOCOL_1:
-        return ", ".join(control_table.describe_p1_error(error)) or "none"
-    return ", ".join(control_table.describe_hardware_error(error)) or "none"
+        return ", ".join(servo_errors.describe_p1_error(error)) or "none"
+    return ", ".join(servo_errors.describe_hardware_error(error)) or "none"
 
 
 def bus_status(snap: BusSnapshot, arm: ArmConfig) -> Status:

@@ -30,13 +30,13 @@ from serial import SerialException
 
 from bento_controller import control_table as ct
 from bento_controller.config import ArmConfig
+from bento_controller.servo_errors import P1_ALARM_BITS, P2_ERROR_CODE_MASK
 
 # Status packet layout as the SDK returns it: (ID index, error byte index, first data byte, overhead).
 _STATUS_LAYOUT = {
     ct.PROTOCOL_1: (sdk_p1.PKT_ID, sdk_p1.PKT_ERROR, sdk_p1.PKT_PARAMETER0, sdk_p1.PKT_PARAMETER0 + 1),
     ct.PROTOCOL_2: (sdk_p2.PKT_ID, sdk_p2.PKT_ERROR, sdk_p2.PKT_PARAMETER0 + 1, sdk_p2.PKT_PARAMETER0 + 3),
 }
-P1_ALARM_BITS = ct.ERROR_INPUT_VOLTAGE | ct.ERROR_ANGLE_LIMIT | ct.ERROR_OVERHEATING | ct.ERROR_OVERLOAD
 # The SDK's own reply timeout: two USB latency periods plus 2 ms, on top of the wire time.
 _SDK_TIMEOUT_MARGIN_S = (2.0 * sdk.port_handler.LATENCY_TIMER + 2.0) / 1000.0
 _ATTEMPTS = 3
@@ -154,7 +154,7 @@ class ServoLink:
         if result != sdk.COMM_SUCCESS:
             return False, f"joint '{joint.name}': writing {name} failed ({self.result_text(result)})"
         # Alarm bits ride along on every status packet; only instruction errors mean "refused".
-        refused = error & ct.P2_ERROR_CODE_MASK if self.protocol == ct.PROTOCOL_2 else error & ~P1_ALARM_BITS
+        refused = error & P2_ERROR_CODE_MASK if self.protocol == ct.PROTOCOL_2 else error & ~P1_ALARM_BITS
         if refused:
             return False, f"joint '{joint.name}': writing {name} refused ({self.ph.getRxPacketError(error)})"
         return True, ""

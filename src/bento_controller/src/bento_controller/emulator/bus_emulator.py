@@ -15,8 +15,11 @@ from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
 from bento_controller.config import load_arm_config
-from bento_controller.control_table import (
-    BROADCAST_ID,
+from bento_controller.control_table import BROADCAST_ID, PROTOCOL_1, normalize_protocol
+from bento_controller.emulator import protocol as pr
+from bento_controller.emulator.servo_memory import ACCESS_DENIED, ACCESS_LIMIT, AccessError
+from bento_controller.emulator.servo_model import SimulatedServo
+from bento_controller.servo_errors import (
     ERROR_CHECKSUM,
     ERROR_INSTRUCTION,
     ERROR_RANGE,
@@ -26,11 +29,7 @@ from bento_controller.control_table import (
     P2_ERROR_DATA_LIMIT,
     P2_ERROR_DATA_RANGE,
     P2_ERROR_INSTRUCTION,
-    PROTOCOL_1,
-    normalize_protocol,
 )
-from bento_controller.emulator import protocol as pr
-from bento_controller.emulator.servo_model import ACCESS_DENIED, ACCESS_LIMIT, AccessError, SimulatedServo
 
 MAX_READ_REPLY = 240  # longest data a refused read is padded to (fits both protocols' status packets)
 STATUS_RETURN_PING_ONLY = 0

@@ -42,10 +42,10 @@ import tty
 from collections import deque
 from typing import Any, Callable, Sequence, TypeVar
 
-from bento_controller.control_table import ALARMS
 from bento_controller.emulator import protocol as pr
 from bento_controller.emulator.bus_emulator import EmulatedServoBus
 from bento_controller.emulator.faults import FAULTS, parse_fault
+from bento_controller.servo_errors import ALARMS
 
 LOG = logging.getLogger(__name__)
 

@@ -27,31 +27,33 @@ import math
 from typing import Iterable
 
 from bento_controller.control_table import (
-    ALARMS,
     CENTER_TICK,
-    ERROR_ANGLE_LIMIT,
-    ERROR_INPUT_VOLTAGE,
-    ERROR_OVERHEATING,
-    ERROR_OVERLOAD,
-    HW_ERROR_INPUT_VOLTAGE,
-    HW_ERROR_OVERHEATING,
-    HW_ERROR_OVERLOAD,
     LOAD_UNIT_FRACTION,
     MAX_TICK,
     MIN_TICK,
-    P1_MAX_MOVING_SPEED,
     P1_MAX_TORQUE_LIMIT,
     P1_SIGN_BIT,
-    P2_ERROR_ALERT,
     PROTOCOL_1,
     TICKS_PER_REV,
     ControlTable,
-    Register,
     baud_from_register,
     baud_to_register,
     encode_p1_signed,
     get_table,
-    to_signed,
+)
+from bento_controller.emulator.servo_memory import (
+    P2_EXTENDED_POSITION_MODE,
+    P2_VELOCITY_MODE,
+    ControlMemory,
+    pack,
+)
+from bento_controller.servo_errors import (
+    ALARMS,
+    ERROR_ANGLE_LIMIT,
+    ERROR_INPUT_VOLTAGE,
+    ERROR_OVERHEATING,
+    ERROR_OVERLOAD,
+    P2_ERROR_ALERT,
 )
 
 # Plant-model constants (not e-manual facts: chosen so readings look like a lightly loaded arm).
@@ -62,23 +64,6 @@ AMBIENT_TEMPERATURE_C = 30.0
 FULL_LOAD_HEATING_C = 60.0  # equilibrium rise above ambient at 100 % load
 THERMAL_TIME_CONSTANT_S = 120.0
 SUPPLY_VOLTAGE_V = 12.0
-P2_POSITION_MODE = 3
-P2_EXTENDED_POSITION_MODE = 4
-P2_VELOCITY_MODE = 1
-P2_MAX_VELOCITY_VALUE = 1023
-
-# Access failures the bus layer turns into Protocol 1.0 error bits or Protocol 2.0 error codes.
-ACCESS_RANGE = "range"  # a value or address outside what the register accepts
-ACCESS_DENIED = "access"  # read-only register, or EEPROM written with torque on (2.0)
-ACCESS_LIMIT = "limit"  # a value outside a configured limit (2.0 Goal Position vs position limits)
-
-
-class AccessError(Exception):
-    """A read or write the servo refuses; ``kind`` is one of the ACCESS_* constants."""
-
-    def __init__(self, kind: str, message: str):
-        super().__init__(message)
-        self.kind = kind
 
 
 class SimulatedServo:
@@ -107,12 +92,9 @@ class SimulatedServo:
         self.model = self.table.model
         if not MIN_TICK <= min_position <= max_position <= MAX_TICK:
             raise ValueError(f"position limits {min_position}..{max_position} are not inside 0..4095")
-        self.memory = bytearray(self.table.size)
-        # name -> (address, end, sign bits or 0): the hot path of advance() reads registers by name.
-        self._layout = {
-            name: (reg.address, reg.end, 8 * reg.size if reg.signed else 0)
-            for name, reg in self.table.registers.items()
-        }
+        self.registers = ControlMemory(self.table)
+        self.memory = self.registers.data
+        self._get, self._set = self.registers.get, self.registers.set
         self.ambient_temperature = float(ambient_temperature)
         self.nominal_voltage = float(supply_voltage)
         self.supply_voltage = float(supply_voltage)
@@ -125,7 +107,7 @@ class SimulatedServo:
         self._tick_ms = 0.0
         self._speed_raw = 0.0
         self._load = 0.0
-        self._reset_memory()
+        self.registers.reset()
         self._set("id", servo_id)
         self._set("min_position_limit", min_position)
         self._set("max_position_limit", max_position)
@@ -185,10 +167,10 @@ class SimulatedServo:
     def set_goal(self, position: int, speed: int | None = None) -> None:
         """Goal Position [ticks] and, if given, goal speed [Moving Speed / Profile Velocity units]."""
         reg = self.table["goal_position"]
-        self.write(reg.address, _pack(reg, int(position)))
+        self.write(reg.address, pack(reg, int(position)))
         if speed is not None:
             reg = self.table["goal_speed"]
-            self.write(reg.address, _pack(reg, int(speed)))
+            self.write(reg.address, pack(reg, int(speed)))
 
     def advance(self, dt: float) -> None:
         """Move the simulated servo ``dt`` seconds forward (ValueError for a negative or non-finite dt)."""
@@ -259,7 +241,7 @@ class SimulatedServo:
     def reboot(self) -> None:
         """Protocol 2.0 REBOOT: RAM back to its defaults, hardware errors cleared, torque off."""
         eeprom = bytes(self.memory)
-        self._reset_memory()
+        self.registers.reset()
         for reg in self.table.registers.values():
             if reg.eeprom:
                 self.memory[reg.address : reg.end] = eeprom[reg.address : reg.end]
@@ -271,30 +253,12 @@ class SimulatedServo:
     # ------------------------------------------------------------------ bus API
     def read(self, address: int, length: int) -> bytes:
         """Control-table bytes [address, address+length)."""
-        if length < 0 or address < 0 or address + length > self.table.size:
-            raise AccessError(ACCESS_RANGE, f"read {address}+{length} is outside the control table")
-        return bytes(self.memory[address : address + length])
+        return self.registers.read(address, length)
 
     def write(self, address: int, data: bytes) -> None:
         """Write bytes as one WRITE instruction would: all checked first, then applied together."""
-        end = address + len(data)
-        if address < 0 or end > self.table.size or not data:
-            raise AccessError(ACCESS_RANGE, f"write {address}+{len(data)} is outside the control table")
-        touched = self._registers_in(address, end)
-        torque_on = self.torque_enabled
-        for reg in touched:
-            if not reg.writable:
-                raise AccessError(ACCESS_DENIED, f"{reg.name} is read-only")
-            if reg.eeprom and torque_on and self.protocol != PROTOCOL_1:
-                raise AccessError(ACCESS_DENIED, f"{reg.name} is EEPROM and torque is on")
-        staged = bytearray(self.memory)
-        staged[address:end] = data
-        for reg in touched:
-            value = int.from_bytes(bytes(staged[reg.address : reg.end]), "little")
-            if reg.signed:
-                value = to_signed(value, 8 * reg.size)
-            self._validate(reg, value, staged)
-        previous_torque = torque_on
+        previous_torque = self.torque_enabled
+        staged = self.registers.staged(address, data, previous_torque)
         if self.protocol != PROTOCOL_1 and self._get("hardware_error_status"):
             # After a shutdown only a reboot turns torque back on.
             te = self.table["torque_enable"]
@@ -319,86 +283,6 @@ class SimulatedServo:
         return self._get(name)
 
     # ------------------------------------------------------------------ internals
-    def _reset_memory(self) -> None:
-        self.memory[:] = bytes(len(self.memory))
-        for reg in self.table.registers.values():
-            if reg.default is not None:
-                self.memory[reg.address : reg.end] = _pack(reg, reg.default)
-        self._set("firmware_version", self.table.firmware_version)
-        if self.protocol == PROTOCOL_1:
-            self._set("torque_limit", self._get("max_torque"))
-
-    def _get(self, name: str) -> int:
-        try:
-            address, end, bits = self._layout[name]
-        except KeyError:
-            self.table[name]  # raises the table's KeyError naming model and protocol
-            raise
-        value = int.from_bytes(self.memory[address:end], "little")
-        return to_signed(value, bits) if bits else value
-
-    def _set(self, name: str, value: int) -> None:
-        address, end, _ = self._layout[name]
-        self.memory[address:end] = (int(value) & ((1 << (8 * (end - address))) - 1)).to_bytes(
-            end - address, "little"
-        )
-
-    def _registers_in(self, start: int, end: int) -> list[Register]:
-        seen = {}
-        for reg in self.table.registers.values():
-            if reg.address < end and reg.end > start:
-                seen[reg.address] = reg
-        return [seen[a] for a in sorted(seen)]
-
-    def _validate(self, reg: Register, value: int, staged: bytearray) -> None:
-        name = reg.name
-        limit = None
-        if self.protocol == PROTOCOL_1:
-            wheel = (
-                self._read_from(staged, "cw_angle_limit") == 0 == self._read_from(staged, "ccw_angle_limit")
-            )
-            limit = {
-                "goal_position": MAX_TICK,
-                "moving_speed": 2047 if wheel else P1_MAX_MOVING_SPEED,
-                "torque_limit": P1_MAX_TORQUE_LIMIT,
-                "max_torque": P1_MAX_TORQUE_LIMIT,
-                "cw_angle_limit": MAX_TICK,
-                "ccw_angle_limit": MAX_TICK,
-                "torque_enable": 1,
-                "led": 1,
-                "id": 253,
-                "return_delay_time": 254,
-                "status_return_level": 2,
-            }.get(name)
-        else:
-            limit = {
-                "torque_enable": 1,
-                "led": 1,
-                "id": 252,
-                "return_delay_time": 254,
-                "status_return_level": 2,
-                "max_position_limit": MAX_TICK,
-                "min_position_limit": MAX_TICK,
-                "profile_velocity": 32767,
-                "velocity_limit": P2_MAX_VELOCITY_VALUE,
-            }.get(name)
-            if name == "goal_position" and self._read_from(staged, "operating_mode") == P2_POSITION_MODE:
-                lo = self._read_from(staged, "min_position_limit")
-                hi = self._read_from(staged, "max_position_limit")
-                if not lo <= value <= hi:
-                    raise AccessError(ACCESS_LIMIT, f"goal position {value} is outside {lo}..{hi}")
-            if name == "goal_velocity":
-                vmax = self._read_from(staged, "velocity_limit")
-                if abs(value) > vmax:
-                    raise AccessError(ACCESS_LIMIT, f"goal velocity {value} is above the limit {vmax}")
-        if limit is not None and not 0 <= value <= limit:
-            raise AccessError(ACCESS_RANGE, f"{name} {value} is outside 0..{limit}")
-
-    def _read_from(self, memory: bytearray, name: str) -> int:
-        reg = self.table[name]
-        value = int.from_bytes(bytes(memory[reg.address : reg.end]), "little")
-        return to_signed(value, 8 * reg.size) if reg.signed else value
-
     def _voltage_limits(self) -> tuple[float, float]:
         return (self._get("min_voltage_limit") * 0.1, self._get("max_voltage_limit") * 0.1)
 
@@ -531,24 +415,14 @@ class SimulatedServo:
             self._set("velocity_trajectory", speed if moving else 0)
 
 
-def _pack(reg: Register, value: int) -> bytes:
-    return (value & ((1 << (8 * reg.size)) - 1)).to_bytes(reg.size, "little")
-
-
 def _rpm_to_ticks(rpm: float) -> float:
     return rpm * TICKS_PER_REV / 60.0
 
 
-_P1_TO_HW = (
-    (ERROR_INPUT_VOLTAGE, HW_ERROR_INPUT_VOLTAGE),
-    (ERROR_OVERHEATING, HW_ERROR_OVERHEATING),
-    (ERROR_OVERLOAD, HW_ERROR_OVERLOAD),
-)
-
-
 def _p1_to_hw(bits: int) -> int:
+    """The Hardware Error Status bits of the conditions set in a Protocol 1.0 error byte."""
     out = 0
-    for p1, hw in _P1_TO_HW:
+    for p1, hw in ALARMS.values():
         if bits & p1:
             out |= hw
     return out

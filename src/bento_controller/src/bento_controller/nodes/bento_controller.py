@@ -30,7 +30,8 @@ from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
 from bento_controller.config import ArmConfig, node_arm_config
 from bento_controller.driver.arm_driver import ArmDriver
-from bento_controller.driver.bus import BusSnapshot, StartupError
+from bento_controller.driver.bus import StartupError
+from bento_controller.driver.bus_state import BusSnapshot
 from bento_controller.driver.commands import CommandRejectedError
 from bento_controller.driver.diagnostics import driver_statuses
 from bento_controller.exit_status import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED
