@@ -9,7 +9,7 @@ import sys
 
 import yaml
 
-from bento_controller.check_config import main
+from bento_controller.cli.check_config import main
 from bento_controller.exit_status import EXIT_BAD_CONFIG
 
 PACKAGE = os.path.join(os.path.dirname(__file__), "..", "..")

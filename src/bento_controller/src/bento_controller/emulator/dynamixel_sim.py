@@ -8,15 +8,13 @@ Start it with an arm configuration and point the driver (or any Dynamixel tool) 
     sim.inject("alarm", servo_id=2, alarm="overload")
     sim.stop()
 
-or from a shell: ``python -m bento_controller.emulator.dynamixel_sim --config config/bento_arm.yaml``.
+or from a shell: ``rosrun bento_controller dynamixel_sim_cli --config config/bento_arm.yaml``
+(:mod:`bento_controller.cli.dynamixel_sim`).
 
-Wire time. A pseudo-terminal moves bytes instantly, so the emulator holds the replies back until
-the moment they would have finished arriving on a real half-duplex bus: the instruction's bytes,
-then per replying servo its Return Delay Time and its status packet, at 10 bits per byte at the
-configured baud rate, each transfer starting when the bus is free. The replies to one instruction
-are written together when the last one is complete. Sync write + bulk read of five
-servos at 1 Mbps therefore takes the ~1.4 ms it takes on the wire, not the ~0.2 ms of the pty.
-USB adapter latency is not modelled (add it with the ``latency`` fault).
+Wire time. Replies are held back until they would have finished arriving on a real half-duplex
+bus (:mod:`bento_controller.emulator.wire_time`): sync write + bulk read of five servos at 1 Mbps
+takes the ~1.4 ms it takes on the wire, not the ~0.2 ms of the pty. USB adapter latency is not
+modelled (add it with the ``latency`` fault).
 
 Faults: ``missing`` (a servo stops answering), ``alarm`` (overload, overheat, voltage, angle, ...),
 ``drop`` and ``corrupt`` (the next replies are lost or fail their checksum), ``latency`` (extra
@@ -27,62 +25,37 @@ reappear delay a fresh pty shows up behind the same link). ``clear`` undoes them
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import ctypes
 import errno
 import logging
 import os
 import select
-import signal
 import sys
 import threading
 import time
-import tty
-from collections import deque
-from typing import Any, Callable, Sequence, TypeVar
+from typing import Any, Callable, Sequence
 
 from bento_controller.emulator import protocol as pr
 from bento_controller.emulator.bus_emulator import EmulatedServoBus
-from bento_controller.emulator.faults import FAULTS, parse_fault
-from bento_controller.servo_errors import ALARMS
+from bento_controller.emulator.faults import apply_bus_fault
+from bento_controller.emulator.pty_port import (
+    EmulatedPort,
+    close_quietly,
+    make_link,
+    open_raw_pty,
+    remove_link,
+)
+from bento_controller.emulator.wire_time import ReplySchedule
 
 LOG = logging.getLogger(__name__)
 
-BITS_PER_BYTE = 10  # start + 8 data + stop
 ADVANCE_PERIOD_S = 0.002  # moving servos are moved forward at least this often
 IDLE_PERIOD_S = 0.02  # and resting ones (temperature, realtime tick) at least this often
 DISPATCH_ADVANCE_S = 0.001  # state older than this is brought up to date before answering
 IDLE_RESYNC_S = 0.003  # held bytes this old with no new input are rescanned as garbage
 PR_SET_TIMERSLACK = 29  # prctl option (linux/prctl.h)
 TIMER_SLACK_NS = 1000
-
-
-_Port = TypeVar("_Port", bound="EmulatedPort")
-
-
-class EmulatedPort:
-    """What the thread and the process forms of the emulator share: the path a client opens, and
-    ``with`` use. Subclasses set ``link`` and ``slave_path`` and define ``start``/``stop``."""
-
-    link: str | None
-    slave_path: str | None
-
-    @property
-    def port(self) -> str:
-        """The path a client opens: the link if there is one, else the pty's own name."""
-        if self.link:
-            return self.link
-        if self.slave_path is None:
-            raise RuntimeError("the emulator is not started")
-        return self.slave_path
-
-    def __enter__(self: _Port) -> _Port:
-        self.start()  # type: ignore[attr-defined]
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()  # type: ignore[attr-defined]
 
 
 class DynamixelSim(EmulatedPort):
@@ -101,9 +74,8 @@ class DynamixelSim(EmulatedPort):
         self.slave_path: str | None = None
         self.vanished = False
         self.stats = {"packets": 0, "replies": 0, "bytes_in": 0, "bytes_out": 0, "resyncs": 0, "reopens": 0}
-        # How late replies left against their modelled wire time (scheduling, load) [s].
-        # longest_gap_s: the longest the serving thread went without running (descheduled) [s].
-        self.lateness = {"count": 0, "total_s": 0.0, "max_s": 0.0, "longest_gap_s": 0.0}
+        self.replies = ReplySchedule()
+        self.lateness = self.replies.lateness
         self._last_loop = 0.0
         self._master: int | None = None
         self._slave: int | None = None
@@ -111,8 +83,6 @@ class DynamixelSim(EmulatedPort):
         self._thread: threading.Thread | None = None
         self._running = False
         self._parser = pr.PacketParser(bus.protocol)
-        self._outbox: deque[tuple[float, bytes]] = deque()
-        self._bus_free_at = 0.0
         self._last_advance = 0.0
         self._last_rx = 0.0
         self._reappear_at: float | None = None
@@ -124,13 +94,12 @@ class DynamixelSim(EmulatedPort):
         cls,
         config: Any,
         link: str | None = None,
-        protocol: object | None = None,
-        return_delay_us: int | None = None,
         wire_time: bool = True,
+        **servos: Any,
     ) -> DynamixelSim:
-        """Servos for every joint of an arm configuration (path, mapping or ``ArmConfig``)."""
-        bus = EmulatedServoBus.from_arm_config(config, protocol=protocol, return_delay_us=return_delay_us)
-        return cls(bus, link=link, wire_time=wire_time)
+        """Servos for every joint of an arm configuration (path, mapping or ``ArmConfig``); ``servos``
+        are :meth:`EmulatedServoBus.from_arm_config`'s ``protocol`` and ``return_delay_us``."""
+        return cls(EmulatedServoBus.from_arm_config(config, **servos), link=link, wire_time=wire_time)
 
     # ------------------------------------------------------------------ lifecycle
     def wait_until_quiet(self, quiet_s: float, timeout_s: float) -> bool:
@@ -166,7 +135,7 @@ class DynamixelSim(EmulatedPort):
             self._open_pty()
             now = time.monotonic()
             self._last_advance = now
-            self._bus_free_at = now
+            self.replies.reset(now)
             self._running = True
         self._thread = threading.Thread(target=self._serve, name="dynamixel_sim", daemon=True)
         self._thread.start()
@@ -182,49 +151,24 @@ class DynamixelSim(EmulatedPort):
             self._thread = None
         with self.lock:
             self._close_pty()
-            self._remove_link()
-        for fd in (self._wake_r, self._wake_w):
-            with contextlib.suppress(OSError):
-                os.close(fd)
+            remove_link(self.link)
+        close_quietly(self._wake_r, self._wake_w)
         self._wake_r = self._wake_w = -1
 
     def _open_pty(self) -> None:
-        master, slave = os.openpty()
-        tty.setraw(master)
-        tty.setraw(slave)
-        os.set_blocking(master, False)
-        self._master, self._slave = master, slave
-        self.slave_path = os.ttyname(slave)
+        self._master, self._slave, self.slave_path = open_raw_pty()
         self._parser.clear()
-        self._outbox.clear()
+        self.replies.clear()
         self.vanished = False
         if self.link:
-            self._make_link(self.slave_path)
+            make_link(self.link, self.slave_path)
         LOG.info("servo bus on %s%s", self.slave_path, f" (linked as {self.link})" if self.link else "")
         for callback in self._listeners:
             callback(self.slave_path)
 
     def _close_pty(self) -> None:
-        for fd in (self._master, self._slave):
-            if fd is not None:
-                with contextlib.suppress(OSError):
-                    os.close(fd)
+        close_quietly(self._master, self._slave)
         self._master = self._slave = None
-
-    def _make_link(self, target: str) -> None:
-        assert self.link is not None
-        if os.path.lexists(self.link) and not os.path.islink(self.link):
-            raise FileExistsError(f"{self.link} exists and is not a symlink; not replacing it")
-        tmp = f"{self.link}.{os.getpid()}.tmp"
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
-        os.symlink(target, tmp)
-        os.replace(tmp, self.link)
-
-    def _remove_link(self) -> None:
-        if self.link and os.path.islink(self.link):
-            with contextlib.suppress(OSError):
-                os.unlink(self.link)
 
     def _wake(self) -> None:
         if self._wake_w >= 0:
@@ -255,7 +199,7 @@ class DynamixelSim(EmulatedPort):
             return
         reappear_after, done = request
         self._close_pty()
-        self._remove_link()
+        remove_link(self.link)
         self.vanished = True
         self.slave_path = None
         self._reappear_at = None if reappear_after is None else time.monotonic() + max(0.0, reappear_after)
@@ -291,38 +235,10 @@ class DynamixelSim(EmulatedPort):
         target = None if servo_id == 0 else int(servo_id)
         count = 1 if count == 0 else int(count)
         with self.lock:
-            if target is not None:
-                self.bus.servo(target)  # KeyError for an unknown ID
-            if fault == "missing":
-                self.bus.remove_servo(_need(target, fault))
-                return f"servo {target} no longer answers"
-            if fault == "restore":
-                self.bus.restore_servo(_need(target, fault))
-                return f"servo {target} answers again"
-            if fault == "alarm":
-                if alarm not in ALARMS:
-                    raise ValueError(f"alarm must be one of {', '.join(ALARMS)}, got {alarm!r}")
-                self.bus.inject_alarm(_need(target, fault), alarm)
-                return f"servo {target}: {alarm} alarm raised"
-            if fault == "clear_alarm":
-                ids = [s.id for s in self.bus.servos] if target is None else [target]
-                for sid in ids:
-                    self.bus.clear_alarm(sid, alarm or None)
-                return f"alarms {alarm or 'all'} cleared on servo(s) {ids}"
-            if fault == "drop":
-                self.bus.drop_replies(target, count)
-                return f"dropping {_count(count)} replies of {_who(target)}"
-            if fault == "corrupt":
-                self.bus.corrupt_replies(target, count)
-                return f"corrupting {_count(count)} replies of {_who(target)}"
-            if fault == "latency":
-                self.bus.set_latency(value)
-                return f"reply latency {value * 1000.0:.1f} ms"
-            if fault == "clear":
-                self.bus.clear_faults()
-                reopen = self._master is None
-            elif fault != "vanish":
-                raise ValueError(f"unknown fault {fault!r} (known: {', '.join(FAULTS)})")
+            summary = apply_bus_fault(self.bus, fault, target, alarm, count, value)
+            reopen = fault == "clear" and self._master is None
+        if summary is not None:
+            return summary
         if fault == "vanish":
             self.vanish(value if value > 0 else None)
             return "port vanished" + (f", back in {value:.2f} s" if value > 0 else "")
@@ -342,9 +258,7 @@ class DynamixelSim(EmulatedPort):
                 master = self._master
                 now = time.monotonic()
                 if self._last_loop:
-                    gap = now - self._last_loop
-                    if gap > self.lateness["longest_gap_s"]:
-                        self.lateness["longest_gap_s"] = gap
+                    self.replies.awake(now - self._last_loop)
                 self._last_loop = now
                 if master is None and self._reappear_at is not None and now >= self._reappear_at:
                     self._reappear_at = None
@@ -372,7 +286,7 @@ class DynamixelSim(EmulatedPort):
             return {
                 "port": self.slave_path or "",
                 "vanished": self.vanished,
-                "pending_replies": len(self._outbox),
+                "pending_replies": len(self.replies),
                 "stats": dict(self.stats),
                 "lateness": dict(self.lateness),
                 "replies_dropped": bus.replies_dropped,
@@ -408,18 +322,15 @@ class DynamixelSim(EmulatedPort):
     def timing_report(self) -> str:
         """Packets served and how late replies left against their wire time."""
         with self.lock:
-            n = self.lateness["count"]
-            mean = self.lateness["total_s"] / n if n else 0.0
-            return (
-                f"{self.stats['packets']} packets, {self.stats['replies']} replies; reply lateness "
-                f"mean {mean * 1e6:.0f} us, max {self.lateness['max_s'] * 1e6:.0f} us over {n} bursts"
-            )
+            served = f"{self.stats['packets']} packets, {self.stats['replies']} replies"
+            return f"{served}; {self.replies.report()}"
 
     def _next_timeout(self, now: float) -> float:
         busy = self._parser.pending or any(s.moving for s in self.bus.servos)
         timeout = ADVANCE_PERIOD_S if busy else IDLE_PERIOD_S
-        if self._outbox:
-            timeout = min(timeout, max(0.0, self._outbox[0][0] - now))
+        due = self.replies.next_due
+        if due is not None:
+            timeout = min(timeout, max(0.0, due - now))
         if self._reappear_at is not None:
             timeout = min(timeout, max(0.0, self._reappear_at - now))
         return timeout
@@ -434,13 +345,12 @@ class DynamixelSim(EmulatedPort):
             self._dispatch(self._parser.resync(), now)
 
     def _flush_due(self, now: float) -> None:
-        while self._outbox and self._outbox[0][0] <= now:
-            due, data = self._outbox.popleft()
+        while True:
+            data = self.replies.pop_due(now)
+            if data is None:
+                return
             self._write(data)
-            late = time.monotonic() - due
-            self.lateness["count"] += 1
-            self.lateness["total_s"] += late
-            self.lateness["max_s"] = max(self.lateness["max_s"], late)
+            self.replies.sent(time.monotonic())
 
     def _write(self, data: bytes) -> None:
         if self._master is None:
@@ -481,25 +391,15 @@ class DynamixelSim(EmulatedPort):
         if now - self._last_advance >= DISPATCH_ADVANCE_S:
             self.bus.advance(now - self._last_advance)
             self._last_advance = now
-        per_byte = BITS_PER_BYTE / float(self.bus.baud)
         for packet in packets:
             self.stats["packets"] += 1
             replies = self.bus.handle(packet)
-            if not self.wire_time:
+            self.stats["replies"] += len(replies)
+            if self.wire_time:
+                self.replies.add(now, packet.size, replies, self.bus.baud)
+            else:
                 for reply in replies:
                     self._write(reply.data)
-                    self.stats["replies"] += 1
-                continue
-            t = max(now, self._bus_free_at) + packet.size * per_byte
-            for reply in replies:
-                t += reply.delay_s + len(reply.data) * per_byte
-                self.stats["replies"] += 1
-            if replies:
-                # One write when the last reply is complete: the host adapter hands over
-                # received bytes in USB-sized chunks anyway, and one wake-up per instruction
-                # keeps the emulator's own scheduling out of the timing.
-                self._outbox.append((t, b"".join(r.data for r in replies)))
-            self._bus_free_at = t
         self._flush_due(time.monotonic())
 
 
@@ -515,89 +415,3 @@ def _tighten_timer_slack() -> None:
         libc.prctl(PR_SET_TIMERSLACK, TIMER_SLACK_NS, 0, 0, 0)
     except (OSError, AttributeError):
         LOG.debug("could not lower the timer slack; reply timing may drift by ~50 us")
-
-
-def _need(servo_id: int | None, fault: str) -> int:
-    if servo_id is None:
-        raise ValueError(f"fault {fault!r} needs a servo ID")
-    return servo_id
-
-
-def _count(count: int) -> str:
-    return "all" if count < 0 else str(count)
-
-
-def _who(servo_id: int | None) -> str:
-    return "every servo" if servo_id is None else f"servo {servo_id}"
-
-
-def build_arg_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="python -m bento_controller.emulator.dynamixel_sim",
-        description="Emulate the Dynamixel MX servos of an arm configuration on a pseudo-terminal.",
-    )
-    parser.add_argument("--config", required=True, help="arm configuration YAML (bus + joints)")
-    parser.add_argument("--link", default=None, help="symlink the pty to this path (e.g. ~/.ros/ttyBENTO)")
-    parser.add_argument("--protocol", type=float, default=None, help="override the protocol (1.0 or 2.0)")
-    parser.add_argument(
-        "--return-delay-us",
-        type=int,
-        default=None,
-        help="Return Delay Time of every servo [us]; default: the factory 500 us",
-    )
-    parser.add_argument("--no-wire-time", action="store_true", help="answer at pty speed, no bus timing")
-    parser.add_argument(
-        "--fault",
-        action="append",
-        default=[],
-        metavar="KIND[:ID[:ARG]]",
-        help="inject a fault at start-up (repeatable): missing:ID, alarm:ID:KIND, drop:ID:COUNT, "
-        "corrupt:ID:COUNT (ID 0 = any, COUNT -1 = all), latency:SECONDS, vanish:REAPPEAR_S",
-    )
-    parser.add_argument("--verbose", action="store_true")
-    return parser
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    args = build_arg_parser().parse_args(argv)
-    logging.basicConfig(
-        level=logging.DEBUG if args.verbose else logging.INFO, format="%(levelname)s %(message)s"
-    )
-    try:
-        sim = DynamixelSim.from_arm_config(
-            args.config,
-            link=args.link,
-            protocol=args.protocol,
-            return_delay_us=args.return_delay_us,
-            wire_time=not args.no_wire_time,
-        )
-        faults = [parse_fault(spec) for spec in args.fault]
-    except (ValueError, OSError, KeyError) as exc:
-        print(f"dynamixel_sim: {exc}", file=sys.stderr)
-        return 2
-    # The handlers only record the signal: taking a lock in a handler (Event.set) can deadlock
-    # against the very wait it interrupts.
-    signals: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, _frame: signals.append(signum))
-    signal.signal(signal.SIGTERM, lambda signum, _frame: signals.append(signum))
-    try:
-        port = sim.start()
-    except OSError as exc:
-        print(f"dynamixel_sim: {exc}", file=sys.stderr)
-        return 2
-    ids = ", ".join(f"{s.id}:{s.model}" for s in sim.bus.servos)
-    print(f"dynamixel_sim: Protocol {sim.bus.protocol:.1f} at {sim.bus.baud} bps, servos {ids}", flush=True)
-    for fault in faults:  # in effect before PORT is printed, so a script waiting for it can rely on them
-        print(f"dynamixel_sim: {sim.inject(**fault)}", flush=True)
-    print(f"PORT {port}", flush=True)
-    try:
-        while not signals:
-            time.sleep(0.2)
-    finally:
-        sim.stop()
-        print(f"dynamixel_sim: {sim.timing_report()}", flush=True)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -13,7 +13,8 @@ import signal
 import threading
 from typing import Any
 
-from bento_controller.emulator.dynamixel_sim import DynamixelSim, EmulatedPort
+from bento_controller.emulator.dynamixel_sim import DynamixelSim
+from bento_controller.emulator.pty_port import EmulatedPort
 
 
 class DynamixelSimProcess(EmulatedPort):
