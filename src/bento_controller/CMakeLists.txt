@@ -15,7 +15,7 @@ generate_dynamic_reconfigure_options(cfg/BentoTrigno.cfg cfg/BentoCyberglove.cfg
 catkin_package(CATKIN_DEPENDS diagnostic_msgs dynamic_reconfigure message_runtime sensor_msgs std_msgs std_srvs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME} nodes/bento_cyberglove nodes/bento_trigno nodes/dynamixel_sim
-  scripts/check_config
+  scripts/check_config scripts/dynamixel_sim_cli
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch

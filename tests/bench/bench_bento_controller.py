@@ -152,7 +152,7 @@ def node_checks(tmp: str, seconds: float) -> None:
                 yaml.safe_dump(data, stream)
             # The emulator in its own process, as the arm is: it must not share the listener's GIL.
             emulator = subprocess.Popen(
-                [sys.executable, "-m", "bento_controller.emulator.dynamixel_sim", "--config", config,
+                [sys.executable, "-m", "bento_controller.cli.dynamixel_sim", "--config", config,
                  "--link", link, "--return-delay-us", "0"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                 env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))

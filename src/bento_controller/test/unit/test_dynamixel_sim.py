@@ -25,8 +25,8 @@ dxl = pytest.importorskip("dynamixel_sdk")
 
 from bento_controller import control_table as ct  # noqa: E402
 from bento_controller import servo_errors as se  # noqa: E402
-from bento_controller.emulator import protocol as pr  # noqa: E402
 from bento_controller.cli.dynamixel_sim import main  # noqa: E402
+from bento_controller.emulator import protocol as pr  # noqa: E402
 from bento_controller.emulator.dynamixel_sim import DynamixelSim  # noqa: E402
 from bento_controller.emulator.faults import parse_fault  # noqa: E402
 from bento_controller.emulator.sim_process import DynamixelSimProcess  # noqa: E402

@@ -8,6 +8,7 @@ next to it; :class:`DynamixelSimProcess` runs the emulator where it cannot be st
 
 from __future__ import annotations
 
+import functools
 import multiprocessing
 import signal
 import threading
@@ -26,28 +27,21 @@ class DynamixelSimProcess(EmulatedPort):
 
     _CALLS = ("inject", "snapshot", "register", "set_external_load", "timing_report")
 
-    def __init__(
-        self,
-        config: Any,
-        link: str | None = None,
-        protocol: object | None = None,
-        return_delay_us: int | None = None,
-        wire_time: bool = True,
-        start_timeout: float = 30.0,
-    ):
+    def __init__(self, config: Any, link: str | None = None, start_timeout: float = 30.0, **options: Any):
         self.link = link
-        self._kwargs = {
-            "config": config if isinstance(config, (str, dict)) else str(config),
-            "link": link,
-            "protocol": protocol,
-            "return_delay_us": return_delay_us,
-            "wire_time": wire_time,
-        }
+        self._kwargs = {"config": config if isinstance(config, (str, dict)) else str(config), "link": link,
+                        **options}
         self._start_timeout = start_timeout
         self._conn: Any = None
         self._process: Any = None
         self._call_lock = threading.Lock()
         self.slave_path: str | None = None
+
+    def __getattr__(self, name: str) -> Any:
+        """The emulator's own methods, each a call across the pipe."""
+        if name in DynamixelSimProcess._CALLS:
+            return functools.partial(self._call, name)
+        raise AttributeError(name)
 
     def start(self) -> str:
         if self._process is not None:
@@ -79,24 +73,10 @@ class DynamixelSimProcess(EmulatedPort):
             _raise(reply)
         return reply[1]
 
-    def inject(
-        self, fault: str, servo_id: int = 0, alarm: str = "", count: int = 1, value: float = 0.0
-    ) -> str:
-        return self._call("inject", fault, servo_id, alarm, count, value)
-
     def snapshot(self) -> dict[str, Any]:
         snap = self._call("snapshot")
         self.slave_path = snap["port"] or None
         return snap
-
-    def register(self, servo_id: int, name: str) -> int:
-        return self._call("register", servo_id, name)
-
-    def set_external_load(self, servo_id: int, fraction: float) -> None:
-        self._call("set_external_load", servo_id, fraction)
-
-    def timing_report(self) -> str:
-        return self._call("timing_report")
 
     def stop(self) -> None:
         if self._conn is not None:
