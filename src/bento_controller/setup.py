@@ -2,6 +2,6 @@ from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import setup
 
 setup(**generate_distutils_setup(
-    packages=["bento_controller", "bento_controller.cli", "bento_controller.driver", "bento_controller.emulator",
-              "bento_controller.mapping", "bento_controller.nodes"],
+    packages=["bento_controller", "bento_controller.cli", "bento_controller.driver",
+              "bento_controller.emulator", "bento_controller.mapping", "bento_controller.nodes"],
     package_dir={"": "src"}))

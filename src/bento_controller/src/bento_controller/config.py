@@ -47,10 +47,10 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, Iterator, Mapping
 
-from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping
+from bento_common.validation import NUMBER, POSITIVE, ConfigError, Problem, check, read_yaml_mapping
 from bento_controller import control_table
 
 __all__ = ["ARM_RULES", "ARM_SCHEMA", "VELOCITY_BOUND", "ArmConfig", "BusConfig", "ConfigError",
@@ -70,19 +70,72 @@ ID_MAX = 252
 VELOCITY_BOUND = 2.0  # [rad/s]
 RETURN_DELAY_MAX_US = 508
 
-BUS_DEFAULTS: dict[str, Any] = {
-    "diagnostics_rate": 1.0,
-    "return_delay_us": None,
-    "torque_on_start": True,
-    "torque_on_speed": 0.06,
-    "temperature_warn": 65.0,
-    "temperature_error": 80.0,
-    "comm_timeout": None,
-    "reconnect_backoff": [0.1, 2.0],
-}
+@dataclass(frozen=True)
+class BusConfig:
+    port: str
+    baud: int
+    protocol: float
+    loop_rate: float
+    publish_rate: float
+    shutdown: str
+    watchdog_timeout: float
+    diagnostics_rate: float = 1.0
+    return_delay_us: int | None = None
+    torque_on_start: bool = True
+    torque_on_speed: float = 0.06
+    temperature_warn: float = 65.0
+    temperature_error: float = 80.0
+    comm_timeout: float | None = None
+    reconnect_backoff: tuple[float, float] = (0.1, 2.0)
 
-_NUMBER = {"type": "number"}
-_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+
+@dataclass(frozen=True)
+class JointConfig:
+    name: str
+    id: int
+    model: str
+    min: int
+    max: int
+    direction: int
+    offset: float
+    max_velocity: float
+    default_speed: float
+    tolerance: float
+
+
+@dataclass(frozen=True)
+class ArmConfig:
+    bus: BusConfig
+    joints: tuple[JointConfig, ...]
+    _by_name: dict[str, JointConfig] = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        self._by_name.update({j.name: j for j in self.joints})
+
+    @property
+    def names(self) -> list[str]:
+        return [j.name for j in self.joints]
+
+    @property
+    def ids(self) -> list[int]:
+        return [j.id for j in self.joints]
+
+    def joint(self, name: str) -> JointConfig:
+        return self._by_name[name]
+
+    def with_port(self, port: str) -> ArmConfig:
+        """The same arm on another serial device (launch-file override, emulator pty)."""
+        return self.with_bus(port=port)
+
+    def with_bus(self, **changes: Any) -> ArmConfig:
+        """The same arm with some bus settings changed (launch-file overrides)."""
+        bus = BusConfig(**{**self.bus.__dict__, **changes})
+        return ArmConfig(bus=bus, joints=self.joints)
+
+
+# The optional bus settings and their defaults: BusConfig's, the one place they are written.
+BUS_DEFAULTS: dict[str, Any] = {f.name: f.default for f in fields(BusConfig) if f.default is not MISSING}
+
 _TICK = {"type": "integer", "minimum": TICKS_MIN, "maximum": TICKS_MAX,
          "message": f"{{value!r}} is outside {TICKS_MIN}-{TICKS_MAX} ticks"}
 
@@ -97,21 +150,21 @@ BUS_SCHEMA: dict[str, Any] = {
         # "2.0" as a string too: a launch-file <param> gives strings.
         "protocol": {"enum": [*PROTOCOLS, *(f"{p:.1f}" for p in PROTOCOLS)],
                      "message": "{value!r} is not 1.0 or 2.0"},
-        "loop_rate": _POSITIVE,
-        "publish_rate": _POSITIVE,
-        "diagnostics_rate": _POSITIVE,
+        "loop_rate": POSITIVE,
+        "publish_rate": POSITIVE,
+        "diagnostics_rate": POSITIVE,
         "return_delay_us": {"type": ["integer", "null"], "minimum": 0, "maximum": RETURN_DELAY_MAX_US,
                             "multipleOf": 2, "message": "{value!r} must be null or an even number of "
                             f"microseconds in 0-{RETURN_DELAY_MAX_US}"},
         "shutdown": {"enum": list(SHUTDOWN_BEHAVIOURS)},
-        "watchdog_timeout": _POSITIVE,
+        "watchdog_timeout": POSITIVE,
         "torque_on_start": {"type": "boolean"},
         "torque_on_speed": {"type": "number", "exclusiveMinimum": 0, "maximum": VELOCITY_BOUND},
-        "temperature_warn": _NUMBER,
-        "temperature_error": _NUMBER,
+        "temperature_warn": NUMBER,
+        "temperature_error": NUMBER,
         "comm_timeout": {"type": ["number", "null"], "exclusiveMinimum": 0,
                          "message": "{value!r} must be null or a positive number of seconds"},
-        "reconnect_backoff": {"type": "array", "minItems": 2, "maxItems": 2, "items": _POSITIVE,
+        "reconnect_backoff": {"type": "array", "minItems": 2, "maxItems": 2, "items": POSITIVE,
                               "message": "{value!r} must be [first, longest] seconds, both positive"},
     },
 }
@@ -229,69 +282,6 @@ def read_arm_file(path: str | os.PathLike) -> dict:
     return read_yaml_mapping(path, WHAT)
 
 
-@dataclass(frozen=True)
-class BusConfig:
-    port: str
-    baud: int
-    protocol: float
-    loop_rate: float
-    publish_rate: float
-    shutdown: str
-    watchdog_timeout: float
-    diagnostics_rate: float = 1.0
-    return_delay_us: int | None = None
-    torque_on_start: bool = True
-    torque_on_speed: float = 0.06
-    temperature_warn: float = 65.0
-    temperature_error: float = 80.0
-    comm_timeout: float | None = None
-    reconnect_backoff: tuple[float, float] = (0.1, 2.0)
-
-
-@dataclass(frozen=True)
-class JointConfig:
-    name: str
-    id: int
-    model: str
-    min: int
-    max: int
-    direction: int
-    offset: float
-    max_velocity: float
-    default_speed: float
-    tolerance: float
-
-
-@dataclass(frozen=True)
-class ArmConfig:
-    bus: BusConfig
-    joints: tuple[JointConfig, ...]
-    _by_name: dict[str, JointConfig] = field(default_factory=dict, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        self._by_name.update({j.name: j for j in self.joints})
-
-    @property
-    def names(self) -> list[str]:
-        return [j.name for j in self.joints]
-
-    @property
-    def ids(self) -> list[int]:
-        return [j.id for j in self.joints]
-
-    def joint(self, name: str) -> JointConfig:
-        return self._by_name[name]
-
-    def with_port(self, port: str) -> ArmConfig:
-        """The same arm on another serial device (launch-file override, emulator pty)."""
-        return self.with_bus(port=port)
-
-    def with_bus(self, **changes: Any) -> ArmConfig:
-        """The same arm with some bus settings changed (launch-file overrides)."""
-        bus = BusConfig(**{**self.bus.__dict__, **changes})
-        return ArmConfig(bus=bus, joints=self.joints)
-
-
 def load_arm_config(source: str | os.PathLike | Mapping[str, Any], name: str | None = None) -> ArmConfig:
     """Read and validate an arm configuration from a YAML path or an already-parsed mapping.
 
@@ -331,30 +321,31 @@ def node_arm_config(config_file: str, params: Mapping[str, Any] | None, port: st
                     namespace: str = "~", loop_rate: Any = "") -> ArmConfig:
     """The driver node's configuration: the whole of ``config_file`` when it is given (never merged
     with what an earlier launch or reload left on the parameter server), else ``params`` (``bus`` and
-    ``joints``); then the launch file's ``port``, ``shutdown`` and ``loop_rate`` overrides, where not
-    empty."""
+    ``joints``); with the launch file's ``port``, ``shutdown`` and ``loop_rate`` in place of the bus's
+    own where not empty. The overrides are checked with the rest, by the same schema and rules."""
     if config_file:
-        arm = load_arm_config(config_file)
+        data: Any = read_arm_file(config_file)
+        name = str(config_file)
     elif params is None:
         raise ConfigError([f"set {namespace}config_file (the arm YAML), or {namespace}bus and "
                            f"{namespace}joints (rosparam load a config/*.yaml into the node's namespace)"])
     else:
-        arm = load_arm_config(params)
-    if shutdown and shutdown not in SHUTDOWN_BEHAVIOURS:
-        choices = ", ".join(SHUTDOWN_BEHAVIOURS)
-        raise ConfigError([f"{namespace}shutdown: {shutdown!r} is not one of {choices}"])
-    overrides: dict = {key: value for key, value in (("port", port), ("shutdown", shutdown)) if value}
-    if loop_rate not in ("", None):
-        overrides["loop_rate"] = _loop_rate_override(loop_rate, arm.bus.publish_rate, namespace)
-    return arm.with_bus(**overrides)
+        data, name = params, None
+    overrides = {key: value for key, value in (("port", port), ("shutdown", shutdown),
+                                               ("loop_rate", _number(loop_rate))) if value not in ("", None)}
+    bus = data.get("bus") if isinstance(data, Mapping) else None
+    if overrides and isinstance(bus, Mapping):
+        data = {**data, "bus": {**bus, **overrides}}
+        given = ", ".join(f"{namespace}{key} {value!r}" for key, value in overrides.items())
+        name = f"{name} with {given}" if name else f"with {given}"
+    return load_arm_config(data, name)
 
 
-def _loop_rate_override(value: Any, publish_rate: float, namespace: str) -> float:
-    try:
-        rate = float(value)
-    except (TypeError, ValueError):
-        rate = math.nan
-    if not (math.isfinite(rate) and rate >= publish_rate):
-        raise ConfigError([f"{namespace}loop_rate: {value!r} is not a rate [Hz] at or above the "
-                           f"configuration's publish_rate {publish_rate:g}"])
-    return rate
+def _number(value: Any) -> Any:
+    """A launch-file argument as the number it spells, if it spells one (``$(eval ...)`` gives text)."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    return value

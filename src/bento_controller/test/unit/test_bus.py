@@ -9,11 +9,12 @@ import dynamixel_sdk
 import pytest
 import yaml
 
+from bento_common.errors import StartupError
 from bento_common.waiting import wait_for
 from bento_controller import control_table as ct
 from bento_controller.config import load_arm_config
 from bento_controller.control_table import RAD_PER_TICK
-from bento_controller.driver.bus import ServoBusDriver, StartupError
+from bento_controller.driver.bus import ServoBusDriver
 from bento_controller.driver.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
 from bento_controller.driver.cycle_timing import PublishSchedule
 from bento_controller.driver.servo_link import wire_limit

@@ -9,8 +9,8 @@ import sys
 
 import yaml
 
+from bento_common.errors import EXIT_BAD_CONFIG
 from bento_controller.cli.check_config import main
-from bento_controller.exit_status import EXIT_BAD_CONFIG
 
 PACKAGE = os.path.join(os.path.dirname(__file__), "..", "..")
 CONFIG_DIR = os.path.join(PACKAGE, "config")

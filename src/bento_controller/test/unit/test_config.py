@@ -194,8 +194,10 @@ def test_the_node_reads_the_whole_file_and_applies_the_launch_overrides(tmp_path
 def test_the_node_names_its_parameters_when_they_are_missing_or_wrong() -> None:
     with pytest.raises(ConfigError, match=r"set /bento_controller/config_file \(the arm YAML\)"):
         node_arm_config("", None, namespace="/bento_controller/")
-    with pytest.raises(ConfigError, match=r"controller/shutdown: 'drop' is not one of hold, torque_off"):
+    # The launch overrides are named, and checked by the same schema and rules as the file.
+    refused = r"with /bento_controller/shutdown 'drop':\n  bus.shutdown: 'drop' is not one of 'hold', 'torque"
+    with pytest.raises(ConfigError, match=refused):
         node_arm_config("", _bento(), shutdown="drop", namespace="/bento_controller/")
     for bad in (20, "fast", float("nan"), -100):  # below publish_rate 50, not a number, ...
-        with pytest.raises(ConfigError, match=r"controller/loop_rate: .* at or above the configuration's"):
+        with pytest.raises(ConfigError, match=r"with /bento_controller/loop_rate .*:\n  bus\.(loop|publish)"):
             node_arm_config("", _bento(), loop_rate=bad, namespace="/bento_controller/")

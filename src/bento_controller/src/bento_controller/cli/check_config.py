@@ -1,7 +1,7 @@
 """check_config: validate arm and bento_trigno YAML files offline, before a launch needs them.
 
     rosrun bento_controller check_config config/bento_arm.yaml my_trigno.yaml
-    python -m bento_controller.check_config --kind arm my_arm.yaml
+    python -m bento_controller.cli.check_config --kind arm my_arm.yaml
 
 Lists every problem of every file, in file order, and exits with status 2 (the driver's status for a
 bad configuration) when any file has one, 0 when all are usable. The kind of each file is told by
@@ -15,9 +15,9 @@ import argparse
 import sys
 from typing import Any, Callable, Mapping, Sequence
 
+from bento_common.errors import EXIT_BAD_CONFIG
 from bento_common.validation import ConfigError, read_yaml_mapping
 from bento_controller.config import load_arm_config
-from bento_controller.exit_status import EXIT_BAD_CONFIG
 from bento_controller.mapping.emg_mapping import EmgMapping
 
 

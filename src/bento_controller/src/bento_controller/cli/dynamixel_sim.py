@@ -4,7 +4,8 @@
     python -m bento_controller.cli.dynamixel_sim --config config/mx2_arm.yaml --fault missing:3
 
 Prints ``PORT <path>`` once the port is served (and every ``--fault`` applied), so a script can
-wait for that line; exits 2 for a bad configuration or fault, 0 after SIGINT/SIGTERM.
+wait for that line; exits 0 after SIGINT/SIGTERM, 2 for a bad configuration or fault, 3 when the
+pty or its link cannot be made (the nodes' statuses, ``bento_common.errors``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import sys
 import time
 from typing import Sequence
 
+from bento_common.errors import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.emulator.faults import parse_fault
 
@@ -63,7 +65,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         faults = [parse_fault(spec) for spec in args.fault]
     except (ValueError, OSError, KeyError) as exc:
         print(f"dynamixel_sim: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_CONFIG
     # The handlers only record the signal: taking a lock in a handler (Event.set) can deadlock
     # against the very wait it interrupts.
     signals: list[int] = []
@@ -73,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         port = sim.start()
     except OSError as exc:
         print(f"dynamixel_sim: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_STARTUP_FAILED
     ids = ", ".join(f"{s.id}:{s.model}" for s in sim.bus.servos)
     print(f"dynamixel_sim: Protocol {sim.bus.protocol:.1f} at {sim.bus.baud} bps, servos {ids}", flush=True)
     for fault in faults:  # in effect before PORT is printed, so a script waiting for it can rely on them

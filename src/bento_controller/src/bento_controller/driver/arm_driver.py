@@ -14,8 +14,9 @@ from typing import Callable
 
 import dynamixel_sdk as sdk
 
+from bento_common.errors import StartupError
 from bento_controller.config import ArmConfig
-from bento_controller.driver.bus import ServoBusDriver, StartupError
+from bento_controller.driver.bus import ServoBusDriver
 from bento_controller.driver.bus_state import BusSnapshot
 
 LOG = logging.getLogger("bento_controller.driver")

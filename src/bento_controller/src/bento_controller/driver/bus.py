@@ -22,13 +22,14 @@ from typing import Callable, Sequence
 
 import dynamixel_sdk as sdk
 
+from bento_common.errors import StartupError
 from bento_controller import control_table as ct
 from bento_controller.config import ArmConfig
 from bento_controller.driver import startup
 from bento_controller.driver.bus_state import BusSnapshot, ServoState
 from bento_controller.driver.commands import CommandState
 from bento_controller.driver.cycle_timing import PublishSchedule, RateMeter
-from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink, StartupError, StateReply
+from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink, StateReply
 from bento_controller.units import rad_s_per_unit
 
 LOG = logging.getLogger("bento_controller.driver.bus")
@@ -36,8 +37,6 @@ LOG = logging.getLogger("bento_controller.driver.bus")
 _REQUEST_TIMEOUT_S = 5.0
 _REBOOT_TIMEOUT_S = 1.0
 _LATENCY_SAMPLES = 2000
-# StartupError is part of this module's interface: the node catches it from here.
-__all__ = ["ServoBusDriver", "StartupError"]
 
 
 @dataclass

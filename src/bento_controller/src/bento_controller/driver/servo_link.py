@@ -28,6 +28,7 @@ from dynamixel_sdk import protocol1_packet_handler as sdk_p1
 from dynamixel_sdk import protocol2_packet_handler as sdk_p2
 from serial import SerialException
 
+from bento_common.errors import StartupError
 from bento_controller import control_table as ct
 from bento_controller.config import ArmConfig
 from bento_controller.servo_errors import P1_ALARM_BITS, P2_ERROR_CODE_MASK
@@ -45,10 +46,6 @@ _ATTEMPTS = 3
 _TRANSACTION_TIMEOUT_MS = 100.0
 # What a vanished port raises: pyserial errors, OS errors (EIO) and termios errors from tcflush.
 PORT_ERRORS = (OSError, SerialException, termios.error)
-
-
-class StartupError(RuntimeError):
-    """The bus cannot be brought up as configured (missing servo, wrong model, bad port)."""
 
 
 @dataclass(frozen=True)

@@ -11,10 +11,11 @@ import logging
 import time
 from typing import Callable, Sequence
 
+from bento_common.errors import StartupError
 from bento_controller import control_table as ct
 from bento_controller.config import JointConfig
 from bento_controller.driver.bus_state import ServoState
-from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink, StartupError
+from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink
 
 LOG = logging.getLogger("bento_controller.driver.startup")
 

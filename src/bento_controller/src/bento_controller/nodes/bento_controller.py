@@ -12,7 +12,7 @@ Parameters  ~config_file (the arm YAML; the launch file sets it), or ~bus and ~j
             configuration, `rosparam load`ed), ~port (overrides bus.port when not empty),
             ~shutdown (overrides bus.shutdown when not empty), ~loop_rate [Hz] (overrides bus.loop_rate
             when not empty; bento_arm.launch sets it with sim:=true), ~connect_timeout [s] (wait for the port)
-Exit status 2 for a bad configuration, 3 when the arm is not there as configured (exit_status.py).
+Exit status 2 for a bad configuration, 3 when the arm is not there as configured (bento_common.errors).
 """
 
 from __future__ import annotations
@@ -27,14 +27,13 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 
 from bento_common.diagnostics import to_diagnostic_array
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from bento_controller.config import ArmConfig, node_arm_config
 from bento_controller.driver.arm_driver import ArmDriver
-from bento_controller.driver.bus import StartupError
 from bento_controller.driver.bus_state import BusSnapshot
 from bento_controller.driver.commands import CommandRejectedError
 from bento_controller.driver.diagnostics import driver_statuses
-from bento_controller.exit_status import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED
 from bento_controller.msg import JointCommand, MotorState, MotorStateArray
 
 
@@ -150,18 +149,14 @@ class BentoControllerNode:
         self.driver.stop()  # logs the shutdown behaviour it applied
 
 
-def main() -> None:
-    rospy.init_node("bento_controller")
+def start() -> BentoControllerNode:
+    """The core's log to rosout, then the node."""
     core_log = logging.getLogger("bento_controller")
     core_log.addHandler(RospyLogHandler())
     core_log.setLevel(logging.INFO)
     core_log.propagate = False
-    try:
-        BentoControllerNode()
-    except ConfigError as exc:
-        rospy.logfatal("bento_controller: cannot start: %s", exc)
-        raise SystemExit(EXIT_BAD_CONFIG) from None
-    except StartupError as exc:
-        rospy.logfatal("bento_controller: cannot start: %s", exc)
-        raise SystemExit(EXIT_STARTUP_FAILED) from None
-    rospy.spin()
+    return BentoControllerNode()
+
+
+def main() -> None:
+    run_node("bento_controller", start)

@@ -13,6 +13,8 @@ Publishes   ~port (std_msgs/String, latched): the pty path ("" while the port ha
             /diagnostics at 1 Hz (packets, replies, injected faults)
 Sets        ~port_path: the pty path
 Services    ~inject_fault (bento_controller/InjectFault)
+Exit status 2 for a bad configuration or fault spec, 3 when the pty or its link cannot be made
+(bento_common.errors).
 """
 
 from __future__ import annotations
@@ -24,11 +26,11 @@ from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import String
 
 from bento_common.diagnostics import to_diagnostic_array
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.emulator.faults import parse_fault
 from bento_controller.emulator.sim_status import sim_status
-from bento_controller.exit_status import EXIT_BAD_CONFIG
 from bento_controller.srv import InjectFault, InjectFaultResponse
 
 
@@ -107,13 +109,4 @@ class DynamixelSimNode:
 
 
 def main() -> None:
-    rospy.init_node("dynamixel_sim")
-    try:
-        DynamixelSimNode()
-    except (ConfigError, ValueError, KeyError) as exc:
-        rospy.logfatal("dynamixel_sim: %s", exc)
-        raise SystemExit(EXIT_BAD_CONFIG) from exc
-    except OSError as exc:
-        rospy.logfatal("dynamixel_sim: %s", exc)
-        raise SystemExit(1) from exc
-    rospy.spin()
+    run_node("dynamixel_sim", DynamixelSimNode, errors=(ValueError, KeyError), startup_errors=(OSError,))

@@ -1,8 +1,0 @@
-"""Exit statuses of the stack's nodes and of check_config, so scripts can tell why a start failed.
-
-roslaunch itself exits 0 when a required node dies; its log names the node's status
-("process has died [pid ..., exit code 2, ...]"), and check_config gives the same answer offline.
-"""
-
-EXIT_BAD_CONFIG = 2  # the configuration is invalid: fix the file (check_config lists every problem)
-EXIT_STARTUP_FAILED = 3  # the configuration is valid but the hardware is not there as configured
