@@ -10,16 +10,12 @@ bus:
   protocol: 1.0
   loop_rate: 200                # bus cycles/s: one bulk read + one sync write each
   publish_rate: 50              # /bento/joint_states and /bento/motor_states [Hz]
-  diagnostics_rate: 1.0
   return_delay_us: 0            # factory 500 us caps the bus near 250 cycles/s; written only if different
   shutdown: hold                # hold | torque_off (torque_off drops the arm: support the gripper first)
   watchdog_timeout: 0.25        # VELOCITY commands expire after this [s]
-  torque_on_start: true         # safe torque-on (goal = present position, slow) at start-up
-  torque_on_speed: 0.06         # safe torque-on speed, 5 Moving Speed units [rad/s]
-  temperature_warn: 65
-  temperature_error: 80
-  # comm_timeout: 0.01          # reply timeout [s]; leave out for the SDK's own (about 34 ms)
-  reconnect_backoff: [0.1, 2.0]
+  # At the defaults of bento_controller.config, so set only to change them: diagnostics_rate,
+  # torque_on_start (a safe torque-on at start-up), torque_on_speed, temperature_warn,
+  # temperature_error, comm_timeout (the SDK's own reply timeout, about 34 ms), reconnect_backoff.
 joints:
   - {name: shoulder_rotation, id: 1, model: MX-64, min: 1028, max: 3073, direction: 1, offset: 0.0,
      max_velocity: 1.79, default_speed: 0.80, tolerance: 0.02}   # Vmax 67 (default), 150 (max)

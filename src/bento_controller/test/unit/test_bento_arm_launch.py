@@ -9,17 +9,15 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
 import subprocess
 
 import pytest
 import yaml
 
+from bento_common.launcher import free_port
+from bento_common.testing.launch_files import load_launch, needs_package
+from bento_common.testing.roscore import private_roscore
 from bento_common.waiting import wait_for
-
-roslaunch = pytest.importorskip("roslaunch.config")
-xmlloader = pytest.importorskip("roslaunch.xmlloader")
-rospkg = pytest.importorskip("rospkg")
 
 pytestmark = pytest.mark.ros
 
@@ -28,18 +26,9 @@ START_TIMEOUT = 60.0  # [s] roscore, the emulator and the driver on a loaded mac
 STOP_TIMEOUT = 60.0
 
 
-def needs_workspace() -> None:
-    try:
-        rospkg.RosPack().get_path("bento_controller")
-    except rospkg.ResourceNotFound:
-        pytest.skip("the workspace environment is not sourced (run under tools/env.sh)")
-
-
 def load(*args: str):
-    needs_workspace()
-    config = roslaunch.ROSLaunchConfig()
-    xmlloader.XmlLoader().load(LAUNCH, config, argv=["roslaunch", *args], verbose=False)
-    return sorted(n.name for n in config.nodes), {k: p.value for k, p in config.params.items()}
+    launch = load_launch(LAUNCH, *args)
+    return sorted(n.name for n in launch.config.nodes), launch.params
 
 
 def test_arguments_pick_the_nodes_and_parameters():
@@ -58,20 +47,11 @@ def test_arguments_pick_the_nodes_and_parameters():
 @pytest.mark.parametrize("launch", ["bento_arm.launch", "bento_trigno.launch", "emg_control.launch"])
 def test_every_node_that_reads_a_yaml_starts_from_a_clean_namespace(launch: str):
     """clear_params on every node given a YAML: nothing of an earlier launch survives into this one."""
-    needs_workspace()
-    config = roslaunch.ROSLaunchConfig()
-    path = os.path.join(os.path.dirname(LAUNCH), launch)
-    xmlloader.XmlLoader().load(path, config, argv=["roslaunch", "sim:=true"], verbose=False)
+    config = load_launch(os.path.join(os.path.dirname(LAUNCH), launch), "sim:=true").config
     ours = [n for n in config.nodes if n.package == "bento_controller"]
     assert ours
     cleared = {ns.strip("/") for ns in config.clear_params}
     assert {n.name for n in ours} <= cleared, config.clear_params
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def read_text(path: str) -> str:
@@ -83,12 +63,24 @@ def wait_for_text(path: str, text: str, timeout: float) -> bool:
     return wait_for(lambda: text in read_text(path), f"{text!r} in {path}", timeout, interval=0.2)
 
 
+def interrupt_once_up(proc: subprocess.Popen, output: str, behaviour: str) -> int:
+    """Ctrl-C to a launch once its driver reports it runs; its exit status (killed if it hangs)."""
+    try:
+        assert wait_for_text(output, f"shutdown behaviour: {behaviour}", START_TIMEOUT), read_text(output)
+        proc.send_signal(signal.SIGINT)
+        return proc.wait(timeout=STOP_TIMEOUT)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+
+
 @pytest.mark.parametrize("behaviour, logged", [
     ("hold", "shutdown (hold): holding every joint at its present position"),
     ("torque_off", "shutdown (torque_off): torque off on 5 servos"),
 ])
 def test_sim_launch_stops_cleanly(tmp_path, behaviour: str, logged: str):
-    needs_workspace()
+    needs_package("bento_controller")
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(tmp_path))
     output = str(tmp_path / "roslaunch.out")
@@ -97,14 +89,7 @@ def test_sim_launch_stops_cleanly(tmp_path, behaviour: str, logged: str):
             ["roslaunch", "-p", str(port), "bento_controller", "bento_arm.launch", "sim:=true",
              f"sim_link:={tmp_path / 'ttyBENTO'}", f"shutdown:={behaviour}"],
             stdout=out, stderr=subprocess.STDOUT, env=env)
-    try:
-        assert wait_for_text(output, f"shutdown behaviour: {behaviour}", START_TIMEOUT), read_text(output)
-        proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=STOP_TIMEOUT) == 0
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+    assert interrupt_once_up(proc, output, behaviour) == 0
     text = read_text(output)
     assert logged in text, text
     assert "dynamixel_sim: stopping after" in text, text
@@ -112,27 +97,8 @@ def test_sim_launch_stops_cleanly(tmp_path, behaviour: str, logged: str):
     assert problems == [], text
 
 
-def start_roscore(tmp_path, env):
-    port = int(env["ROS_MASTER_URI"].rsplit(":", 1)[1])
-    core = subprocess.Popen(["roscore", "-p", str(port)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.STDOUT, env=env)
-    rosgraph = pytest.importorskip("rosgraph")
-    master = rosgraph.Master("/test", master_uri=env["ROS_MASTER_URI"])
-
-    def up() -> bool:
-        try:
-            master.getPid()
-            return True
-        except OSError:
-            return False
-
-    wait_for(up, "the roscore", START_TIMEOUT, interval=0.2)
-    return core
-
-
 def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path):
     """A typo in the first launch's YAML, fixed before the second: the second must start."""
-    needs_workspace()
     shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
     with open(shipped) as stream:
         data = yaml.safe_load(stream)
@@ -140,9 +106,9 @@ def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path
     good.write_text(yaml.safe_dump(data))
     data["bus"]["comm_timout"] = 0.01
     bad.write_text(yaml.safe_dump(data))
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=str(tmp_path))
-    core = start_roscore(tmp_path, env)
-    try:
+    with private_roscore(str(tmp_path)) as core:
+        env = core.env
+
         def launch(config, output):
             with open(output, "w") as out:
                 return subprocess.Popen(
@@ -155,16 +121,5 @@ def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path
         assert "bus.comm_timout: unknown key" in text, text
         assert "exit code 2" in text, text
         second = launch(good, tmp_path / "second.out")
-        try:
-            assert wait_for_text(str(tmp_path / "second.out"), "shutdown behaviour: hold", START_TIMEOUT), \
-                read_text(str(tmp_path / "second.out"))
-            second.send_signal(signal.SIGINT)
-            assert second.wait(timeout=STOP_TIMEOUT) == 0
-        finally:
-            if second.poll() is None:
-                second.kill()
-                second.wait()
+        assert interrupt_once_up(second, str(tmp_path / "second.out"), "hold") == 0
         assert "comm_timout" not in read_text(str(tmp_path / "second.out"))
-    finally:
-        core.send_signal(signal.SIGINT)
-        core.wait(timeout=STOP_TIMEOUT)
