@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import socket
 import subprocess
 import sys
 import tempfile
@@ -101,105 +100,110 @@ def command_latency(tmp: str, config: str, seconds: float) -> None:
     print("  " + summary(f"P{arm.bus.protocol:.1f} command -> sync write done", latencies))
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 def process_cpu_seconds(pid: int) -> float:
     with open(f"/proc/{pid}/stat") as stat:
         fields = stat.read().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def node_checks(tmp: str, seconds: float) -> None:
-    """joint_states jitter at 50 Hz (200 Hz loop) and node CPU at a 100 Hz loop, on a private roscore."""
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{free_port()}"
-    os.environ["ROS_HOME"] = tmp
-    port = int(os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1])
-    core = subprocess.Popen(["roscore", "-p", str(port)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    try:
+class StateListener:
+    """Arrival times and header stamps of /bento/joint_states."""
+
+    def __init__(self) -> None:
         import rospy
         from sensor_msgs.msg import JointState
 
-        deadline = time.monotonic() + 20.0
-        while True:
-            try:
-                rospy.get_master().getPid()
-                break
-            except OSError:
-                if time.monotonic() > deadline:
-                    raise
-                time.sleep(0.2)
-        rospy.init_node("bench_bento_controller", disable_signals=True)
-        arrivals: list = []
-        stamps: list = []
-        lock = threading.Lock()
+        self.arrivals: list = []
+        self.stamps: list = []
+        self.lock = threading.Lock()
+        rospy.Subscriber("/bento/joint_states", JointState, self.on_state, queue_size=100, tcp_nodelay=True)
 
-        def on_state(msg) -> None:
-            with lock:
-                arrivals.append(time.monotonic())
-                stamps.append(msg.header.stamp.to_sec())
+    def on_state(self, msg) -> None:
+        with self.lock:
+            self.arrivals.append(time.monotonic())
+            self.stamps.append(msg.header.stamp.to_sec())
 
-        rospy.Subscriber("/bento/joint_states", JointState, on_state, queue_size=100, tcp_nodelay=True)
-        for loop_rate, label in ((200.0, "jitter"), (100.0, "cpu")):
-            data = arm_data("bento_arm.yaml", loop_rate=loop_rate, publish_rate=50)
-            link = os.path.join(tmp, f"ttyNODE_{int(loop_rate)}")
-            config = os.path.join(tmp, f"arm_{int(loop_rate)}.yaml")
-            with open(config, "w") as stream:
-                yaml.safe_dump(data, stream)
-            # The emulator in its own process, as the arm is: it must not share the listener's GIL.
-            emulator = subprocess.Popen(
-                [sys.executable, "-m", "bento_controller.cli.dynamixel_sim", "--config", config,
-                 "--link", link, "--return-delay-us", "0"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    def clear(self) -> None:
+        with self.lock:
+            self.arrivals.clear()
+            self.stamps.clear()
+
+    def intervals(self) -> tuple:
+        with self.lock:
+            return np.diff(self.arrivals), np.diff(self.stamps)
+
+
+def start_emulator(tmp: str, data: dict, loop_rate: float) -> tuple:
+    """The emulator in its own process, as the arm is: it must not share the listener's GIL."""
+    link = os.path.join(tmp, f"ttyNODE_{int(loop_rate)}")
+    config = os.path.join(tmp, f"arm_{int(loop_rate)}.yaml")
+    with open(config, "w") as stream:
+        yaml.safe_dump(data, stream)
+    emulator = subprocess.Popen(
+        [sys.executable, "-m", "bento_controller.cli.dynamixel_sim", "--config", config,
+         "--link", link, "--return-delay-us", "0"],
+        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    return emulator, link
+
+
+def measure_node(tmp: str, listener: StateListener, loop_rate: float, seconds: float) -> tuple:
+    """(receive intervals, stamp intervals, node CPU fraction) of the driver node at ``loop_rate``."""
+    import rospy
+
+    data = arm_data("bento_arm.yaml", loop_rate=loop_rate, publish_rate=50)
+    emulator, link = start_emulator(tmp, data, loop_rate)
+    try:
+        rospy.set_param("/bento_controller/bus", data["bus"])
+        rospy.set_param("/bento_controller/joints", data["joints"])
+        rospy.set_param("/bento_controller/port", link)
+        executable = os.path.join(WORKSPACE, "src", "bento_controller", "nodes", "bento_controller")
+        node = subprocess.Popen([sys.executable, executable], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        try:
+            wait = time.monotonic() + 30.0
+            while not listener.arrivals and time.monotonic() < wait:
+                time.sleep(0.05)
+            time.sleep(1.0)
+            listener.clear()
+            cpu0, t0 = process_cpu_seconds(node.pid), time.monotonic()
+            time.sleep(seconds)
+            cpu = (process_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
+            received, stamped = listener.intervals()
+        finally:
+            node.send_signal(2)
             try:
-                rospy.set_param("/bento_controller/bus", data["bus"])
-                rospy.set_param("/bento_controller/joints", data["joints"])
-                rospy.set_param("/bento_controller/port", link)
-                executable = os.path.join(WORKSPACE, "src", "bento_controller", "nodes", "bento_controller")
-                node = subprocess.Popen([sys.executable, executable], stdout=subprocess.DEVNULL,
-                                        stderr=subprocess.DEVNULL)
-                try:
-                    wait = time.monotonic() + 30.0
-                    while not arrivals and time.monotonic() < wait:
-                        time.sleep(0.05)
-                    time.sleep(1.0)
-                    with lock:
-                        arrivals.clear()
-                        stamps.clear()
-                    cpu0, t0 = process_cpu_seconds(node.pid), time.monotonic()
-                    time.sleep(seconds)
-                    cpu = (process_cpu_seconds(node.pid) - cpu0) / (time.monotonic() - t0)
-                    with lock:
-                        received, stamped = np.diff(arrivals), np.diff(stamps)
-                finally:
-                    node.send_signal(2)
-                    try:
-                        node.wait(timeout=15.0)
-                    except subprocess.TimeoutExpired:
-                        node.kill()
-            finally:
-                emulator.terminate()
-                emulator.wait(timeout=15.0)
-            if label == "jitter":
-                period = 1.0 / 50.0
-                print(f"  joint_states at {1.0 / received.mean():.2f} Hz over {received.size} intervals "
-                      f"(200 Hz loop)")
-                print("  " + summary("|receive interval - 20 ms|", np.abs(received - period)))
-                print("  " + summary("|header stamp interval - 20 ms|", np.abs(stamped - period)))
-                print(f"  receive interval std {received.std() * 1000.0:.3f} ms, "
-                      f"stamp interval std {stamped.std() * 1000.0:.3f} ms")
-                print(f"  node CPU at a 200 Hz loop: {100.0 * cpu:.1f} % of one core")
-            else:
-                print(f"  node CPU at a 100 Hz loop, 50 Hz publishing: {100.0 * cpu:.1f} % of one core")
-        rospy.signal_shutdown("benchmark done")
+                node.wait(timeout=15.0)
+            except subprocess.TimeoutExpired:
+                node.kill()
     finally:
-        core.terminate()
-        core.wait(timeout=15.0)
+        emulator.terminate()
+        emulator.wait(timeout=15.0)
+    return received, stamped, cpu
+
+
+def node_checks(tmp: str, seconds: float) -> None:
+    """joint_states jitter at 50 Hz (200 Hz loop) and node CPU at a 100 Hz loop, on a private roscore."""
+    from bento_common.testing.roscore import private_roscore
+
+    with private_roscore(tmp) as core:
+        core.attach()
+        import rospy
+
+        rospy.init_node("bench_bento_controller", disable_signals=True)
+        listener = StateListener()
+        received, stamped, cpu = measure_node(tmp, listener, 200.0, seconds)
+        period = 1.0 / 50.0
+        print(f"  joint_states at {1.0 / received.mean():.2f} Hz over {received.size} intervals "
+              "(200 Hz loop)")
+        print("  " + summary("|receive interval - 20 ms|", np.abs(received - period)))
+        print("  " + summary("|header stamp interval - 20 ms|", np.abs(stamped - period)))
+        print(f"  receive interval std {received.std() * 1000.0:.3f} ms, "
+              f"stamp interval std {stamped.std() * 1000.0:.3f} ms")
+        print(f"  node CPU at a 200 Hz loop: {100.0 * cpu:.1f} % of one core")
+        _, _, cpu = measure_node(tmp, listener, 100.0, seconds)
+        print(f"  node CPU at a 100 Hz loop, 50 Hz publishing: {100.0 * cpu:.1f} % of one core")
+        rospy.signal_shutdown("benchmark done")
 
 
 def main() -> int:
