@@ -27,120 +27,142 @@ class Register:
         return self.address + self.size
 
 
+# Factory values that differ by model (the tables below name them in braces).
+P1_MODEL_VALUES: Mapping[str, Mapping[str, int]] = {
+    "model_number": {"MX-28": 29, "MX-64": 310, "MX-106": 320},
+}
+P2_MODEL_VALUES: Mapping[str, Mapping[str, int]] = {
+    "model_number": {"MX-28": 30, "MX-64": 311, "MX-106": 321},
+    "velocity_limit": {"MX-28": 380, "MX-64": 435, "MX-106": 360},
+    "current_limit": {"MX-64": 1941, "MX-106": 2047},
+}
+
+# The e-manual's control tables. item: E = EEPROM, R = read-only, RW = read/write; sign: s = two's
+# complement; default: the factory value, "-" where the servo sets it.
+P1_TABLE = """
+addr size  item  sign default          name                        models (all if empty)
+   0    2  ER    u    {model_number}   model_number
+   2    1  ER    u    -                firmware_version
+   3    1  ERW   u    1                id
+   4    1  ERW   u    34               baud_rate
+   5    1  ERW   u    250              return_delay_time
+   6    2  ERW   u    0                cw_angle_limit
+   8    2  ERW   u    4095             ccw_angle_limit
+  11    1  ERW   u    80               temperature_limit
+  12    1  ERW   u    60               min_voltage_limit
+  13    1  ERW   u    240              max_voltage_limit
+  14    2  ERW   u    1023             max_torque
+  16    1  ERW   u    2                status_return_level
+  17    1  ERW   u    36               alarm_led
+  18    1  ERW   u    36               shutdown
+  20    2  ERW   u    0                multi_turn_offset
+  22    1  ERW   u    1                resolution_divider
+  24    1  RW    u    0                torque_enable
+  25    1  RW    u    0                led
+  26    1  RW    u    0                d_gain
+  27    1  RW    u    0                i_gain
+  28    1  RW    u    32               p_gain
+  30    2  RW    u    -                goal_position
+  32    2  RW    u    0                moving_speed
+  34    2  RW    u    -                torque_limit
+  36    2  R     u    -                present_position
+  38    2  R     u    0                present_speed
+  40    2  R     u    0                present_load
+  42    1  R     u    -                present_voltage
+  43    1  R     u    -                present_temperature
+  44    1  R     u    0                registered
+  46    1  R     u    0                moving
+  47    1  RW    u    0                lock
+  48    2  RW    u    0                punch
+  50    2  R     u    0                realtime_tick
+  68    2  RW    u    2048             current                     MX-64,MX-106
+  70    1  RW    u    0                torque_control_mode_enable  MX-64,MX-106
+  71    2  RW    u    0                goal_torque                 MX-64,MX-106
+  73    1  RW    u    0                goal_acceleration
+"""
+
+P2_TABLE = """
+addr size  item  sign default          name                        models (all if empty)
+   0    2  ER    u    {model_number}   model_number
+   2    4  ER    u    0                model_information
+   6    1  ER    u    -                firmware_version
+   7    1  ERW   u    1                id
+   8    1  ERW   u    1                baud_rate
+   9    1  ERW   u    250              return_delay_time
+  10    1  ERW   u    0                drive_mode
+  11    1  ERW   u    3                operating_mode
+  12    1  ERW   u    255              secondary_id
+  13    1  ERW   u    2                protocol_type
+  20    4  ERW   s    0                homing_offset
+  24    4  ERW   u    10               moving_threshold
+  31    1  ERW   u    80               temperature_limit
+  32    2  ERW   u    160              max_voltage_limit
+  34    2  ERW   u    95               min_voltage_limit
+  36    2  ERW   u    885              pwm_limit
+  38    2  ERW   u    {current_limit}  current_limit               MX-64,MX-106
+  40    4  ERW   u    32767            acceleration_limit
+  44    4  ERW   u    {velocity_limit} velocity_limit
+  48    4  ERW   u    4095             max_position_limit
+  52    4  ERW   u    0                min_position_limit
+  63    1  ERW   u    52               shutdown
+  64    1  RW    u    0                torque_enable
+  65    1  RW    u    0                led
+  68    1  RW    u    2                status_return_level
+  69    1  R     u    0                registered_instruction
+  70    1  R     u    0                hardware_error_status
+  76    2  RW    u    1920             velocity_i_gain
+  78    2  RW    u    100              velocity_p_gain
+  80    2  RW    u    0                position_d_gain
+  82    2  RW    u    0                position_i_gain
+  84    2  RW    u    850              position_p_gain
+  88    2  RW    u    0                feedforward_2nd_gain
+  90    2  RW    u    0                feedforward_1st_gain
+  98    1  RW    u    0                bus_watchdog
+ 100    2  RW    s    0                goal_pwm
+ 102    2  RW    s    0                goal_current                MX-64,MX-106
+ 104    4  RW    s    0                goal_velocity
+ 108    4  RW    u    0                profile_acceleration
+ 112    4  RW    u    0                profile_velocity
+ 116    4  RW    u    -                goal_position
+ 120    2  R     u    0                realtime_tick
+ 122    1  R     u    0                moving
+ 123    1  R     u    0                moving_status
+ 124    2  R     s    0                present_pwm
+ 126    2  R     s    0                present_current             MX-64,MX-106
+ 126    2  R     s    0                present_load                MX-28
+ 128    4  R     s    0                present_velocity
+ 132    4  R     s    -                present_position
+ 136    4  R     s    0                velocity_trajectory
+ 140    4  R     s    0                position_trajectory
+ 144    2  R     u    -                present_input_voltage
+ 146    1  R     u    -                present_temperature
+"""
+
+
+def parse_table(table: str, model: str, values: Mapping[str, Mapping[str, int]]) -> list[Register]:
+    """The registers ``model`` has, from one of the tables above."""
+    registers = []
+    for line in table.strip().splitlines()[1:]:
+        address, size, item, sign, default, name, *models = line.split()
+        if models and model not in models[0].split(","):
+            continue
+        if default == "-":
+            value = None
+        elif default.startswith("{"):
+            value = values[default.strip("{}")][model]
+        else:
+            value = int(default)
+        registers.append(Register(name, int(address), int(size), writable="W" in item, eeprom="E" in item,
+                                  default=value, signed=sign == "s"))
+    return registers
+
+
 def p1_registers(model: str) -> list[Register]:
-    model_number = {"MX-28": 29, "MX-64": 310, "MX-106": 320}[model]
-    regs = [
-        Register("model_number", 0, 2, False, True, model_number),
-        Register("firmware_version", 2, 1, False, True, None),
-        Register("id", 3, 1, True, True, 1),
-        Register("baud_rate", 4, 1, True, True, 34),
-        Register("return_delay_time", 5, 1, True, True, 250),
-        Register("cw_angle_limit", 6, 2, True, True, 0),
-        Register("ccw_angle_limit", 8, 2, True, True, 4095),
-        Register("temperature_limit", 11, 1, True, True, 80),
-        Register("min_voltage_limit", 12, 1, True, True, 60),
-        Register("max_voltage_limit", 13, 1, True, True, 240),
-        Register("max_torque", 14, 2, True, True, 1023),
-        Register("status_return_level", 16, 1, True, True, 2),
-        Register("alarm_led", 17, 1, True, True, 36),
-        Register("shutdown", 18, 1, True, True, 36),
-        Register("multi_turn_offset", 20, 2, True, True, 0),
-        Register("resolution_divider", 22, 1, True, True, 1),
-        Register("torque_enable", 24, 1, True, False, 0),
-        Register("led", 25, 1, True, False, 0),
-        Register("d_gain", 26, 1, True, False, 0),
-        Register("i_gain", 27, 1, True, False, 0),
-        Register("p_gain", 28, 1, True, False, 32),
-        Register("goal_position", 30, 2, True, False, None),
-        Register("moving_speed", 32, 2, True, False, 0),
-        Register("torque_limit", 34, 2, True, False, None),
-        Register("present_position", 36, 2, False, False, None),
-        Register("present_speed", 38, 2, False, False, 0),
-        Register("present_load", 40, 2, False, False, 0),
-        Register("present_voltage", 42, 1, False, False, None),
-        Register("present_temperature", 43, 1, False, False, None),
-        Register("registered", 44, 1, False, False, 0),
-        Register("moving", 46, 1, False, False, 0),
-        Register("lock", 47, 1, True, False, 0),
-        Register("punch", 48, 2, True, False, 0),
-        Register("realtime_tick", 50, 2, False, False, 0),
-    ]
-    if model != "MX-28":
-        regs += [
-            Register("current", 68, 2, True, False, 2048),
-            Register("torque_control_mode_enable", 70, 1, True, False, 0),
-            Register("goal_torque", 71, 2, True, False, 0),
-        ]
-    regs.append(Register("goal_acceleration", 73, 1, True, False, 0))
-    return regs
+    return parse_table(P1_TABLE, model, P1_MODEL_VALUES)
 
 
 def p2_registers(model: str) -> list[Register]:
-    model_number = {"MX-28": 30, "MX-64": 311, "MX-106": 321}[model]
-    velocity_limit = {"MX-28": 380, "MX-64": 435, "MX-106": 360}[model]
-    regs = [
-        Register("model_number", 0, 2, False, True, model_number),
-        Register("model_information", 2, 4, False, True, 0),
-        Register("firmware_version", 6, 1, False, True, None),
-        Register("id", 7, 1, True, True, 1),
-        Register("baud_rate", 8, 1, True, True, 1),
-        Register("return_delay_time", 9, 1, True, True, 250),
-        Register("drive_mode", 10, 1, True, True, 0),
-        Register("operating_mode", 11, 1, True, True, 3),
-        Register("secondary_id", 12, 1, True, True, 255),
-        Register("protocol_type", 13, 1, True, True, 2),
-        Register("homing_offset", 20, 4, True, True, 0, signed=True),
-        Register("moving_threshold", 24, 4, True, True, 10),
-        Register("temperature_limit", 31, 1, True, True, 80),
-        Register("max_voltage_limit", 32, 2, True, True, 160),
-        Register("min_voltage_limit", 34, 2, True, True, 95),
-        Register("pwm_limit", 36, 2, True, True, 885),
-    ]
-    if model != "MX-28":
-        regs.append(Register("current_limit", 38, 2, True, True, {"MX-64": 1941, "MX-106": 2047}[model]))
-    regs += [
-        Register("acceleration_limit", 40, 4, True, True, 32767),
-        Register("velocity_limit", 44, 4, True, True, velocity_limit),
-        Register("max_position_limit", 48, 4, True, True, 4095),
-        Register("min_position_limit", 52, 4, True, True, 0),
-        Register("shutdown", 63, 1, True, True, 52),
-        Register("torque_enable", 64, 1, True, False, 0),
-        Register("led", 65, 1, True, False, 0),
-        Register("status_return_level", 68, 1, True, False, 2),
-        Register("registered_instruction", 69, 1, False, False, 0),
-        Register("hardware_error_status", 70, 1, False, False, 0),
-        Register("velocity_i_gain", 76, 2, True, False, 1920),
-        Register("velocity_p_gain", 78, 2, True, False, 100),
-        Register("position_d_gain", 80, 2, True, False, 0),
-        Register("position_i_gain", 82, 2, True, False, 0),
-        Register("position_p_gain", 84, 2, True, False, 850),
-        Register("feedforward_2nd_gain", 88, 2, True, False, 0),
-        Register("feedforward_1st_gain", 90, 2, True, False, 0),
-        Register("bus_watchdog", 98, 1, True, False, 0),
-        Register("goal_pwm", 100, 2, True, False, 0, signed=True),
-    ]
-    if model != "MX-28":
-        regs.append(Register("goal_current", 102, 2, True, False, 0, signed=True))
-    regs += [
-        Register("goal_velocity", 104, 4, True, False, 0, signed=True),
-        Register("profile_acceleration", 108, 4, True, False, 0),
-        Register("profile_velocity", 112, 4, True, False, 0),
-        Register("goal_position", 116, 4, True, False, None),
-        Register("realtime_tick", 120, 2, False, False, 0),
-        Register("moving", 122, 1, False, False, 0),
-        Register("moving_status", 123, 1, False, False, 0),
-        Register("present_pwm", 124, 2, False, False, 0, signed=True),
-        Register(
-            "present_current" if model != "MX-28" else "present_load", 126, 2, False, False, 0, signed=True
-        ),
-        Register("present_velocity", 128, 4, False, False, 0, signed=True),
-        Register("present_position", 132, 4, False, False, None, signed=True),
-        Register("velocity_trajectory", 136, 4, False, False, 0, signed=True),
-        Register("position_trajectory", 140, 4, False, False, 0, signed=True),
-        Register("present_input_voltage", 144, 2, False, False, None),
-        Register("present_temperature", 146, 1, False, False, None),
-    ]
-    return regs
+    return parse_table(P2_TABLE, model, P2_MODEL_VALUES)
 
 
 @dataclass(frozen=True)

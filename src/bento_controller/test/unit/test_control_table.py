@@ -25,34 +25,35 @@ def test_model_numbers(model, protocol, number):
     assert ct.table_for_model_number(number) is table
 
 
-def test_p1_addresses_match_emanual():
+# name address size of each register, as the e-manual pages list them.
+EMANUAL = {
+    ("MX-64", 1.0): """
+    model_number 0 2, id 3 1, baud_rate 4 1, return_delay_time 5 1, cw_angle_limit 6 2,
+    ccw_angle_limit 8 2, temperature_limit 11 1, max_torque 14 2, alarm_led 17 1, shutdown 18 1,
+    torque_enable 24 1, led 25 1, goal_position 30 2, moving_speed 32 2, torque_limit 34 2,
+    present_position 36 2, present_speed 38 2, present_load 40 2, present_voltage 42 1,
+    present_temperature 43 1, moving 46 1, goal_acceleration 73 1
+""",
+    ("MX-28", 2.0): """
+    model_number 0 2, id 7 1, return_delay_time 9 1, operating_mode 11 1,
+    max_position_limit 48 4, min_position_limit 52 4, shutdown 63 1, torque_enable 64 1,
+    hardware_error_status 70 1, goal_velocity 104 4, profile_velocity 112 4, goal_position 116 4,
+    moving 122 1, present_load 126 2, present_velocity 128 4, present_position 132 4,
+    present_input_voltage 144 2, present_temperature 146 1
+""",
+}
+
+
+@pytest.mark.parametrize(("model", "protocol"), sorted(EMANUAL))
+def test_addresses_match_emanual(model, protocol):
+    t = ct.get_table(model, protocol)
+    for entry in EMANUAL[(model, protocol)].replace("\n", " ").split(","):
+        name, address, size = entry.split()
+        assert (t.address(name), t.item_size(name)) == (int(address), int(size)), name
+
+
+def test_p1_roles_blocks_and_defaults():
     t = ct.get_table("MX-64", 1.0)
-    expected = {
-        "model_number": (0, 2),
-        "id": (3, 1),
-        "baud_rate": (4, 1),
-        "return_delay_time": (5, 1),
-        "cw_angle_limit": (6, 2),
-        "ccw_angle_limit": (8, 2),
-        "temperature_limit": (11, 1),
-        "max_torque": (14, 2),
-        "alarm_led": (17, 1),
-        "shutdown": (18, 1),
-        "torque_enable": (24, 1),
-        "led": (25, 1),
-        "goal_position": (30, 2),
-        "moving_speed": (32, 2),
-        "torque_limit": (34, 2),
-        "present_position": (36, 2),
-        "present_speed": (38, 2),
-        "present_load": (40, 2),
-        "present_voltage": (42, 1),
-        "present_temperature": (43, 1),
-        "moving": (46, 1),
-        "goal_acceleration": (73, 1),
-    }
-    for name, (addr, size) in expected.items():
-        assert (t.address(name), t.item_size(name)) == (addr, size), name
     assert t["min_position_limit"] is t["cw_angle_limit"]
     assert t["goal_speed"] is t["moving_speed"]
     assert t.state_block == (34, 10)
@@ -61,30 +62,8 @@ def test_p1_addresses_match_emanual():
     assert "current" in t and "current" not in ct.get_table("MX-28", 1.0)
 
 
-def test_p2_addresses_match_emanual():
+def test_p2_roles_and_units():
     t = ct.get_table("MX-28", 2.0)
-    expected = {
-        "model_number": (0, 2),
-        "id": (7, 1),
-        "return_delay_time": (9, 1),
-        "operating_mode": (11, 1),
-        "max_position_limit": (48, 4),
-        "min_position_limit": (52, 4),
-        "shutdown": (63, 1),
-        "torque_enable": (64, 1),
-        "hardware_error_status": (70, 1),
-        "goal_velocity": (104, 4),
-        "profile_velocity": (112, 4),
-        "goal_position": (116, 4),
-        "moving": (122, 1),
-        "present_load": (126, 2),
-        "present_velocity": (128, 4),
-        "present_position": (132, 4),
-        "present_input_voltage": (144, 2),
-        "present_temperature": (146, 1),
-    }
-    for name, (addr, size) in expected.items():
-        assert (t.address(name), t.item_size(name)) == (addr, size), name
     assert t["goal_speed"] is t["profile_velocity"]
     assert t["present_speed"] is t["present_velocity"]
     assert ct.get_table("MX-64", 2.0)["present_load"].name == "present_current"

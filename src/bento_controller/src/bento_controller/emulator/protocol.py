@@ -256,9 +256,7 @@ class PacketParser:
                 self._skip(1)
                 continue
             self._consume(total, valid)
-            if self.status:
-                return Packet(PROTOCOL_1, packet_id, params, error=code, valid=valid, size=total)
-            return Packet(PROTOCOL_1, packet_id, params, instruction=code, valid=valid, size=total)
+            return self._packet(PROTOCOL_1, packet_id, code, params, valid, total)
 
     def _next_p2(self) -> Packet | None:
         buf = self._buf
@@ -284,9 +282,15 @@ class PacketParser:
             valid = crc16(frame[:-2]) == (frame[-2] | (frame[-1] << 8))
             payload = _unstuff(frame[5:7], frame[7:-2])
             self._consume(total, valid)
-            if self.status:
-                return Packet(PROTOCOL_2, packet_id, payload[2:], error=payload[1], valid=valid, size=total)
-            return Packet(PROTOCOL_2, packet_id, payload[1:], instruction=payload[0], valid=valid, size=total)
+            code_at = 1 if self.status else 0  # a status packet's code is its error byte, after 0x55
+            return self._packet(PROTOCOL_2, packet_id, payload[code_at], payload[code_at + 1 :], valid, total)
+
+    def _packet(self, protocol: float, packet_id: int, code: int, params: bytes, valid: bool,
+                size: int) -> Packet:
+        """``code`` is the error byte of a status packet, else the instruction."""
+        if self.status:
+            return Packet(protocol, packet_id, params, error=code, valid=valid, size=size)
+        return Packet(protocol, packet_id, params, instruction=code, valid=valid, size=size)
 
 
 def wire_bytes(protocol: object, n_params: int, status: bool = False) -> int:
