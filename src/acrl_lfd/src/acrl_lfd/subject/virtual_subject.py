@@ -3,7 +3,7 @@
 The subject curls the training arm: during elbow flexion the wrist supinates, the hand closes and the
 wrist flexes; during extension the wrist pronates, the hand opens and the wrist extends. Each curl varies
 in tempo, amplitude and posture. The subject drives the Bento's elbow with biceps/triceps EMG through the
-same proportional mapping the arm uses (``bento_controller.mapping.emg_mapping``): it knows roughly what
+same proportional mapping the arm uses (``bento_teleop.mapping.emg_mapping``): it knows roughly what
 effort gives what speed (feedforward) and corrects what it sees (feedback on the elbow angle). The Bento's
 wrist and hand mirror the training arm by position control, as in the record phase.
 
@@ -30,8 +30,8 @@ from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.muscles import MuscleControl
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
-from bento_controller.mapping.emg_config import load_mapping
 from bento_controller.units import ticks_to_rad
+from bento_teleop.mapping.emg_config import load_mapping
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 LEARNED_JOINTS = DemonstrationMapping.JOINTS
@@ -237,7 +237,7 @@ class VirtualSubject:
         if missing:
             raise ConfigError([f"has no joints {missing}"], lfd_config["arm_config"], "arm configuration")
         self.limits = arm_joint_limits(lfd_config["arm_config"], self.joint_names)
-        self.control_path = package_config_path("bento_controller", lfd_config["proportional_control"])
+        self.control_path = package_config_path("bento_teleop", lfd_config["proportional_control"])
 
     def synthesize(self, seed: int | None = None) -> Session:
         cfg = self.config
