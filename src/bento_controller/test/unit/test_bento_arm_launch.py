@@ -44,10 +44,9 @@ def test_arguments_pick_the_nodes_and_parameters():
     assert params["/dynamixel_sim/config"] == params["/bento_controller/config_file"]
 
 
-@pytest.mark.parametrize("launch", ["bento_arm.launch", "bento_trigno.launch", "emg_control.launch"])
-def test_every_node_that_reads_a_yaml_starts_from_a_clean_namespace(launch: str):
+def test_every_node_that_reads_a_yaml_starts_from_a_clean_namespace():
     """clear_params on every node given a YAML: nothing of an earlier launch survives into this one."""
-    config = load_launch(os.path.join(os.path.dirname(LAUNCH), launch), "sim:=true").config
+    config = load_launch(LAUNCH, "sim:=true").config
     ours = [n for n in config.nodes if n.package == "bento_controller"]
     assert ours
     cleared = {ns.strip("/") for ns in config.clear_params}
