@@ -186,18 +186,17 @@ class Layout:
     firmware_version: int
 
 
-P1_LAYOUT = Layout(
-    registers=p1_registers,
-    roles={"min_position_limit": "cw_angle_limit", "max_position_limit": "ccw_angle_limit",
-           "goal_speed": "moving_speed", "alarm_shutdown": "shutdown"},
-    state_roles=("torque_limit", "present_position", "present_speed", "present_load", "present_voltage",
-                 "present_temperature"),
-    state_block=(34, 10), command_block=(30, 4), size=74, speed_unit_rpm=0.114, firmware_version=41)
+# Protocol-neutral role -> e-manual register name.
+P1_ROLES = {"min_position_limit": "cw_angle_limit", "max_position_limit": "ccw_angle_limit",
+            "goal_speed": "moving_speed", "alarm_shutdown": "shutdown"}
+P2_ROLES = {"goal_speed": "profile_velocity", "present_speed": "present_velocity",
+            "present_voltage": "present_input_voltage", "alarm_shutdown": "shutdown"}
+# What the per-cycle state read decodes, in the order of the block.
+P1_STATE_ROLES = ("torque_limit", "present_position", "present_speed", "present_load", "present_voltage",
+                  "present_temperature")
+P2_STATE_ROLES = ("moving", "present_load", "present_speed", "present_position", "present_voltage",
+                  "present_temperature")
 
-P2_LAYOUT = Layout(
-    registers=p2_registers,
-    roles={"goal_speed": "profile_velocity", "present_speed": "present_velocity",
-           "present_voltage": "present_input_voltage", "alarm_shutdown": "shutdown"},
-    state_roles=("moving", "present_load", "present_speed", "present_position", "present_voltage",
-                 "present_temperature"),
-    state_block=(122, 25), command_block=(112, 8), size=147, speed_unit_rpm=0.229, firmware_version=46)
+#                  registers     roles     state roles     state block command block size rpm/unit firmware
+P1_LAYOUT = Layout(p1_registers, P1_ROLES, P1_STATE_ROLES, (34, 10), (30, 4), 74, 0.114, 41)
+P2_LAYOUT = Layout(p2_registers, P2_ROLES, P2_STATE_ROLES, (122, 25), (112, 8), 147, 0.229, 46)

@@ -245,18 +245,17 @@ class PacketParser:
             if packet_id == 0xFF or length < 2 or (self.status and length > P1_MAX_LENGTH):
                 self._skip(1)
                 continue
-            total = length + 4
-            if len(buf) < total:
+            frame = self._arrived(length + 4)
+            if frame is None:
                 return None
-            frame = bytes(buf[:total])
             code = frame[4]
             params = frame[5:-1]
             valid = p1_checksum(frame[2:-1]) == frame[-1]
             if self.status and code > 0x7F:
                 self._skip(1)
                 continue
-            self._consume(total, valid)
-            return self._packet(PROTOCOL_1, packet_id, code, params, valid, total)
+            self._consume(len(frame), valid)
+            return self._packet(PROTOCOL_1, packet_id, code, params, valid, len(frame))
 
     def _next_p2(self) -> Packet | None:
         buf = self._buf
@@ -272,18 +271,22 @@ class PacketParser:
             if packet_id == 0xFF or length < minimum or length > P2_MAX_LENGTH:
                 self._skip(1)
                 continue
-            total = length + 7
-            if len(buf) < total:
+            frame = self._arrived(length + 7)
+            if frame is None:
                 return None
-            frame = bytes(buf[:total])
             if self.status and frame[7] != STATUS:
                 self._skip(1)
                 continue
             valid = crc16(frame[:-2]) == (frame[-2] | (frame[-1] << 8))
             payload = _unstuff(frame[5:7], frame[7:-2])
-            self._consume(total, valid)
+            self._consume(len(frame), valid)
             code_at = 1 if self.status else 0  # a status packet's code is its error byte, after 0x55
-            return self._packet(PROTOCOL_2, packet_id, payload[code_at], payload[code_at + 1 :], valid, total)
+            return self._packet(PROTOCOL_2, packet_id, payload[code_at], payload[code_at + 1 :], valid,
+                                len(frame))
+
+    def _arrived(self, total: int) -> bytes | None:
+        """The packet's ``total`` bytes once all of them have arrived, else None (wait for more)."""
+        return bytes(self._buf[:total]) if len(self._buf) >= total else None
 
     def _packet(self, protocol: float, packet_id: int, code: int, params: bytes, valid: bool,
                 size: int) -> Packet:
