@@ -95,11 +95,12 @@ class DynamixelSim(EmulatedPort):
         config: Any,
         link: str | None = None,
         wire_time: bool = True,
-        **servos: Any,
+        **bus_options: Any,
     ) -> DynamixelSim:
-        """Servos for every joint of an arm configuration (path, mapping or ``ArmConfig``); ``servos``
-        are :meth:`EmulatedServoBus.from_arm_config`'s ``protocol`` and ``return_delay_us``."""
-        return cls(EmulatedServoBus.from_arm_config(config, **servos), link=link, wire_time=wire_time)
+        """Servos for every joint of an arm configuration (path, mapping or ``ArmConfig``); the
+        ``bus_options`` are :meth:`EmulatedServoBus.from_arm_config`'s ``protocol`` and
+        ``return_delay_us``."""
+        return cls(EmulatedServoBus.from_arm_config(config, **bus_options), link=link, wire_time=wire_time)
 
     # ------------------------------------------------------------------ lifecycle
     def wait_until_quiet(self, quiet_s: float, timeout_s: float) -> bool:

@@ -1,4 +1,5 @@
-"""A stateful simulated Dynamixel MX servo: control-table memory plus a deterministic motion model.
+"""A stateful simulated Dynamixel MX servo: a deterministic motion model on the servo's control-table
+memory (:mod:`bento_controller.emulator.servo_memory`, which also refuses what the servo refuses).
 
 Two users share it. The servo-bus emulator answers packets from its control table, and the learning
 code uses it as a servo plant: ``SimulatedServo("MX-28", min_position=790, max_position=3328)``,
