@@ -12,7 +12,7 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_msgs std_srvs)
 
 catkin_install_python(PROGRAMS nodes/${PROJECT_NAME} nodes/dynamixel_sim
-  scripts/check_config
+  scripts/check_config scripts/dynamixel_sim_cli
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
