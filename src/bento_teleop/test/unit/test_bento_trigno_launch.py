@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 
+import pytest
+
 from bento_common.testing.launch_files import load_launch
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
@@ -40,3 +42,14 @@ def test_myo_control_brings_up_the_chain_on_a_myo():
     nodes, params = load("myo_control.launch", "arm:=false", "port:=/dev/ttyACM0")
     assert nodes == ["bento_trigno", "myo_raw"]
     assert params["/myo_raw/port"] == "/dev/ttyACM0"
+
+
+@pytest.mark.parametrize("name", ["bento_trigno.launch", "emg_control.launch", "myo_control.launch",
+                                  "bento_cyberglove.launch"])
+def test_every_teleop_node_that_reads_a_yaml_starts_from_a_clean_namespace(name: str):
+    """clear_params on every mapping node given a YAML: nothing of an earlier launch survives."""
+    config = load_launch(os.path.join(LAUNCH, name), "sim:=true").config
+    ours = [n for n in config.nodes if n.package == "bento_teleop"]
+    assert ours
+    cleared = {ns.strip("/") for ns in config.clear_params}
+    assert {n.name for n in ours} <= cleared, config.clear_params
