@@ -3,8 +3,9 @@
 
 Times, per update of all three learned joints:
 
-* ``group``: the package's fast path, :class:`acrl_lfd.learning.acrl.ACRLGroup` (three learners in the same
-  numpy calls) fed by batch tile coding (:class:`acrl_lfd.learning.tiles.HistoryCoder` for history presets);
+* ``group``: the package's fast path, :class:`acrl_lfd.learning.acrl_group.ACRLGroup` (three learners in
+  the same numpy calls) fed by batch tile coding (:class:`acrl_lfd.learning.tiles.HistoryCoder` for history
+  presets);
 * ``single``: three separate :class:`acrl_lfd.learning.acrl.ACRL` learners (the algorithm as written), each
   coded with ``TileCoder.active``;
 * ``reference``: a straightforward implementation written here: pure-Python tile coding in the tiles3 style
@@ -34,7 +35,8 @@ try:
 except ImportError:  # run from a source checkout without the workspace sourced
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src" / "acrl_lfd" / "src"))
 
-from acrl_lfd.learning.acrl import ACRL, ACRLGroup
+from acrl_lfd.learning.acrl import ACRL
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import History, HistoryCoder, TileCoder
 

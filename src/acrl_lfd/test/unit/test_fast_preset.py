@@ -15,17 +15,17 @@ def test_fast_loads_and_builds_a_learner():
     coder = TileCoder.from_config(fast["tiles"])
     learner = ACRL.from_config(fast["acrl"], coder.size, coder.num_active)
     assert coder.num_active == 71
-    assert learner.alpha_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 71)
-    assert learner.alpha_v == pytest.approx(fast["acrl"]["alpha_v"] / 71)
+    assert learner.step_mu == pytest.approx(fast["acrl"]["alpha_mu"] / 71)
+    assert learner.step_v == pytest.approx(fast["acrl"]["alpha_v"] / 71)
     # the actor's steps decay with the update count: full at first, a quarter of that at 10 simulated
     # minutes; the critic's stays
     assert learner.step_decay is not None
-    assert learner.step_sizes() == (learner.alpha_v, learner.alpha_mu, learner.alpha_sigma)
+    assert learner.step_sizes() == (learner.step_v, learner.step_mu, learner.step_sigma)
     learner.updates = 15000  # 10 minutes of 40 ms updates
-    alpha_v, alpha_mu, alpha_sigma = learner.step_sizes()
-    assert alpha_mu == pytest.approx(learner.alpha_mu / 4)
-    assert alpha_sigma == pytest.approx(learner.alpha_sigma / 4)
-    assert alpha_v == learner.alpha_v
+    step_v, step_mu, step_sigma = learner.step_sizes()
+    assert step_mu == pytest.approx(learner.step_mu / 4)
+    assert step_sigma == pytest.approx(learner.step_sigma / 4)
+    assert step_v == learner.step_v
 
 
 def test_fast_adds_joint_subset_levels_to_study1s_and_steps_faster():

@@ -23,9 +23,9 @@ def test_presets_carry_the_thesis_parameters():
     assert s1["acrl"]["sigma_min"] == 0.01
     c2 = TileCoder.from_config(s2["tiles"])
     learner = ACRL.from_config(s2["acrl"], c2.size, c2.num_active)
-    assert learner.alpha_v == pytest.approx(0.1 / 321)
-    assert learner.alpha_mu == pytest.approx(0.01 / 321)
-    assert learner.alpha_sigma == pytest.approx(0.5 * 0.01 / 321)
+    assert learner.step_v == pytest.approx(0.1 / 321)
+    assert learner.step_mu == pytest.approx(0.01 / 321)
+    assert learner.step_sigma == pytest.approx(0.5 * 0.01 / 321)
     assert g["td"]["gamma"] == 0.99
     with pytest.raises(KeyError, match="study1"):
         load_preset("study3")

@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from acrl_lfd.learning.acrl import ACRL, ACRLGroup
+from acrl_lfd.learning.acrl import ACRL
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.td import TDLambda, TDLambdaGroup
 from acrl_lfd.learning.tiles import TileCoder
@@ -18,10 +19,10 @@ from acrl_lfd.learning.traces import ActiveTraces, DeferredTraces, repeat_chain
 class DenseACRL:
     """The same algorithm written plainly: dense traces over every feature, no cutoff."""
 
-    def __init__(self, n, alpha_v, alpha_mu, alpha_sigma, gamma, lambda_, sigma_c, sigma_min):
+    def __init__(self, n, step_v, step_mu, step_sigma, gamma, lambda_, sigma_c, sigma_min):
         self.w, self.u_mu, self.u_sigma = np.zeros(n), np.zeros(n), np.zeros(n)
         self.e_v, self.e_mu, self.e_sigma = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.a_v, self.a_mu, self.a_s = alpha_v, alpha_mu, alpha_sigma
+        self.a_v, self.a_mu, self.a_s = step_v, step_mu, step_sigma
         self.gamma, self.lam, self.sigma_c, self.sigma_min, self.n = gamma, lambda_, sigma_c, sigma_min, n
 
     def policy(self, x):
@@ -80,7 +81,7 @@ def _stream(coder, steps, seed):
 
 
 def _params():
-    return dict(alpha_v=0.1 / 21, alpha_mu=0.05 / 21, alpha_sigma=0.02 / 21, gamma=0.95, lambda_=0.8)
+    return dict(step_v=0.1 / 21, step_mu=0.05 / 21, step_sigma=0.02 / 21, gamma=0.95, lambda_=0.8)
 
 
 @pytest.mark.parametrize(
@@ -128,7 +129,7 @@ def test_the_fast_group_matches_dense_through_rescaling(store, cull_interval, ca
     renormalized (the deferred store folds at every cull, and between culls when the scale gets small);
     its compact arrays start small, so that they grow while learning."""
     coder = TileCoder(2, [(6, 4)], memory_size=None)
-    params = dict(alpha_v=0.2 / 7, alpha_mu=0.1 / 7, alpha_sigma=0.05 / 7, gamma=0.5, lambda_=0.5)
+    params = dict(step_v=0.2 / 7, step_mu=0.1 / 7, step_sigma=0.05 / 7, gamma=0.5, lambda_=0.5)
     group = ACRLGroup(1, coder.size, sigma_c=0.5, trace_cutoff=1e-300, seed=3, repeats=False, **params)
     group._traces = store(3, 1, coder.size, 1e-300, cull_interval, repeats=False, capacity=capacity)
     dense = DenseACRL(coder.size, sigma_c=0.5, sigma_min=0.01, **params)
@@ -309,8 +310,8 @@ def test_round_trip_and_reproducibility():
     x = coder.active(np.full(4, 0.4))
     assert restored.policy(x) == a.policy(x)
     assert restored.predict(x) == a.predict(x)
-    assert a.config()["alpha_v"] == pytest.approx(0.1 / 51)
-    assert a.config()["alpha_sigma"] == pytest.approx(0.25 * 0.02 / 51)
+    assert a.config()["step_v"] == pytest.approx(0.1 / 51)
+    assert a.config()["step_sigma"] == pytest.approx(0.25 * 0.02 / 51)
 
 
 def test_bad_input_gives_clear_errors():

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.lfd.lockstep import run_lockstep

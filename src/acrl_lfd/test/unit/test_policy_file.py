@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 
 import numpy as np
 import pytest
 
 from acrl_lfd import evaluate as evaluate_cli
 from acrl_lfd.config import load_config
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.lfd.policy import FORMAT, Policy, PolicyError
 
 JOINTS = ["wrist_rotation", "wrist_flexion", "hand"]
+BAGS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "tests", "bags")
 
 
 def _metadata() -> dict:
@@ -203,6 +205,31 @@ def test_a_good_policy_loads_and_the_format_is_current(good):
     policy = Policy.load(path)
     assert policy.joints == JOINTS and _meta(arrays)["format"] == FORMAT
     np.testing.assert_array_equal(policy.learners.state_dict()["u_mu"][2], arrays["hand/u_mu"])
+
+
+def test_format_2_files_are_read_with_their_step_sizes_renamed(good, tmp_path):
+    """Format 2 stored the divided step sizes as alpha_v, alpha_mu, alpha_sigma (the presets' names for
+    the numerators); such files, the fixtures among them, still load, to the same learners."""
+    path, arrays = good
+    old_names = {"step_v": "alpha_v", "step_mu": "alpha_mu", "step_sigma": "alpha_sigma"}
+
+    def to_format_2(metadata):
+        metadata["format"] = "acrl_lfd.policy/2"
+        metadata["learners"] = {old_names.get(k, k): v for k, v in metadata["learners"].items()}
+
+    old = Policy.load(_write(tmp_path, "format2", _edit(arrays, to_format_2)))
+    new = Policy.load(path)
+    assert old.learners.config() == new.learners.config()
+    for key, value in new.learners.state_dict().items():
+        np.testing.assert_array_equal(old.learners.state_dict()[key], value)
+    for fixture in ("demo_policy.npz", "demo_policy_early.npz"):
+        with np.load(os.path.join(BAGS, fixture), allow_pickle=False) as data:
+            stored = _meta({"metadata": data["metadata"]})
+        assert stored["format"] == "acrl_lfd.policy/2"
+        policy = Policy.load(os.path.join(BAGS, fixture))
+        settings = policy.learners.config()
+        for key, old_key in old_names.items():
+            assert settings[key] == stored["learners"][old_key]
 
 
 def _leaves(node, path=()):

@@ -8,13 +8,15 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import ConfigError, check_config
-from acrl_lfd.learning.acrl import ACRL, ACRLGroup, StepDecay
+from acrl_lfd.learning.acrl import ACRL
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
+from acrl_lfd.learning.step_decay import StepDecay
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.lfd.policy import Policy
 
 CODER = TileCoder(4, [(8, 4)], memory_size=509, hash_seed=1)
-BASE = dict(alpha_v=0.4 / 9, alpha_mu=0.08 / 9, alpha_sigma=0.02 / 9, gamma=0.96, lambda_=0.7)
+BASE = dict(step_v=0.4 / 9, step_mu=0.08 / 9, step_sigma=0.02 / 9, gamma=0.96, lambda_=0.7)
 
 
 def _states(steps: int, seed: int) -> list:
@@ -61,10 +63,10 @@ def test_update_n_uses_the_scheduled_step_sizes(critic):
     reference.start(CODER.active(states[0]))
     for n, s in enumerate(states[1:]):
         fraction = floor + (1.0 - floor) * tau / (tau + n)
-        want = (BASE["alpha_v"] * (fraction if critic else 1.0), BASE["alpha_mu"] * fraction,
-                BASE["alpha_sigma"] * fraction)
+        want = (BASE["step_v"] * (fraction if critic else 1.0), BASE["step_mu"] * fraction,
+                BASE["step_sigma"] * fraction)
         assert scheduled.step_sizes() == pytest.approx(want, rel=1e-15)
-        reference.alpha_v, reference.alpha_mu, reference.alpha_sigma = scheduled.step_sizes()
+        reference.step_v, reference.step_mu, reference.step_sigma = scheduled.step_sizes()
         if n % 2 == 0:
             assert scheduled.act() == reference.act()
         x, r = CODER.active(s), -abs(s[3] - 0.5)
@@ -109,7 +111,7 @@ def test_without_a_schedule_nothing_changes():
         x = CODER.active_batch(rng.random((2, 4)))
         rewards = -rng.random(2)
         np.testing.assert_array_equal(absent.update(rewards, x), null.update(rewards, x))
-        assert absent.step_sizes() == (absent.alpha_v, absent.alpha_mu, absent.alpha_sigma)
+        assert absent.step_sizes() == (absent.step_v, absent.step_mu, absent.step_sigma)
     assert absent.config() == null.config()
 
 

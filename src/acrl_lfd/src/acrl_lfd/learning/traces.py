@@ -3,7 +3,7 @@
 :class:`SparseTraces` is what the single-joint learners (:class:`~acrl_lfd.learning.acrl.ACRL`,
 :class:`~acrl_lfd.learning.td.TDLambda`) use: the traced features and their trace values, decayed,
 added to and culled in plain numpy, next to dense weight vectors. :class:`ActiveTraces` is the same
-bookkeeping tuned for :class:`~acrl_lfd.learning.acrl.ACRLGroup` and its TD sibling, which update
+bookkeeping tuned for :class:`~acrl_lfd.learning.acrl_group.ACRLGroup` and its TD sibling, which update
 several learners in the same numpy calls; the tests check the two against each other.
 
 With 1.2 million features a dense trace update costs milliseconds, yet only the features seen in the last few
@@ -310,7 +310,7 @@ class DeferredTraces(ActiveTraces):
     stays; and the weights are read as ``b + e acc`` where they are read. Folding (``b += e acc``, the
     stored traces brought to their true values, ``acc = 0``) before every cull keeps ``e acc`` within
     a few steps' worth of weight change, which bounds the rounding the deferral adds. The result equals
-    :class:`ActiveTraces`' to rounding; it is how :class:`~acrl_lfd.learning.acrl.ACRLGroup` runs, and
+    :class:`ActiveTraces`' to rounding; it is how :class:`~acrl_lfd.learning.acrl_group.ACRLGroup` runs, and
     what makes a batch of seeds cost little more per learner than the learners' active features.
     """
 

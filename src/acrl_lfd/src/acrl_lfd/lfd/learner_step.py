@@ -16,7 +16,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.tiles import HistoryCoder, TileCoder
 from acrl_lfd.lfd.features import reward
 

@@ -22,7 +22,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset, preset_names
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.lfd.features import STATE_SIGNALS, EmgDifferential, Normalizer

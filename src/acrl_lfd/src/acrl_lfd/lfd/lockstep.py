@@ -1,8 +1,8 @@
 """Several seeds of one training problem in lockstep: seeds x joints in the same numpy calls.
 
 The runs of a parameter study's cell share everything but their seed, so they can advance together: one
-:class:`~acrl_lfd.learning.acrl.ACRLGroup` holds every seed's learners (a block of the learned joints per
-seed, each block with its own noise generator), one tile-coder call codes every seed's states, and one
+:class:`~acrl_lfd.learning.acrl_group.ACRLGroup` holds every seed's learners (a block of the learned joints
+per seed, each block with its own noise generator), one tile-coder call codes every seed's states, and one
 :class:`~acrl_lfd.lfd.plant.BatchedJointPlant` moves every seed's joints. The per-step cost of Python and
 numpy's call overhead is then shared by the seeds, and the learners' deferred weight step touches only
 the active features, so a batch of ten runs costs a few times one run rather than ten.
@@ -20,7 +20,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.tiles import HistoryCoder, TileCoder
 from acrl_lfd.lfd.features import reward
 from acrl_lfd.lfd.limit_guard import at_limit_fraction

@@ -25,7 +25,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.group import DEFAULT_SIGMA_MAX
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.lfd.dataset import Dataset

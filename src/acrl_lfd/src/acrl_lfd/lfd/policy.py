@@ -21,7 +21,7 @@ from typing import Any, Iterator, Mapping
 import numpy as np
 
 from acrl_lfd.files import atomic_output
-from acrl_lfd.learning.acrl import ACRLGroup
+from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.schemas import (
     FRACTION,
@@ -37,16 +37,20 @@ from acrl_lfd.schemas import (
 )
 from bento_common.validation import Problem, validate
 
-FORMAT = "acrl_lfd.policy/2"
+FORMAT = "acrl_lfd.policy/3"
+#: Format 2 stored the learners' step sizes (already divided by m) under the presets' names for the
+#: numerators; it is read with them renamed.
+_FORMAT_2 = "acrl_lfd.policy/2"
+_FORMAT_2_STEP_SIZES = {"alpha_v": "step_v", "alpha_mu": "step_mu", "alpha_sigma": "step_sigma"}
 _WEIGHTS = ("w", "u_mu", "u_sigma")
 _STATE_SIGNALS = ("emg_differential", "elbow_angle", "elbow_velocity")
 
 _LEARNERS_SCHEMA = section({
     "learners": POSITIVE_INT,
     "num_features": POSITIVE_INT,
-    "alpha_v": POSITIVE,
-    "alpha_mu": POSITIVE,
-    "alpha_sigma": POSITIVE,
+    "step_v": POSITIVE,
+    "step_mu": POSITIVE,
+    "step_sigma": POSITIVE,
     "gamma": FRACTION,
     "lambda": FRACTION,
     "sigma_c": POSITIVE,
@@ -212,6 +216,8 @@ def _read_metadata(path: str, arrays: Mapping[str, np.ndarray]) -> dict[str, Any
         raise PolicyError(path, f"metadata is not JSON: {error}") from error
     if not isinstance(metadata, dict):
         raise PolicyError(path, f"metadata must be a JSON object, got {type(metadata).__name__}")
+    if metadata.get("format") == _FORMAT_2:
+        metadata = _from_format_2(metadata)
     if metadata.get("format") != FORMAT:
         raise PolicyError(
             path, f"format {metadata.get('format')!r} is not supported (this version reads {FORMAT!r})"
@@ -220,6 +226,14 @@ def _read_metadata(path: str, arrays: Mapping[str, np.ndarray]) -> dict[str, Any
     if problems:
         raise PolicyError(path, ["metadata." + p for p in problems])
     return metadata
+
+
+def _from_format_2(metadata: dict[str, Any]) -> dict[str, Any]:
+    """A format-2 file's metadata as this format's: only the learners' step sizes were named otherwise."""
+    learners = metadata.get("learners")
+    if isinstance(learners, dict):
+        learners = {_FORMAT_2_STEP_SIZES.get(key, key): value for key, value in learners.items()}
+    return dict(metadata, format=FORMAT, learners=learners)
 
 
 def _checked_contents(
