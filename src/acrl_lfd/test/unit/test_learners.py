@@ -45,10 +45,10 @@ class DenseACRL:
 
 
 class DenseTD:
-    def __init__(self, n, alpha, gamma, lambda_, true_online):
+    def __init__(self, n, step, gamma, lambda_, true_online):
         self.w, self.e, self.n = np.zeros(n), np.zeros(n), n
-        self.alpha, self.gamma, self.lam, self.true_online, self.v_old = (
-            alpha,
+        self.step, self.gamma, self.lam, self.true_online, self.v_old = (
+            step,
             gamma,
             lambda_,
             true_online,
@@ -62,12 +62,12 @@ class DenseTD:
         delta = c + self.gamma * v1 - v
         gl = self.gamma * self.lam
         if self.true_online:
-            self.e = gl * self.e + (1 - self.alpha * gl * (self.e @ x)) * x
-            self.w += self.alpha * (delta + v - self.v_old) * self.e - self.alpha * (v - self.v_old) * x
+            self.e = gl * self.e + (1 - self.step * gl * (self.e @ x)) * x
+            self.w += self.step * (delta + v - self.v_old) * self.e - self.step * (v - self.v_old) * x
             self.v_old = v1
         else:
             self.e = gl * self.e + x
-            self.w += self.alpha * delta * self.e
+            self.w += self.step * delta * self.e
         return delta
 
 

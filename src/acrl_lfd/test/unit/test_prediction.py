@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import os
 
 import numpy as np
@@ -305,6 +306,30 @@ def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_pa
         fresh.load(str(tmp_path / "weights"))
     with pytest.raises(ValueError, match="cannot read"):
         fresh.load(str(tmp_path / "missing"))
+
+
+def test_format_1_weights_load_with_their_step_size_renamed(spec, tmp_path):
+    """Format 1 stored the learners' divided step size as ``alpha`` (the configuration's name for the
+    numerator); such files still load, to the same learners."""
+    horde = PredictionSet(spec)
+    board = SignalBoard(spec)
+    fill(board, 0.0, targets=(0.4, -0.3, 0.9))
+    for _ in range(50):
+        horde.update(board)
+    _, meta_path = horde.save(str(tmp_path / "weights"))
+    with open(meta_path) as f:
+        meta = json.load(f)
+    assert meta["format"] == "acrl_lfd.gvf_weights/2"
+    meta["format"] = "acrl_lfd.gvf_weights/1"
+    for group in meta["groups"]:
+        group["horde"]["td"]["alpha"] = group["horde"]["td"].pop("step")
+    with open(meta_path, "w") as f:
+        json.dump(meta, f)
+    old = PredictionSet(spec)
+    old.load(str(tmp_path / "weights"))
+    for (_, _, mine, _), (_, _, theirs, _) in zip(old.groups, horde.groups):
+        assert mine.config() == theirs.config()
+        np.testing.assert_array_equal(mine.state_dict()["w"], theirs.state_dict()["w"])
 
 
 def test_the_runner_pauses_on_stale_signals_and_resumes(spec):

@@ -6,13 +6,16 @@ accumulating traces, one step from the state with features ``x`` to ``x'`` with 
 
     delta = c + gamma w . x' - w . x
     e = gamma lambda e + x
-    w += alpha delta e
+    w += step delta e
 
 and true online TD(lambda) (van Seijen & Sutton), with ``V = w . x`` and ``V_old`` the previous step's
 ``w . x'``::
 
-    e = gamma lambda e + (1 - alpha gamma lambda e . x) x
-    w += alpha (delta + V - V_old) e - alpha (V - V_old) x
+    e = gamma lambda e + (1 - step gamma lambda e . x) x
+    w += step (delta + V - V_old) e - step (V - V_old) x
+
+``step`` is the step size as an update uses it: a preset's ``alpha`` (the numerator, as the thesis writes
+it) over the number of active features m.
 
 A GVF with discount gamma predicts ``P = sum_k gamma^k c_{t+k+1}``; ``P (1 - gamma)`` is back in the
 cumulant's units, a (1 - gamma)-weighted average of its future over about ``1 / (1 - gamma)`` updates. The
@@ -51,7 +54,7 @@ def td_parameters(config: Mapping[str, Any], num_active: int) -> dict:
     """Constructor arguments from a preset's ``td`` mapping: ``alpha`` there is the numerator over m."""
     c = preset_section(config, "td", _REQUIRED, OPTIONAL_KEYS)
     return {
-        "alpha": float(c["alpha"]) / int(num_active),
+        "step": float(c["alpha"]) / int(num_active),
         "gamma": c["gamma"],
         "lambda_": c["lambda"],
         "trace_cutoff": c.get("trace_cutoff", DEFAULT_TRACE_CUTOFF),
@@ -60,37 +63,60 @@ def td_parameters(config: Mapping[str, Any], num_active: int) -> dict:
     }
 
 
-class TDLambda:
-    """One linear TD(lambda) learner, accumulating traces or true online TD(lambda).
+#: The settings a learner is rebuilt from (``from_arrays``), under the names its files use.
+SETTINGS = ("num_features", "step", "gamma", "lambda", "trace_cutoff", "true_online", "cull_interval",
+            "repeats")
+
+
+class TDSettings:
+    """The settings both forms of the learner hold beside their weights, checked in one place.
+
+    The constructors of :class:`TDLambda` and :class:`TDLambdaGroup` take them:
 
     Args:
-        num_features: length of the weight vector (``TileCoder.size``).
-        alpha: step size (already divided by the number of active features).
+        num_features: length of each weight vector (``TileCoder.size``).
+        step: step size as an update uses it (a preset's ``alpha`` over m; :func:`td_parameters`).
         gamma: discount per step; lambda_: trace decay.
         trace_cutoff: traces below this are dropped, every ``cull_interval`` steps.
         true_online: van Seijen & Sutton's true online TD(lambda) (dutch traces).
-        repeats: accepted for symmetry with :class:`TDLambdaGroup` (repeated indices are always handled).
+        repeats: whether feature vectors can repeat an index (hashed tile coders).
+    """
+
+    num_features: int
+    trace_cutoff: float
+    cull_interval: int
+    repeats: bool
+
+    def _settle(self, step: float, gamma: float, lambda_: float, true_online: bool) -> None:
+        self.step = positive("step", step)
+        self.gamma = unit_interval("gamma", gamma)
+        self.lambda_ = unit_interval("lambda", lambda_)
+        self.true_online = bool(true_online)
+
+    def config(self) -> dict:
+        """The :data:`SETTINGS` as a JSON-compatible mapping (for ``from_arrays``)."""
+        return {name: getattr(self, "lambda_" if name == "lambda" else name) for name in SETTINGS}
+
+
+class TDLambda(TDSettings):
+    """One linear TD(lambda) learner, accumulating traces or true online TD(lambda).
+
+    The reference form, kept on purpose beside :class:`TDLambdaGroup`: a dense weight vector and plain
+    sparse traces, written as the algorithm reads, for the tests to check the group against. Its
+    arguments are :class:`TDSettings`' (``repeats`` is accepted for symmetry with the group: repeated
+    indices are always handled here).
     """
 
     def __init__(
-        self,
-        num_features: int,
-        alpha: float,
-        gamma: float,
-        lambda_: float,
-        trace_cutoff: float = DEFAULT_TRACE_CUTOFF,
-        true_online: bool = False,
-        cull_interval: int = DEFAULT_CULL_INTERVAL,
-        repeats: bool = True,
+        self, num_features: int, step: float, gamma: float, lambda_: float,
+        trace_cutoff: float = DEFAULT_TRACE_CUTOFF, true_online: bool = False,
+        cull_interval: int = DEFAULT_CULL_INTERVAL, repeats: bool = True,
     ) -> None:
         self.num_features = int(num_features)
         if self.num_features < 1:
             raise ValueError("num_features must be >= 1")
-        self.alpha = positive("alpha", alpha)
-        self.gamma = unit_interval("gamma", gamma)
-        self.lambda_ = unit_interval("lambda", lambda_)
+        self._settle(step, gamma, lambda_, true_online)
         self.trace_cutoff = positive("trace_cutoff", trace_cutoff)
-        self.true_online = bool(true_online)
         self.cull_interval = checked_interval(cull_interval)
         self.repeats = bool(repeats)
         self.w = np.zeros(self.num_features)
@@ -107,19 +133,6 @@ class TDLambda:
     ) -> TDLambda:
         """Build from a preset's ``td`` mapping: ``alpha`` there is the numerator of ``alpha / m``."""
         return cls(num_features, **td_parameters(config, num_active), repeats=repeats)
-
-    def config(self) -> dict:
-        """Hyperparameters as a JSON-compatible mapping (for :meth:`from_arrays`)."""
-        return {
-            "num_features": self.num_features,
-            "alpha": self.alpha,
-            "gamma": self.gamma,
-            "lambda": self.lambda_,
-            "trace_cutoff": self.trace_cutoff,
-            "true_online": self.true_online,
-            "cull_interval": self.cull_interval,
-            "repeats": self.repeats,
-        }
 
     def predict(self, x: Any) -> float:
         """The value estimate w . x of any features, no learning."""
@@ -140,10 +153,10 @@ class TDLambda:
         c = finite_scalar("cumulant", cumulant)
         x, x_next = self._x, active_features(x_next, self.num_features)  # checked before anything changes
         v, beta = self.value, self.gamma * self.lambda_
-        if self.true_online:  # e = gamma lambda e + (1 - alpha gamma lambda e . x) x
+        if self.true_online:  # e = gamma lambda e + (1 - step gamma lambda e . x) x
             e_dot_x = float(self.traces.at(x)[0].sum())
             self.traces.decay(beta)
-            self.traces.add(x, np.array([1.0 - self.alpha * beta * e_dot_x]))
+            self.traces.add(x, np.array([1.0 - self.step * beta * e_dot_x]))
         else:  # e = gamma lambda e + x
             self.traces.decay(beta)
             self.traces.add(x, np.array([1.0]))
@@ -153,12 +166,12 @@ class TDLambda:
         v_next = float(self.w[x_next].sum())
         delta = c + self.gamma * v_next - v
         traced, e = self.traces.ids, self.traces.values[0]
-        if self.true_online:  # w += alpha (delta + V - V_old) e - alpha (V - V_old) x
-            self.w[traced] += self.alpha * (delta + v - self._v_old) * e
-            np.add.at(self.w, x, -self.alpha * (v - self._v_old))
+        if self.true_online:  # w += step (delta + V - V_old) e - step (V - V_old) x
+            self.w[traced] += self.step * (delta + v - self._v_old) * e
+            np.add.at(self.w, x, -self.step * (v - self._v_old))
             self._v_old = v_next
-        else:  # w += alpha delta e
-            self.w[traced] += self.alpha * delta * e
+        else:  # w += step delta e
+            self.w[traced] += self.step * delta * e
         self._x = x_next.copy()
         self.value = float(self.w[self._x].sum())
         self.td_error = delta
@@ -183,65 +196,32 @@ class TDLambda:
         return td
 
 
-class TDLambdaGroup(LearnerGroup):
-    """Independent linear TD(lambda) learners, accumulating traces or true online TD(lambda).
-
-    Args:
-        learners: how many learners (each with its own weights and traces).
-        num_features: length of each weight vector (``TileCoder.size``).
-        alpha: step size (already divided by the number of active features).
-        gamma: discount per step; lambda_: trace decay.
-        trace_cutoff: traces below this are dropped, every ``cull_interval`` steps.
-        true_online: van Seijen & Sutton's true online TD(lambda) (dutch traces).
-        repeats: whether feature vectors can repeat an index (hashed tile coders).
+class TDLambdaGroup(TDSettings, LearnerGroup):
+    """Independent linear TD(lambda) learners, accumulating traces or true online TD(lambda): the fast
+    form, several learners in the same numpy calls. ``learners`` is how many (each with its own weights
+    and traces); the other arguments are :class:`TDSettings`'.
     """
 
     def __init__(
-        self,
-        learners: int,
-        num_features: int,
-        alpha: float,
-        gamma: float,
-        lambda_: float,
-        trace_cutoff: float = DEFAULT_TRACE_CUTOFF,
-        true_online: bool = False,
-        cull_interval: int = DEFAULT_CULL_INTERVAL,
-        repeats: bool = True,
+        self, learners: int, num_features: int, step: float, gamma: float, lambda_: float,
+        trace_cutoff: float = DEFAULT_TRACE_CUTOFF, true_online: bool = False,
+        cull_interval: int = DEFAULT_CULL_INTERVAL, repeats: bool = True,
     ) -> None:
         super().__init__(learners, num_features, trace_cutoff, cull_interval, repeats)
-        self.alpha = positive("alpha", alpha)
-        self.gamma = unit_interval("gamma", gamma)
-        self.lambda_ = unit_interval("lambda", lambda_)
-        self.true_online = bool(true_online)
+        self._settle(step, gamma, lambda_, true_online)
         self._v_old = np.zeros(self.learners)
         self._coef = np.zeros((1, self.learners))
         self._ones = np.ones((1, self.learners))
 
     @classmethod
-    def from_config(
-        cls,
-        config: Mapping[str, Any],
-        learners: int,
-        num_features: int,
-        num_active: int,
-        repeats: bool = True,
-    ) -> TDLambdaGroup:
+    def from_config(cls, config: Mapping[str, Any], learners: int, num_features: int, num_active: int,
+                    repeats: bool = True) -> TDLambdaGroup:
         """Build from a preset's ``td`` mapping: ``alpha`` there is the numerator of ``alpha / m``."""
         return cls(learners, num_features, **td_parameters(config, num_active), repeats=repeats)
 
     def config(self) -> dict:
-        """Hyperparameters as a JSON-compatible mapping (for :meth:`from_arrays`)."""
-        return {
-            "learners": self.learners,
-            "num_features": self.num_features,
-            "alpha": self.alpha,
-            "gamma": self.gamma,
-            "lambda": self.lambda_,
-            "trace_cutoff": self.trace_cutoff,
-            "true_online": self.true_online,
-            "cull_interval": self.cull_interval,
-            "repeats": self.repeats,
-        }
+        """:meth:`TDSettings.config` with the number of learners (for :meth:`from_arrays`)."""
+        return {"learners": self.learners, **super().config()}
 
     def start(self, x: Any) -> None:
         """Begin a new episode in the state with features ``x`` (learners, m): traces are cleared."""
@@ -261,7 +241,7 @@ class TDLambdaGroup(LearnerGroup):
         if self.true_online:
             ex = s.trace_sums(self._p, m)
             s.decay(beta)
-            s.add_traces(self._p, (1.0 - self.alpha * beta * ex)[None, :], m, self._chain)
+            s.add_traces(self._p, (1.0 - self.step * beta * ex)[None, :], m, self._chain)
         else:
             s.decay(beta)
             s.add_traces(self._p, self._ones, m, self._chain)
@@ -269,12 +249,12 @@ class TDLambdaGroup(LearnerGroup):
         v_next = s.sums(p_next, m_next, row=0)
         delta = c + self.gamma * v_next - v
         if self.true_online:
-            self._coef[0] = self.alpha * (delta + v - self._v_old)
+            self._coef[0] = self.step * (delta + v - self._v_old)
             s.step_weights(self._coef)
-            s.add_weights(0, self._p, np.repeat(-self.alpha * (v - self._v_old), m), self._chain)
+            s.add_weights(0, self._p, np.repeat(-self.step * (v - self._v_old), m), self._chain)
             self._v_old = v_next
         else:
-            self._coef[0] = self.alpha * delta
+            self._coef[0] = self.step * delta
             s.step_weights(self._coef)
         self._g, self._m, self._p = g_next, m_next, p_next
         self._chain = chain_next
@@ -292,8 +272,6 @@ class TDLambdaGroup(LearnerGroup):
         td = cls(**lambda_renamed(config))
         td._load(arrays, ("w",))
         return td
-
-
 
 
 class GVF:

@@ -22,7 +22,10 @@ from acrl_lfd.learning.td import Horde
 from acrl_lfd.prediction.config import GvfSpec, HordeSpec
 from acrl_lfd.prediction.signals import SignalBoard
 
-FORMAT = "acrl_lfd.gvf_weights/1"
+FORMAT = "acrl_lfd.gvf_weights/2"
+#: Format 1 stored the learners' step size (already divided by m) as ``alpha``, the configuration's name
+#: for the numerator; it is read with the step size renamed.
+_FORMAT_1 = "acrl_lfd.gvf_weights/1"
 
 
 def group_preset(preset: Mapping[str, Any], gvf: GvfSpec, spec: HordeSpec | None = None) -> dict:
@@ -129,6 +132,8 @@ class PredictionSet:
                 arrays = {k: data[k] for k in data.files}
         except (OSError, ValueError) as error:
             raise ValueError(f"cannot read GVF weights {base}.json/.npz: {error}") from error
+        if meta.get("format") == _FORMAT_1:
+            meta = _from_format_1(meta)
         if meta.get("format") != FORMAT:
             raise ValueError(f"{base}.json is not a GVF weights file (format {meta.get('format')!r})")
         if len(meta["groups"]) != len(self.groups):
@@ -150,6 +155,16 @@ class PredictionSet:
             loaded.append((signals, cumulants, Horde.from_arrays(saved["horde"], group_arrays), indices))
         self.groups = loaded
         self.updates = int(meta.get("updates", 0))
+
+
+def _from_format_1(meta: dict) -> dict:
+    """A format-1 file's contents as this format's: only the learners' step size was named otherwise."""
+    groups = []
+    for group in meta.get("groups", []):
+        td = dict(group["horde"]["td"])
+        td["step"] = td.pop("alpha")
+        groups.append(dict(group, horde=dict(group["horde"], td=td)))
+    return dict(meta, format=FORMAT, groups=groups)
 
 
 def weights_exist(path: str) -> bool:
