@@ -13,10 +13,10 @@ setup:
 build: setup
 
 demo: setup
-	@$(ENV) python -m acrl_lfd.sim_experiment --out out/demo
+	@$(ENV) python -m acrl_lfd.cli.sim_experiment --out out/demo
 
 demo-offline: setup
-	@$(ENV) python -m acrl_lfd.demo --out out/demo_offline
+	@$(ENV) python -m acrl_lfd.cli.offline_experiment --out out/demo_offline
 
 test: setup
 	@$(ENV) python tools/run_tests.py

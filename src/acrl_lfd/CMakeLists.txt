@@ -10,12 +10,13 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS diagnostic_msgs message_runtime sensor_msgs std_msgs)
 
-catkin_install_python(PROGRAMS scripts/demo scripts/evaluate scripts/synthesize_demonstration scripts/train
-  scripts/record_bag scripts/check_demonstration
+catkin_install_python(PROGRAMS scripts/train scripts/evaluate scripts/sweep scripts/sim_experiment
+  scripts/offline_experiment scripts/check_demonstration scripts/record_bag scripts/synthesize_demonstration
+  scripts/synthesize_objects scripts/predict scripts/calibrate_vision scripts/goal_check scripts/preset_table
+  scripts/plot_preset_curves scripts/error_floor
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS nodes/vision_features nodes/camera_sim nodes/gvf nodes/live_subject nodes/demonstration_mapping
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS nodes/acrl_policy scripts/sweep scripts/sim_experiment
+catkin_install_python(PROGRAMS nodes/acrl_policy nodes/camera_sim nodes/demonstration_mapping nodes/gvf
+  nodes/live_subject nodes/vision_features
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

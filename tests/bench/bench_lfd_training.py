@@ -21,12 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
+from acrl_lfd.agent.features import Normalizer, reward
+from acrl_lfd.agent.policy import Policy
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
+from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.features import Normalizer, reward
-from acrl_lfd.lfd.offline_learning import (
+from acrl_lfd.training.offline_learning import (
     Problem,
     build_problem,
     make_plant,
@@ -34,8 +35,7 @@ from acrl_lfd.lfd.offline_learning import (
     reactive_baseline,
     run_training,
 )
-from acrl_lfd.lfd.plant import JointPlant
-from acrl_lfd.lfd.policy import Policy
+from acrl_lfd.training.plant import JointPlant
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 

@@ -26,13 +26,13 @@ try:
 except ImportError:  # run from a source checkout without the workspace sourced
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src" / "acrl_lfd" / "src"))
 
+from acrl_lfd.agent.features import Normalizer
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
+from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.features import Normalizer
-from acrl_lfd.lfd.lockstep import run_lockstep
-from acrl_lfd.lfd.offline_learning import build_problem, run_training
+from acrl_lfd.training.lockstep import run_lockstep
+from acrl_lfd.training.offline_learning import build_problem, run_training
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 

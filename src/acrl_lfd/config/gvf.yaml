@@ -1,6 +1,6 @@
 # The Chapter 5 Horde: GVFs predicting the target angles of the wrist and hand at a 1 s time scale from
 # the elbow, the camera's object signal and the Myo's differential EMG. Read by the gvf node and by
-# python -m acrl_lfd.predict. Schema: acrl_lfd.prediction.config (docs/vision_gvf.md).
+# python -m acrl_lfd.cli.predict. Schema: acrl_lfd.prediction.config (docs/vision_gvf.md).
 #
 # update_period   the GVFs update on this fixed period [s], whatever the message rates
 # preset          tile coder (and default td parameters) from learning.yaml; its num_signals is replaced
@@ -14,7 +14,7 @@
 update_period: 0.01
 preset: gvf
 arm_config: bento_arm.yaml          # joint limits for range null (a file in bento_controller's config/)
-evaluation:                         # how python -m acrl_lfd.predict scores a run against the true return
+evaluation:                         # how python -m acrl_lfd.cli.predict scores a run against the true return
   window: 60.0                      # RMSE and NRMSE per window [s]
   accurate_nrmse: 0.3               # "accurate" from the first window on which every later NRMSE is below
   return_tolerance: 0.01            # the last updates, whose return the recording cuts by more, are not scored

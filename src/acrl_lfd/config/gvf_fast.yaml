@@ -11,7 +11,7 @@
 # step times the trace's length: 0.006/m x 50 = 0.3/m. Measured (docs/vision_gvf.md): every 60 s window
 # from minute 6 under NRMSE 0.3 for the wrist rotation, from minute 8 for the hand, the wrist flexion at
 # 0.26-0.32; the held-out session 0.24-0.29.
-# Use it with gvf.launch config:=$(find acrl_lfd)/config/gvf_fast.yaml or python -m acrl_lfd.predict
+# Use it with gvf.launch config:=$(find acrl_lfd)/config/gvf_fast.yaml or python -m acrl_lfd.cli.predict
 # --config. Keys: config/gvf.yaml; tilings: levels of tilings over the signals they name (a signal a
 # level does not name gets one tile), replacing the preset's levels.
 
@@ -27,7 +27,7 @@ tilings:
   - {tilings: 8, resolution: {object: 10, elbow_angle: 5, emg_differential: 5}}
   - {tilings: 8, resolution: {object: 10, elbow_angle: 5, elbow_velocity: 5}}
   - {tilings: 8, resolution: {object: 10, elbow_angle: 5, elbow_velocity: 5, emg_differential: 5}}
-evaluation:                         # how python -m acrl_lfd.predict scores a run against the true return
+evaluation:                         # how python -m acrl_lfd.cli.predict scores a run against the true return
   window: 60.0                      # RMSE and NRMSE per window [s]
   accurate_nrmse: 0.3               # "accurate" from the first window on which every later NRMSE is below
   return_tolerance: 0.01            # the last updates, whose return the recording cuts by more, are not scored

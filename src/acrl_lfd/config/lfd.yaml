@@ -54,7 +54,7 @@ plant:
   # same command, while its deviation update grows with sigma^2: in study 2 that diverged (docs/results.md,
   # "The study-2 drift").
   policy_sigma_max: 2.0
-  # The limit guard (acrl_lfd.lfd.limit_guard, docs/results.md "The study-2 drift"): a safety rule on every
+  # The limit guard (acrl_lfd.agent.limit_guard, docs/results.md "The study-2 drift"): a safety rule on every
   # command to a learned joint, in training, online learning and deployment alike. Outward commands at a
   # limit are not passed on; a joint pushed against a limit for `dwell` s is moved back `retreat_distance`
   # at `retreat_speed`, and a learning policy is told that move was the action taken.

@@ -1,7 +1,7 @@
 # Chapter 5's task for the virtual subject: in each trial it reaches for one of three objects (a large
 # blue ball, a red sponge, a small yellow "smiley" ball) with the same elbow movement and EMG, and the
 # wrist and hand take a grasp posture that depends on the object. A camera on the arm sees the object
-# from shortly before the reach until it is put down. Read by python -m acrl_lfd.synthesize_objects,
+# from shortly before the reach until it is put down. Read by python -m acrl_lfd.cli.synthesize_objects,
 # which writes the session as a bag (docs/vision_gvf.md); subject keys override config/subject.yaml.
 
 sessions:                           # the fixture bags: learning, and a held-out session

@@ -2,7 +2,7 @@
 # saturation and value as fractions), the object signal each one gives (0 is "none"), and the share of
 # the frame's pixels an object needs to count as seen. These ranges fit the rendered fixture scene and
 # a similar plain background; for a real camera, learn them from labelled frames with
-#   python -m acrl_lfd.vision.calibrate --frames <folder> --out <file>   (docs/vision_gvf.md).
+#   python -m acrl_lfd.cli.calibrate_vision --frames <folder> --out <file>   (docs/vision_gvf.md).
 # Schema: acrl_lfd.vision.config.
 objects:
   - name: blue_ball            # the large blue ball

@@ -99,10 +99,10 @@ def predicted_error(policy_path: str, bag: str, seconds: float, start: object = 
     """What `evaluate` predicts for the policy on the first ``seconds`` of ``bag``: per-joint mean error of
     its mean action on the simulated joints (the same functions `evaluate` runs, on that stretch), the
     joints starting at ``start`` (default: the first target)."""
-    from acrl_lfd.lfd.dataset import load_dataset
-    from acrl_lfd.lfd.features import EmgDifferential, Normalizer
-    from acrl_lfd.lfd.offline_learning import build_problem, play_policy
-    from acrl_lfd.lfd.policy import Policy
+    from acrl_lfd.agent.features import EmgDifferential, Normalizer
+    from acrl_lfd.agent.policy import Policy
+    from acrl_lfd.demonstrations.dataset import load_dataset
+    from acrl_lfd.training.offline_learning import build_problem, play_policy
 
     policy = Policy.load(policy_path)
     meta = policy.metadata
@@ -122,10 +122,10 @@ def predicted_from_steps(policy_path: str, bag: str, steps: dict) -> np.ndarray:
     """What `evaluate`'s simulation predicts for the policy given exactly the inputs it had on the arm: the
     states' (s_1, theta_e, dtheta_e) and the targets of its LearnerSteps, the joints starting where the
     arm had them. The difference to the deployed error is then the arm's alone (servo, latency)."""
-    from acrl_lfd.lfd.dataset import load_dataset
-    from acrl_lfd.lfd.features import EmgDifferential, Normalizer
-    from acrl_lfd.lfd.offline_learning import build_problem, play_policy
-    from acrl_lfd.lfd.policy import Policy
+    from acrl_lfd.agent.features import EmgDifferential, Normalizer
+    from acrl_lfd.agent.policy import Policy
+    from acrl_lfd.demonstrations.dataset import load_dataset
+    from acrl_lfd.training.offline_learning import build_problem, play_policy
 
     policy = Policy.load(policy_path)
     meta = policy.metadata

@@ -32,7 +32,7 @@ from live_support import (
     tracking_error,
 )
 
-from acrl_lfd.lfd.policy import Policy
+from acrl_lfd.agent.policy import Policy
 from bento_common.waiting import Inbox, wait_for
 
 SECONDS = 20.0  # of demo_test.bag deployed

@@ -16,7 +16,7 @@ from bento_common.waiting import Inbox
 
 TARGETS = ["wrist_rotation", "wrist_flexion", "hand"]
 LISTEN = 60.0  # seconds of the recording's clock
-# Offline (python -m acrl_lfd.predict --load-weights) the held-out session gives NRMSE 0.22-0.29 per
+# Offline (python -m acrl_lfd.cli.predict --load-weights) the held-out session gives NRMSE 0.22-0.29 per
 # window with the vision input and 0.64-1.05 without; a loaded machine drops some of the node's updates,
 # hence the margin.
 NRMSE_BOUND = 0.45

@@ -16,7 +16,7 @@ import rostest
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from live_support import JOINTS, Arm, Launch, fixture, scratch, sim_link, step_rate
 
-from acrl_lfd.lfd.policy import Policy
+from acrl_lfd.agent.policy import Policy
 from acrl_lfd.msg import EmgFeatures
 from bento_common.waiting import Inbox, wait_for
 

@@ -12,10 +12,10 @@ import rosbag
 import rospy
 import rostest
 
-from acrl_lfd.check_demonstration import main as check_main
+from acrl_lfd.cli.check_demonstration import main as check_main
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.demonstration_check import check_demonstration
+from acrl_lfd.demonstrations.check import check_demonstration
+from acrl_lfd.demonstrations.dataset import load_dataset
 from bento_common.waiting import wait_for
 
 RECORDED = 30.0  # [s], the test launch's duration (rosbag's start-up on a loaded machine takes some of it)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.bags import BagError, read_streams
-from acrl_lfd.lfd.dataset import load_dataset
+from acrl_lfd.demonstrations.bags import BagError, read_streams
+from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.subject.recording import write_session
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from acrl_lfd import train as train_cli
+from acrl_lfd.cli import train as train_cli
 from acrl_lfd.config import load_config, package_config_path
 from bento_common.validation import ConfigError
 

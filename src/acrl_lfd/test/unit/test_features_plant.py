@@ -8,18 +8,18 @@ import numpy as np
 import pytest
 import yaml
 
-from acrl_lfd.arm import arm_joint_limits
-from acrl_lfd.config import load_config, package_config_path
-from acrl_lfd.lfd.features import (
+from acrl_lfd.agent.features import (
     EmgDifferential,
     Normalizer,
     reactive_command,
     reactive_trajectory,
     reward,
 )
-from acrl_lfd.lfd.offline_learning import hold_steps
-from acrl_lfd.lfd.plant import JointPlant
+from acrl_lfd.agent.learner_step import hold_steps
+from acrl_lfd.arm import arm_joint_limits
+from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.subject.virtual_subject import VirtualSubject
+from acrl_lfd.training.plant import JointPlant
 from bento_common.validation import ConfigError
 
 

@@ -1,4 +1,4 @@
-"""The learned GVFs on the held-out fixture session, scored through ``python -m acrl_lfd.predict``.
+"""The learned GVFs on the held-out fixture session, scored through ``python -m acrl_lfd.cli.predict``.
 
 The weights were learned on the 10-minute training session with the configuration of config/gvf_fast.yaml
 (the Chapter 5 signals and discount, the object tiled together with each subset of the other signals, true
@@ -17,7 +17,7 @@ import pytest
 
 pytest.importorskip("rosbag")
 
-from acrl_lfd import predict
+from acrl_lfd.cli import predict
 
 pytestmark = pytest.mark.ros
 HERE = os.path.dirname(os.path.abspath(__file__))

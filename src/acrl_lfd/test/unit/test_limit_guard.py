@@ -8,16 +8,16 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import Normalizer
+from acrl_lfd.agent.limit_guard import GuardedCommand, LimitGuard, at_limit_fraction
 from acrl_lfd.config import load_config
+from acrl_lfd.demonstrations.dataset import Dataset
 from acrl_lfd.learning.acrl import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.lfd.dataset import Dataset
-from acrl_lfd.lfd.features import Normalizer
-from acrl_lfd.lfd.limit_guard import GuardedCommand, LimitGuard, at_limit_fraction
-from acrl_lfd.lfd.offline_learning import build_problem, learner_settings
-from acrl_lfd.lfd.plant import JointPlant
-from acrl_lfd.lfd.reporting import time_at_limit
+from acrl_lfd.scoring.reporting import time_at_limit
+from acrl_lfd.training.offline_learning import build_problem, learner_settings
+from acrl_lfd.training.plant import JointPlant
 from bento_common.validation import ConfigError
 
 PERIOD = 0.04

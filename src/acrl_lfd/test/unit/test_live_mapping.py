@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, roll_quaternion
-from acrl_lfd.lfd.live_mapping import LiveDemonstrationMapping
+from acrl_lfd.demonstrations.mapping import DemonstrationMapping, roll_quaternion
+from acrl_lfd.runtime.live_mapping import LiveDemonstrationMapping
 from bento_common.validation import ConfigError
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 

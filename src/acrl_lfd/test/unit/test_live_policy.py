@@ -8,23 +8,23 @@ import math
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import EmgDifferential, Normalizer
+from acrl_lfd.agent.learner_step import LearnerStep, bounded_command
+from acrl_lfd.agent.policy import Policy, PolicyError
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config, merge
+from acrl_lfd.demonstrations.dataset import Dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.lfd import offline_learning
-from acrl_lfd.lfd.dataset import Dataset
-from acrl_lfd.lfd.features import EmgDifferential, Normalizer
-from acrl_lfd.lfd.learner_step import LearnerStep, bounded_command
-from acrl_lfd.lfd.live_inputs import LiveInputs
-from acrl_lfd.lfd.live_policy import (
+from acrl_lfd.runtime.live_inputs import LiveInputs
+from acrl_lfd.runtime.live_policy import (
     JointSafety,
     LivePolicy,
     fresh_policy,
     load_checked_policy,
     policy_mismatches,
 )
-from acrl_lfd.lfd.plant import JointPlant
-from acrl_lfd.lfd.policy import Policy, PolicyError
+from acrl_lfd.training import offline_learning
+from acrl_lfd.training.plant import JointPlant
 
 STEPS = 400
 

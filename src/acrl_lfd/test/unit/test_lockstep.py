@@ -11,9 +11,9 @@ import pytest
 from acrl_lfd.learning.acrl import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.lfd.lockstep import run_lockstep
-from acrl_lfd.lfd.offline_learning import Problem, run_training
-from acrl_lfd.lfd.plant import BatchedJointPlant, JointPlant
+from acrl_lfd.training.lockstep import run_lockstep
+from acrl_lfd.training.offline_learning import Problem, run_training
+from acrl_lfd.training.plant import BatchedJointPlant, JointPlant
 
 PERIOD = 0.04
 

@@ -12,7 +12,7 @@ import yaml
 
 rosbag = pytest.importorskip("rosbag")
 
-from acrl_lfd import predict  # noqa: E402
+from acrl_lfd.cli import predict  # noqa: E402
 from acrl_lfd.config import load_config, package_config_path  # noqa: E402
 from acrl_lfd.emulator.camera import CameraScene  # noqa: E402
 from acrl_lfd.subject.object_recording import write_object_session  # noqa: E402

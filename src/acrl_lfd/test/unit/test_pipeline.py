@@ -8,14 +8,14 @@ import os
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import Normalizer
+from acrl_lfd.agent.policy import Policy, PolicyError
 from acrl_lfd.config import load_config
+from acrl_lfd.demonstrations.dataset import load_dataset
+from acrl_lfd.experiments.held_out import train_and_report
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.evaluation import evaluate
-from acrl_lfd.lfd.experiment import train_and_report
-from acrl_lfd.lfd.features import Normalizer
-from acrl_lfd.lfd.offline_learning import build_problem, play_policy, run_training
-from acrl_lfd.lfd.policy import Policy, PolicyError
+from acrl_lfd.scoring.evaluation import evaluate
+from acrl_lfd.training.offline_learning import build_problem, play_policy, run_training
 
 # Bag reading and writing go through rosbag and the generated message classes.
 pytestmark = pytest.mark.ros

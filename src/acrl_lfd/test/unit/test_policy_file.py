@@ -13,12 +13,12 @@ import json
 import numpy as np
 import pytest
 
-from acrl_lfd import evaluate as evaluate_cli
+from acrl_lfd.cli import evaluate as evaluate_cli
+from acrl_lfd.agent.policy import FORMAT, Policy, PolicyError
 from acrl_lfd.config import load_config
 from acrl_lfd.learning.acrl import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.lfd.policy import FORMAT, Policy, PolicyError
 
 JOINTS = ["wrist_rotation", "wrist_flexion", "hand"]
 

@@ -7,12 +7,12 @@ import os
 import numpy as np
 import pytest
 
-from acrl_lfd.check_demonstration import main as check_main
+from acrl_lfd.cli.check_demonstration import main as check_main
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.bags import recordings
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.demonstration_check import check_demonstration
-from acrl_lfd.record_bag import parse_duration, rosbag_command
+from acrl_lfd.demonstrations.bags import recordings
+from acrl_lfd.demonstrations.check import check_demonstration
+from acrl_lfd.demonstrations.dataset import load_dataset
+from acrl_lfd.demonstrations.rosbag_record import parse_duration, rosbag_command
 from acrl_lfd.subject.recording import write_session
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 

@@ -9,9 +9,9 @@ import os
 import numpy as np
 import pytest
 
+from acrl_lfd.cli.train import main as train_main
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.train import main as train_main
+from acrl_lfd.demonstrations.dataset import load_dataset
 
 pytestmark = pytest.mark.ros
 

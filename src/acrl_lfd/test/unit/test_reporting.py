@@ -8,8 +8,8 @@ import json
 
 import numpy as np
 
-from acrl_lfd.lfd.reporting import quartiles, representative_run, summarize, table, write_summary
 from acrl_lfd.progress import ProgressBar
+from acrl_lfd.scoring.reporting import quartiles, representative_run, summarize, table, write_summary
 
 
 def _result(window_error, test_error, wall=2.0):

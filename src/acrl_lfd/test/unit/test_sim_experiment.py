@@ -9,10 +9,10 @@ import os
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import EmgDifferential
 from acrl_lfd.config import load_config
-from acrl_lfd.experiment_sim import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
-from acrl_lfd.launching import Child, LaunchError
-from acrl_lfd.lfd.features import EmgDifferential
+from acrl_lfd.experiments.launching import Child, LaunchError
+from acrl_lfd.experiments.simulated import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
 
 BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
 LAUNCH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch")
@@ -60,13 +60,13 @@ def write_trial(path: str, seconds: float = 8.0, joint_gap: tuple = (), emg: boo
 
 @pytest.fixture(scope="module")
 def policy():
-    from acrl_lfd.lfd.policy import Policy
+    from acrl_lfd.agent.policy import Policy
 
     return Policy.load(os.path.join(BAGS, "demo_policy.npz"))
 
 
 def trial_of(paths: list, policy):
-    from acrl_lfd.lfd.deployment import read_trial, trial_config
+    from acrl_lfd.scoring.deployment import read_trial, trial_config
 
     config = trial_config(policy.metadata["config"], "/live_subject/intent")
     return read_trial(paths, config, EmgDifferential.from_settings(policy.metadata["emg"]))
@@ -77,7 +77,7 @@ def trial_of(paths: list, policy):
 
 @pytest.mark.ros
 def test_the_deployed_error_is_the_arms_distance_from_the_intended_angles(tmp_path, policy):
-    from acrl_lfd.lfd.deployment import score_trial
+    from acrl_lfd.scoring.deployment import score_trial
 
     path = str(tmp_path / "trial_0.bag")
     write_trial(path)
@@ -112,7 +112,7 @@ def test_a_silent_arm_drops_its_steps_and_says_so(tmp_path, policy):
 
 @pytest.mark.ros
 def test_a_trial_without_emg_is_refused_naming_the_topic(tmp_path, policy):
-    from acrl_lfd.lfd.bags import BagError
+    from acrl_lfd.demonstrations.bags import BagError
 
     path = str(tmp_path / "trial_0.bag")
     write_trial(path, emg=False)
@@ -134,7 +134,7 @@ def test_the_last_seconds_of_a_split_recording_are_held_out_unchanged(tmp_path):
     import rosbag
     from sensor_msgs.msg import JointState
 
-    from acrl_lfd.lfd.bag_split import split_last
+    from acrl_lfd.demonstrations.bag_split import split_last
 
     parts = [str(tmp_path / f"rec_{i}.bag") for i in range(2)]
     for i, path in enumerate(parts):
@@ -227,7 +227,7 @@ def test_a_child_that_overstays_is_stopped_with_its_whole_group(tmp_path):
 
 @pytest.mark.ros
 def test_the_private_master_is_on_a_free_port_and_stops(tmp_path):
-    from acrl_lfd.launching import PrivateMaster
+    from acrl_lfd.experiments.launching import PrivateMaster
 
     master = PrivateMaster(str(tmp_path / "logs"))
     try:

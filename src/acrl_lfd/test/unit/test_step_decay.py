@@ -7,11 +7,11 @@ import json
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.policy import Policy
 from acrl_lfd.config import ConfigError, check_config
 from acrl_lfd.learning.acrl import ACRL, ACRLGroup, StepDecay
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.lfd.policy import Policy
 
 CODER = TileCoder(4, [(8, 4)], memory_size=509, hash_seed=1)
 BASE = dict(alpha_v=0.4 / 9, alpha_mu=0.08 / 9, alpha_sigma=0.02 / 9, gamma=0.96, lambda_=0.7)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from acrl_lfd.config import load_config, package_config_path
-from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll
+from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll
 from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 from bento_controller.config import load_arm_config

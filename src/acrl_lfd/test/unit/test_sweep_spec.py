@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
+from acrl_lfd.cli.sweep import main
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.study.spec import batches, check_spec, read_spec, resolved_preset, settings
-from acrl_lfd.sweep import main
 from bento_common.validation import ConfigError
 
 BASE = {"preset": "study1", "train": ["a.bag"], "parameters": {"acrl.alpha_mu": [0.01, 0.02]}}

@@ -8,9 +8,9 @@ import cv2
 import numpy as np
 import pytest
 
+from acrl_lfd.cli.calibrate_vision import frames_from_folders
+from acrl_lfd.cli.calibrate_vision import main as calibrate_main
 from acrl_lfd.emulator.camera import CameraScene
-from acrl_lfd.vision.calibrate import frames_from_folders
-from acrl_lfd.vision.calibrate import main as calibrate_main
 from acrl_lfd.vision.calibration import calibrate
 from acrl_lfd.vision.config import (
     NONE,

@@ -26,12 +26,12 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, SetBoolResponse, Trigger, TriggerResponse
 
+from acrl_lfd.agent.policy import PolicyError
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.live_inputs import EMG_FEATURES
-from acrl_lfd.lfd.live_policy import LivePolicy, Tick, fresh_policy, load_checked_policy
-from acrl_lfd.lfd.policy import PolicyError
 from acrl_lfd.msg import EmgFeatures, LearnerStep
+from acrl_lfd.runtime.live_inputs import EMG_FEATURES
+from acrl_lfd.runtime.live_policy import LivePolicy, Tick, fresh_policy, load_checked_policy
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.validation import ConfigError
 from bento_controller.msg import JointCommand

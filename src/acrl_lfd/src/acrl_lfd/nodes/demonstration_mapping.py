@@ -16,8 +16,8 @@ from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
 from acrl_lfd.config import load_config, package_config_path
-from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping
-from acrl_lfd.lfd.live_mapping import LiveDemonstrationMapping
+from acrl_lfd.demonstrations.mapping import DemonstrationMapping
+from acrl_lfd.runtime.live_mapping import LiveDemonstrationMapping
 from bento_common.diagnostics import OK, WARN, Status, to_diagnostic_array
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config

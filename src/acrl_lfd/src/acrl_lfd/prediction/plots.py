@@ -6,8 +6,8 @@ from typing import Sequence
 
 import numpy as np
 
-from acrl_lfd.lfd.plots import _pyplot, _save
 from acrl_lfd.prediction.returns import Evaluation
+from acrl_lfd.scoring.plots import _pyplot, _save
 
 
 def prediction_figure(

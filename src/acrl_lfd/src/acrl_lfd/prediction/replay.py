@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from acrl_lfd.lfd.bags import BagError, BagReport, _OpenBag
+from acrl_lfd.demonstrations.bags import BagError, BagReport, _OpenBag
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.signals import SignalBoard
 

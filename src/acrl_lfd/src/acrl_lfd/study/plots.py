@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from acrl_lfd.lfd.plots import _pyplot
+from acrl_lfd.scoring.plots import _pyplot
 
 MAX_LINES = 6  # lines per parameter plot; with more combinations of the other parameters, the best ones
 

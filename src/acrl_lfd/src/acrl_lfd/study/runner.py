@@ -14,17 +14,17 @@ import sys
 import time
 from typing import Any, Callable
 
+from acrl_lfd.agent.features import EmgDifferential, Normalizer
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
-from acrl_lfd.lfd.dataset import load_dataset
-from acrl_lfd.lfd.features import EmgDifferential, Normalizer
-from acrl_lfd.lfd.offline_learning import build_problem
+from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.progress import ProgressBar
 from acrl_lfd.study import plots
 from acrl_lfd.study.spec import Spec, batches, resolved_preset, settings
 from acrl_lfd.study.store import CellStore, digest, file_digest
 from acrl_lfd.study.table import cell_rows, write_table
 from acrl_lfd.study.tasks import run_task
+from acrl_lfd.training.offline_learning import build_problem
 
 #: Changes whenever a change of the code changes what a cell's results mean (part of every key).
 RESULT_FORMAT = 1

@@ -11,7 +11,7 @@ import os
 import time
 from typing import Any, Mapping
 
-from acrl_lfd.lfd.lockstep import run_lockstep
+from acrl_lfd.training.lockstep import run_lockstep
 
 
 def run_task(task: Mapping[str, Any]) -> dict[str, Any]:

@@ -1,7 +1,7 @@
 """Writing a synthesized session as a bag with the record phase's topics and types.
 
 Batches are stamped and recorded as the Trigno driver does, so a synthesized bag reads like a recorded
-one; :mod:`acrl_lfd.lfd.bags` reads both.
+one; :mod:`acrl_lfd.demonstrations.bags` reads both.
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ import numpy as np
 
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import package_config_path
-from acrl_lfd.lfd.demonstration_mapping import DemonstrationMapping, quaternion_roll, roll_quaternion
+from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll, roll_quaternion
 from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.muscles import MuscleControl
 from bento_common.validation import ConfigError

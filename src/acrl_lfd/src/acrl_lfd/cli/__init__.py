@@ -1,0 +1,1 @@
+"""The command-line tools, one module per command; each has its script in the package's scripts/."""
