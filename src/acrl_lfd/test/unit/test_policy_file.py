@@ -13,8 +13,8 @@ import json
 import numpy as np
 import pytest
 
-from acrl_lfd.cli import evaluate as evaluate_cli
 from acrl_lfd.agent.policy import FORMAT, Policy, PolicyError
+from acrl_lfd.cli import evaluate as evaluate_cli
 from acrl_lfd.config import load_config
 from acrl_lfd.learning.acrl import ACRLGroup
 from acrl_lfd.learning.presets import load_preset

@@ -1,4 +1,5 @@
-"""The study read-outs in tools/ that docs/results.md quotes: goal_check and error_floor."""
+"""The sweep read-outs that docs/results.md quotes: goal_check, preset_table, plot_preset_curves and
+error_floor, on cells written as the sweep store writes them."""
 
 from __future__ import annotations
 
@@ -7,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from acrl_lfd.cli import error_floor, goal_check
+from acrl_lfd.cli import goal_check, plot_preset_curves, preset_table
+from acrl_lfd.study import error_floor
 
 
 def _cell(directory: Path, key: str, setting: dict, errors: np.ndarray, minutes: list) -> None:
@@ -35,15 +37,23 @@ def test_goal_check_tells_a_resolved_difference_from_seed_noise(tmp_path, capsys
     assert "above" not in lines["wrist_rotation"] and "below" not in lines["wrist_rotation"]
 
 
-def test_goal_check_refuses_a_missing_checkpoint(tmp_path):
+def test_goal_check_refuses_a_missing_checkpoint(tmp_path, capsys):
     _cell(tmp_path / "base", "a", {}, np.full((3, 2, 3), 0.07), [0.0, 45.0])
     _cell(tmp_path / "cand", "b", {}, np.full((3, 2, 3), 0.07), [0.0, 45.0])
-    try:
-        goal_check.main([str(tmp_path / "base"), str(tmp_path / "cand")])
-    except SystemExit as error:
-        assert "no checkpoint at 20.0 min" in str(error)
-    else:
-        raise AssertionError("a candidate without a 20-minute checkpoint was accepted")
+    assert goal_check.main([str(tmp_path / "base"), str(tmp_path / "cand")]) == 2
+    assert "no checkpoint at 20.0 min" in capsys.readouterr().err
+
+
+def test_the_preset_table_and_curves_read_the_cells_a_setting_picks(tmp_path, capsys):
+    minutes = [0.0, 20.0, 45.0]
+    _cell(tmp_path / "sweep", "a", {"acrl.alpha_mu": 0.02}, np.full((4, 3, 3), 0.08), minutes)
+    _cell(tmp_path / "sweep", "b", {"acrl.alpha_mu": 0.04}, np.full((2, 3, 3), 0.06), minutes)
+    picked = f"fast={tmp_path / 'sweep'}=" + json.dumps({"acrl.alpha_mu": 0.04})
+    assert preset_table.main([picked]) == 0
+    (line,) = capsys.readouterr().out.splitlines()
+    assert line.startswith('fast {"acrl.alpha_mu": 0.04} [2 seeds] | 20 min: 0.060 / 0.060 / 0.060 (0.060)')
+    assert plot_preset_curves.main([str(tmp_path / "curves.png"), f"all={tmp_path / 'sweep'}"]) == 0
+    assert (tmp_path / "curves.png").stat().st_size > 0
 
 
 def test_the_error_floor_is_the_unexplained_part_of_the_targets():

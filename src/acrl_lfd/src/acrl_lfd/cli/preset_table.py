@@ -1,8 +1,8 @@
-"""Held-out error of sweep cells at chosen simulated minutes: per joint, the median over each cell's seeds.
+"""preset_table: per joint the median held-out error of sweep cells at chosen simulated minutes.
 
-    tools/env.sh python tools/preset_table.py [--minutes 20,45] LABEL=SWEEP_DIR[=SETTING_JSON] ...
+    preset_table [--minutes 20,45] LABEL=SWEEP_DIR[=SETTING_JSON] ...
 
-One line per matching cell (``SETTING_JSON`` as in plot_preset_curves.py picks cells): its setting, the
+One line per matching cell (``SETTING_JSON`` as in plot_preset_curves picks cells): its setting, the
 number of seeds, and at each of the minutes the per-joint medians (rotation / flexion / hand) and their
 mean. The minutes must be held-out checkpoints of the runs (``training.test_checkpoints``).
 """
@@ -12,20 +12,23 @@ from __future__ import annotations
 import json
 import sys
 
-import numpy as np
+from acrl_lfd.config import load_config
+from acrl_lfd.study.readouts import medians_at
 
-from acrl_lfd.cli.plot_preset_curves import cell_curves, errors_at
 
-
-def rows(label: str, directory: str, want: dict, minutes: list) -> list:
-    """(label, setting, seeds, {minute: per-joint medians}) of every matching cell."""
-    out = []
-    for setting, at, errors in cell_curves(directory, want):
-        medians = {}
-        for minute in minutes:
-            medians[minute] = np.median(errors_at(at, errors, minute, directory), axis=0)
-        out.append((label, setting, len(errors), medians))
-    return out
+def table_lines(args: list, minutes: list) -> list:
+    """One line per cell matched by each ``LABEL=SWEEP_DIR[=SETTING_JSON]`` of ``args``."""
+    period = float(load_config("lfd.yaml")["plant"]["update_period"])
+    lines = []
+    for arg in args:
+        label, directory, *rest = arg.split("=", 2)
+        want = json.loads(rest[0]) if rest else {}
+        for setting, seeds, medians in medians_at(directory, want, minutes, period):
+            cells = [f"{m:g} min: " + " / ".join(f"{v:.3f}" for v in med) + f" ({med.mean():.3f})"
+                     for m, med in medians.items()]
+            lines.append(f"{label} {json.dumps(setting, sort_keys=True)} [{seeds} seeds] | "
+                         + " | ".join(cells))
+    return lines
 
 
 def main(argv: list | None = None) -> int:
@@ -36,13 +39,12 @@ def main(argv: list | None = None) -> int:
     if not argv:
         print(__doc__, file=sys.stderr)
         return 2
-    for arg in argv:
-        label, directory, *rest = arg.split("=", 2)
-        want = json.loads(rest[0]) if rest else {}
-        for name, setting, seeds, medians in rows(label, directory, want, minutes):
-            cells = [f"{m:g} min: " + " / ".join(f"{v:.3f}" for v in med) + f" ({med.mean():.3f})"
-                     for m, med in medians.items()]
-            print(f"{name} {json.dumps(setting, sort_keys=True)} [{seeds} seeds] | " + " | ".join(cells))
+    try:
+        lines = table_lines(argv, minutes)
+    except (ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
+        print(f"preset_table: {error}", file=sys.stderr)
+        return 2
+    print("\n".join(lines))
     return 0
 
 

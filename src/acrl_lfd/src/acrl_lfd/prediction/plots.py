@@ -6,8 +6,8 @@ from typing import Sequence
 
 import numpy as np
 
+from acrl_lfd.figures import pyplot, save_figure
 from acrl_lfd.prediction.returns import Evaluation
-from acrl_lfd.scoring.plots import _pyplot, _save
 
 
 def prediction_figure(
@@ -25,7 +25,7 @@ def prediction_figure(
     ``predictions``: (label, values) pairs, e.g. with and without vision; ``objects``: the object signal
     per update, shaded behind the curves.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharey=True)
     t = np.asarray(time)
     spans = [(t[0], t[0] + excerpt), (max(t[0], t[-1] - excerpt), t[-1])]
@@ -51,12 +51,12 @@ def prediction_figure(
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def nrmse_figure(path: str, evaluation: Evaluation, pairs: Sequence[tuple]) -> str:
     """NRMSE per window for each GVF; ``pairs`` are (name with vision, name without or None)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, len(pairs), figsize=(4 * len(pairs), 3.4), sharey=True, squeeze=False)
     minutes = evaluation.window_end / 60.0
     for ax, (with_name, without_name) in zip(axes[0], pairs):
@@ -72,4 +72,4 @@ def nrmse_figure(path: str, evaluation: Evaluation, pairs: Sequence[tuple]) -> s
     axes[0][0].set_ylabel(f"NRMSE per {evaluation.window:.0f} s window")
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)

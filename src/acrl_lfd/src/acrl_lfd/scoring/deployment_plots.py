@@ -7,12 +7,12 @@ from typing import Any
 
 import numpy as np
 
+from acrl_lfd.figures import pyplot, save_figure
 from acrl_lfd.scoring.deployment import TrialScore
-from acrl_lfd.scoring.plots import _pyplot, _save
 
 
 def trial_trajectories(score: TrialScore, period: float, path: str, title: str = "") -> str:
-    plt = _pyplot()
+    plt = pyplot()
     rows = 1 + len(score.joints)
     fig, axes = plt.subplots(rows, 1, figsize=(10.0, 1.9 * rows + 1.0), sharex=True, squeeze=False)
     angles = score.angles
@@ -42,4 +42,4 @@ def trial_trajectories(score: TrialScore, period: float, path: str, title: str =
     fig.legend(handles, labels, loc="lower center", bbox_to_anchor=(0.5, top), ncol=4, fontsize=8)
     fig.suptitle(title or "Deployment: intended, deployed, predicted and reactive trajectories")
     fig.tight_layout(rect=(0, 0, 1, top))
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)

@@ -2,25 +2,17 @@
 
 from __future__ import annotations
 
-import os
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from acrl_lfd.figures import pyplot, save_figure
 
 
 def learning_curves(summary: Mapping[str, Any], path: str, title: str = "") -> str:
     """Fig. 3.6: training error per window (median and quartiles over runs), held-out test error at
     checkpoints, and reactive control on both, one panel per joint."""
-    plt = _pyplot()
+    plt = pyplot()
     from matplotlib import ticker
 
     joints = summary["joints"]
@@ -62,7 +54,7 @@ def learning_curves(summary: Mapping[str, Any], path: str, title: str = "") -> s
     runs = f"median and quartiles over {summary['runs']} runs"
     fig.suptitle(f"{title} ({runs})" if title else f"Mean absolute angular error ({runs})")
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def trajectories(
@@ -77,7 +69,7 @@ def trajectories(
 
     Each panel is ``{"title", "target" (n, J), "achieved" (n, J), "reactive" (n, J)}``.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(
         len(joints),
         len(panels),
@@ -115,7 +107,7 @@ def trajectories(
     if title:
         fig.suptitle(title)
     fig.tight_layout(rect=(0, 0, 1, top))
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def transfer(
@@ -128,7 +120,7 @@ def transfer(
 ) -> str:
     """Fig. 3.8: error of stored policies on another session's data (quartiles over policies), beside
     reactive control and, if given, the error on the original test data."""
-    plt = _pyplot()
+    plt = pyplot()
     acrl = np.atleast_2d(np.asarray(acrl))
     x = np.arange(len(joints))
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
@@ -149,17 +141,10 @@ def transfer(
         fontsize=11,
     )
     fig.tight_layout()
-    return _save(fig, plt, path)
+    return save_figure(fig, plt, path)
 
 
 def _quartile_bars(ax: Any, x: np.ndarray, values: np.ndarray, width: float, color: str, label: str) -> None:
     """Bars at the medians over rows (policies) of ``values``, with the quartiles as error bars."""
     q = np.percentile(values, [25, 50, 75], axis=0)
     ax.bar(x, q[1], width, yerr=[q[1] - q[0], q[2] - q[1]], capsize=3, color=color, label=label)
-
-
-def _save(fig: Any, plt: Any, path: str) -> str:
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

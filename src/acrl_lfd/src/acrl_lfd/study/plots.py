@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.scoring.plots import _pyplot
+from acrl_lfd.figures import pyplot
 
 MAX_LINES = 6  # lines per parameter plot; with more combinations of the other parameters, the best ones
 
@@ -28,7 +28,7 @@ def _label(v: Any) -> str:
 def parameter_plots(table: Mapping[str, Any], out_dir: str) -> list:
     """``error_vs_<parameter>.png`` for each swept parameter: one line per training set and setting of
     the other parameters (median over seeds, quartile band)."""
-    plt = _pyplot()
+    plt = pyplot()
     cells = [c for c in table["cells"] if c["median"] is not None]
     names = list(table["parameters"])
     paths = []
@@ -81,7 +81,7 @@ def best_learning_curves(table: Mapping[str, Any], out_dir: str, count: int = 3)
     cells = sorted((c for c in table["cells"] if c["median"] is not None), key=lambda c: c["median"])[:count]
     if not cells:
         return None
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.4))
     for c in cells:
         label = ", ".join(f"{n}={_label(v)}" for n, v in c["setting"].items())
@@ -103,5 +103,31 @@ def best_learning_curves(table: Mapping[str, Any], out_dir: str, count: int = 3)
     fig.tight_layout()
     path = os.path.join(out_dir, "best_learning_curves.png")
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def preset_curves(curves: Sequence[tuple], joints: Sequence[str], path: str) -> str:
+    """Held-out error against simulated minutes, one panel per joint: for each (label, minutes, errors
+    seeds x checkpoints x joints) of ``curves`` the median over the seeds with the quartile band, on a
+    logarithmic error axis; a dotted line marks 20 minutes."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(joints), figsize=(11, 3.4), sharex=True)
+    for label, minutes, errors in curves:
+        q1, median, q3 = np.percentile(errors, [25, 50, 75], axis=0)
+        for j, ax in enumerate(axes):
+            name = f"{label} ({len(errors)} seeds)"
+            line, = ax.plot(minutes, median[:, j], marker="o", ms=3, label=name)
+            ax.fill_between(minutes, q1[:, j], q3[:, j], color=line.get_color(), alpha=0.2)
+    for j, ax in enumerate(axes):
+        ax.set_yscale("log")
+        ax.set_title(joints[j])
+        ax.set_xlabel("simulated training [min]")
+        ax.axvline(20, color="grey", lw=0.8, ls=":")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("held-out error [rad]")
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
     plt.close(fig)
     return path

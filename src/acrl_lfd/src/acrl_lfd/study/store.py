@@ -7,6 +7,7 @@ and renamed, so a sweep stopped at any moment leaves only whole results behind.
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import json
 import os
@@ -63,3 +64,19 @@ class CellStore:
     def save(self, key: str, result: Mapping[str, Any]) -> None:
         os.makedirs(self._dir(key), exist_ok=True)
         _write(os.path.join(self._dir(key), f"seed_{int(result['seed'])}.json"), dict(result))
+
+
+def read_cells(out_dir: str) -> list[tuple[dict, list[dict]]]:
+    """Every cell described under ``out_dir`` (in key order) with its finished seeds' results (in file
+    order): what the read-outs of a sweep, finished or still running, are computed from."""
+    cells = []
+    for cell_path in sorted(glob.glob(os.path.join(out_dir, "cells", "*", "cell.json"))):
+        with open(cell_path) as stream:
+            cell = json.load(stream)
+        results = []
+        for path in sorted(glob.glob(os.path.join(os.path.dirname(cell_path), "seed_*.json"))):
+            with open(path) as stream:
+                result = json.load(stream)
+            results.append(result.get("result", result))  # a result stored inside its seed's record
+        cells.append((cell, results))
+    return cells
