@@ -11,30 +11,24 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 from acrl_lfd.learning import acrl, td
-from bento_common.validation import Problem
+from bento_common.validation import (
+    FRACTION,
+    NAME,
+    NON_NEGATIVE,
+    NUMBER,
+    POSITIVE,
+    POSITIVE_INT,
+    RANGE,
+    TOPIC,
+    YAML_FILE,
+    Problem,
+    section,
+)
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 LEARNED_JOINTS = ("wrist_rotation", "wrist_flexion", "hand")
 
-# -- building blocks ---------------------------------------------------------------------------------------
-
-NUMBER = {"type": "number"}
-POSITIVE = {"type": "number", "exclusiveMinimum": 0}
-NONNEGATIVE = {"type": "number", "minimum": 0}
-FRACTION = {"type": "number", "minimum": 0, "maximum": 1}
-POSITIVE_INT = {"type": "integer", "minimum": 1}
-NAME = {"type": "string", "minLength": 1}
 GLOVE_JOINT = {"enum": list(GLOVE_18_JOINT_NAMES), "message": "{value!r} is not a glove joint"}
-TOPIC = {"type": "string", "pattern": "^/", "message": "{value!r} is not an absolute topic name"}
-RANGE = {"type": "array", "items": NUMBER, "minItems": 2, "maxItems": 2,
-         "message": "must be a [lo, hi] pair, got {value!r}"}
-YAML_FILE = {"type": "string", "pattern": r"\.yaml$", "message": "{value!r} is not a .yaml file name"}
-
-
-def section(properties: dict, optional: tuple = ()) -> dict:
-    """A mapping that holds exactly ``properties`` (all required but ``optional``)."""
-    return {"type": "object", "additionalProperties": False, "properties": properties,
-            "required": [k for k in properties if k not in optional]}
 
 
 # -- lfd.yaml -----------------------------------------------------------------------------------------------
@@ -69,7 +63,7 @@ LFD_SCHEMA = section({
         "update_period": POSITIVE,
         "action_period": POSITIVE,
         "velocity_bound": POSITIVE,
-        "servo_lag": NONNEGATIVE,
+        "servo_lag": NON_NEGATIVE,
         "start": {"enum": ["target", "center"]},
         "policy_sigma_max": POSITIVE,
         "limit_guard": section({
@@ -123,14 +117,14 @@ LFD_RULES = (_ranges_increase, _elbow_is_not_learned, _hand_opens_and_closes)
 
 # -- subject.yaml -------------------------------------------------------------------------------------------
 
-_POSTURE = section({"extended": NUMBER, "flexed": NUMBER, "delay": NONNEGATIVE, "duration": POSITIVE})
+_POSTURE = section({"extended": NUMBER, "flexed": NUMBER, "delay": NON_NEGATIVE, "duration": POSITIVE})
 
 SUBJECT_SCHEMA = section({
     "session": section({
         "duration": POSITIVE,
         "seed": {"type": "integer", "minimum": 0},
-        "start_time": NONNEGATIVE,
-        "lead_in": NONNEGATIVE,
+        "start_time": NON_NEGATIVE,
+        "lead_in": NON_NEGATIVE,
     }),
     "task": section({
         "tempo": POSITIVE,
@@ -140,10 +134,10 @@ SUBJECT_SCHEMA = section({
         "bottom_hold": POSITIVE,
         "elbow_extended": NUMBER,
         "amplitude": POSITIVE,
-        "variability": NONNEGATIVE,
+        "variability": NON_NEGATIVE,
         "period_range": RANGE,
         "amplitude_range": RANGE,
-        "posture_variation": NONNEGATIVE,
+        "posture_variation": NON_NEGATIVE,
         "postures": section({joint: _POSTURE for joint in LEARNED_JOINTS}),
     }),
     "glove": section({
@@ -156,12 +150,12 @@ SUBJECT_SCHEMA = section({
         },
     }),
     "subject_control": section({
-        "feedback_gain": NONNEGATIVE,
-        "rest_tone": NONNEGATIVE,
-        "deadband": NONNEGATIVE,
+        "feedback_gain": NON_NEGATIVE,
+        "rest_tone": NON_NEGATIVE,
+        "deadband": NON_NEGATIVE,
     }),
     "live": section({"rate": POSITIVE, "horizon": POSITIVE}),
-    "noise": section({k: NONNEGATIVE for k in ("glove", "roll", "pitch_yaw", "emg_baseline")}),
+    "noise": section({k: NON_NEGATIVE for k in ("glove", "roll", "pitch_yaw", "emg_baseline")}),
     "sensors": section({
         "gain": POSITIVE,
         "retune_control": {"type": "boolean"},

@@ -64,8 +64,8 @@ class TestDeployLaunch(unittest.TestCase):
                                         if "refusing to start" in line], "acrl_policy's refusal", 90.0)[0]
             self.assertIn("does not match the configuration", refused)
             self.assertIn("normalization.emg_differential", refused)
-            wait_for(lambda: "[acrl_policy-" in launch.output() and "exit code 1" in launch.output(),
-                     "acrl_policy to exit with status 1", 30.0)
+            wait_for(lambda: "[acrl_policy-" in launch.output() and "exit code 2" in launch.output(),
+                     "acrl_policy to exit with status 2", 30.0)
             first = arm.wait_states()
             start = arm.angles(first, [ELBOW, *JOINTS])
             # the player waits for a subscriber of /lfd/targets: with the policy refused, this test is it

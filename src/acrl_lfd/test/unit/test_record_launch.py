@@ -6,6 +6,8 @@ import os
 
 import pytest
 
+from bento_common.testing.launch_files import load_launch
+
 pytestmark = pytest.mark.ros
 
 LAUNCH = os.path.join(os.path.dirname(__file__), "..", "..", "launch")
@@ -13,12 +15,8 @@ RECORD = os.path.join(LAUNCH, "record_demonstration.launch")
 
 
 def load(*args: str):
-    import roslaunch.config
-    import roslaunch.xmlloader
-
-    config = roslaunch.config.ROSLaunchConfig()
-    roslaunch.xmlloader.XmlLoader().load(RECORD, config, argv=["roslaunch", *args], verbose=False)
-    return config
+    """The roslaunch configuration of the record launch file with ``args``."""
+    return load_launch(RECORD, *args).config
 
 
 def nodes(config) -> dict:

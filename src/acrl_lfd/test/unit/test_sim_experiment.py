@@ -11,8 +11,9 @@ import pytest
 
 from acrl_lfd.agent.features import EmgDifferential
 from acrl_lfd.config import load_config
-from acrl_lfd.experiments.launching import Child, LaunchError
 from acrl_lfd.experiments.simulated import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
+from bento_common.launcher import Child, LaunchError
+from bento_common.testing.launch_files import load_launch
 
 BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
 LAUNCH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch")
@@ -163,16 +164,12 @@ def test_the_last_seconds_of_a_split_recording_are_held_out_unchanged(tmp_path):
 
 @pytest.mark.ros
 def test_the_trial_launch_is_deploy_launch_in_sim_with_the_subject_on_free_ports():
-    import roslaunch.config
-    import roslaunch.xmlloader
-
-    config = roslaunch.config.ROSLaunchConfig()
-    roslaunch.xmlloader.XmlLoader().load(os.path.join(LAUNCH, "deploy_trial.launch"), config, verbose=False,
-                                         argv=["roslaunch", "policy:=/p.npz", "bag:=/t/trial.bag", "seed:=5"])
-    nodes = {f"{n.namespace}{n.name}": n for n in config.nodes}
+    trial = load_launch(os.path.join(LAUNCH, "deploy_trial.launch"), "policy:=/p.npz", "bag:=/t/trial.bag",
+                        "seed:=5")
+    nodes = trial.nodes
     assert {"/dynamixel_sim", "/bento_controller", "/trigno_sim", "/trigno", "/bento_trigno", "/acrl_policy",
             "/live_subject", "/record_trial"} <= set(nodes)
-    params = {k: p.value for k, p in config.params.items()}
+    params = trial.params
     assert params["/acrl_policy/policy"] == "/p.npz" and params["/acrl_policy/learning"] is False
     assert params["/live_subject/seed"] == 5
     # the later values win over trigno.launch's standard ports
@@ -196,7 +193,7 @@ def _gone(pid: int) -> bool:
 
 def test_failures_are_read_up_to_the_launchs_own_shutdown(tmp_path):
     output = "\\n".join([
-        "[acrl_policy-5] process has died [pid 12, exit code 1, cmd acrl_policy]",
+        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
         "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
         "REQUIRED process [record_trial-9] has died!",
         "process has finished cleanly",
@@ -206,7 +203,7 @@ def test_failures_are_read_up_to_the_launchs_own_shutdown(tmp_path):
     child = Child("fake", ["sh", "-c", f"printf '{output}\\n'"], str(tmp_path / "log"), dict(os.environ))
     assert child.wait(10.0) == 0
     assert child.failures() == [
-        "[acrl_policy-5] process has died [pid 12, exit code 1, cmd acrl_policy]",
+        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
         "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
     ]
 
@@ -227,7 +224,7 @@ def test_a_child_that_overstays_is_stopped_with_its_whole_group(tmp_path):
 
 @pytest.mark.ros
 def test_the_private_master_is_on_a_free_port_and_stops(tmp_path):
-    from acrl_lfd.experiments.launching import PrivateMaster
+    from bento_common.launcher import PrivateMaster
 
     master = PrivateMaster(str(tmp_path / "logs"))
     try:

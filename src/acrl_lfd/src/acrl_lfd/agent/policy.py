@@ -20,22 +20,21 @@ from typing import Any, Iterator, Mapping
 
 import numpy as np
 
-from acrl_lfd.files import atomic_output
 from acrl_lfd.learning.acrl import ACRLGroup
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.schemas import (
+from acrl_lfd.schemas import LFD_RULES, LFD_SCHEMA, TILES_SCHEMA
+from bento_common.files import atomic_output
+from bento_common.validation import (
     FRACTION,
-    LFD_RULES,
-    LFD_SCHEMA,
     NAME,
-    NONNEGATIVE,
+    NON_NEGATIVE,
     POSITIVE,
     POSITIVE_INT,
     RANGE,
-    TILES_SCHEMA,
+    Problem,
     section,
+    validate,
 )
-from bento_common.validation import Problem, validate
 
 FORMAT = "acrl_lfd.policy/2"
 _WEIGHTS = ("w", "u_mu", "u_sigma")
@@ -78,7 +77,7 @@ METADATA_SCHEMA = {
             "filter": {"type": "object", "required": ["type"]},
         }),
         "config": LFD_SCHEMA,
-        "final_test_error": {"anyOf": [{"type": "null"}, {"type": "array", "items": NONNEGATIVE}],
+        "final_test_error": {"anyOf": [{"type": "null"}, {"type": "array", "items": NON_NEGATIVE}],
                              "message": "must be null or a list of errors, got {value!r}"},
     },
 }

@@ -24,13 +24,13 @@ import numpy as np
 
 from acrl_lfd.config import package_config_path
 from acrl_lfd.demonstrations.bags import BagError
-from acrl_lfd.files import atomic_output
 from acrl_lfd.prediction.bound import bound_predictions
 from acrl_lfd.prediction.config import load_horde_spec
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.plots import nrmse_figure, prediction_figure
 from acrl_lfd.prediction.replay import replay
 from acrl_lfd.prediction.returns import evaluate
+from bento_common.files import atomic_output
 from bento_common.validation import ConfigError
 
 

@@ -19,8 +19,8 @@ import os
 import sys
 
 from acrl_lfd.demonstrations.bags import BagError
-from acrl_lfd.experiments.launching import LaunchError, StopRequest, on_signals, raise_stop_requested, restore
 from acrl_lfd.experiments.simulated import ExperimentError, Settings, SimExperiment, report
+from bento_common.launcher import LaunchError, StopRequest, on_signals, raise_stop_requested, restore
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -13,7 +13,7 @@
 5. **Score**: the deployed error per joint beside reactive control and the policy on the learner's plant
    (:mod:`acrl_lfd.scoring.deployment`), the recorded rates and gaps, and a plot of the trajectories.
 
-Every ROS process runs on a private master (:mod:`acrl_lfd.experiments.launching`) and is stopped on
+Every ROS process runs on a private master (:mod:`bento_common.launcher`) and is stopped on
 success, on error and on Ctrl-C.
 """
 
@@ -31,10 +31,10 @@ from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.bag_split import split_last
 from acrl_lfd.demonstrations.check import CheckResult, check_demonstration, summarize_topics
 from acrl_lfd.experiments.held_out import train_and_report
-from acrl_lfd.experiments.launching import Child, LaunchError, PrivateMaster, tail
 from acrl_lfd.scoring.deployment import TrialScore, read_trial, score_trial, trial_config
 from acrl_lfd.scoring.deployment_plots import trial_trajectories
 from acrl_lfd.scoring.reporting import write_json
+from bento_common.launcher import Child, LaunchError, PrivateMaster, tail
 
 #: the live subject's intended angles, what a deployment trial is scored against
 INTENT_TOPIC = "/live_subject/intent"

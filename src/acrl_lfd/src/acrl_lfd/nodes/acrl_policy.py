@@ -33,7 +33,7 @@ from acrl_lfd.msg import EmgFeatures, LearnerStep
 from acrl_lfd.runtime.live_inputs import EMG_FEATURES
 from acrl_lfd.runtime.live_policy import LivePolicy, Tick, fresh_policy, load_checked_policy
 from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 from bento_controller.msg import JointCommand
 from delsys_trigno.msg import EmgBatch
 
@@ -162,10 +162,4 @@ class AcrlPolicyNode:
 
 
 def main() -> None:
-    rospy.init_node(NAME)
-    try:
-        AcrlPolicyNode()
-    except (ConfigError, PolicyError, ValueError, KeyError) as error:
-        rospy.logfatal(f"{NAME}: refusing to start: {error}")
-        raise SystemExit(1) from error
-    rospy.spin()
+    run_node(NAME, AcrlPolicyNode, errors=(PolicyError, ValueError, KeyError))

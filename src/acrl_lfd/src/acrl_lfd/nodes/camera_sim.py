@@ -17,7 +17,7 @@ from sensor_msgs.msg import Image
 
 from acrl_lfd.emulator.camera import CameraScene
 from acrl_lfd.msg import SceneState
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 
 _FROM_RGB = {"rgb8": None, "bgr8": cv2.COLOR_RGB2BGR, "mono8": cv2.COLOR_RGB2GRAY}
 
@@ -52,10 +52,4 @@ class CameraSimNode:
 
 
 def main() -> None:
-    rospy.init_node("camera_sim")
-    try:
-        CameraSimNode()
-    except (ConfigError, ValueError) as error:
-        rospy.logfatal(f"camera_sim: {error}")
-        raise SystemExit(1) from error
-    rospy.spin()
+    run_node("camera_sim", CameraSimNode, errors=(ValueError,))

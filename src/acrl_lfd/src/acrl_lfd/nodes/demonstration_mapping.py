@@ -19,6 +19,7 @@ from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.demonstrations.mapping import DemonstrationMapping
 from acrl_lfd.runtime.live_mapping import LiveDemonstrationMapping
 from bento_common.diagnostics import OK, WARN, Status, to_diagnostic_array
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from bento_controller.config import load_arm_config
 from bento_controller.mapping.glove_mapping import joint_limits
@@ -83,10 +84,4 @@ class DemonstrationMappingNode:
 
 
 def main() -> None:
-    rospy.init_node("demonstration_mapping")
-    try:
-        DemonstrationMappingNode()
-    except ConfigError as error:
-        rospy.logfatal("demonstration_mapping: %s", error)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("demonstration_mapping", DemonstrationMappingNode)

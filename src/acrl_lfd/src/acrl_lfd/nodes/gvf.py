@@ -29,7 +29,7 @@ from acrl_lfd.prediction.replay import feed
 from acrl_lfd.prediction.runner import GvfRunner
 from acrl_lfd.prediction.signals import SignalBoard
 from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 
 MESSAGE_TYPES = {"joint_state": JointState, "object": VisionObject}
 
@@ -120,10 +120,4 @@ class GvfNode:
 
 
 def main() -> None:
-    rospy.init_node("gvf")
-    try:
-        GvfNode()
-    except (ConfigError, ValueError, KeyError) as error:
-        rospy.logfatal(f"gvf: {error}")
-        raise SystemExit(1) from error
-    rospy.spin()
+    run_node("gvf", GvfNode, errors=(ValueError, KeyError))

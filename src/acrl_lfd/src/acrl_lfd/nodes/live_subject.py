@@ -21,6 +21,7 @@ from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.subject.live_emg import myo_muscles, trigno_muscles
 from acrl_lfd.subject.live_subject import LiveSubject
 from acrl_lfd.subject.virtual_subject import VirtualSubject
+from bento_common.nodes.run import run_node
 from bento_common.validation import ConfigError
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 from delsys_trigno.emulator.sim_signal import DEFAULTS as TRIGNO_SIM_SYNTHETIC
@@ -91,10 +92,4 @@ class LiveSubjectNode:
 
 
 def main() -> None:
-    rospy.init_node("live_subject")
-    try:
-        LiveSubjectNode()
-    except (ConfigError, ValueError) as error:
-        rospy.logfatal("live_subject: %s", error)
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node("live_subject", LiveSubjectNode, errors=(ValueError,))

@@ -29,7 +29,7 @@ from acrl_lfd.vision.monitor import FrameMonitor
 from acrl_lfd.vision.objects import FrameSkipper, ObjectDetector
 from acrl_lfd.vision.overlay import mask_overlay
 from bento_common.diagnostics import to_diagnostic_array
-from bento_common.validation import ConfigError
+from bento_common.nodes.run import run_node
 
 
 class VisionFeaturesNode:
@@ -79,10 +79,4 @@ class VisionFeaturesNode:
 
 
 def main() -> None:
-    rospy.init_node("vision_features")
-    try:
-        VisionFeaturesNode()
-    except (ConfigError, ValueError) as error:
-        rospy.logfatal(f"vision_features: {error}")
-        raise SystemExit(1) from error
-    rospy.spin()
+    run_node("vision_features", VisionFeaturesNode, errors=(ValueError,))

@@ -16,11 +16,11 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from acrl_lfd.files import atomic_output
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.td import Horde
 from acrl_lfd.prediction.config import GvfSpec, HordeSpec
 from acrl_lfd.prediction.signals import SignalBoard
+from bento_common.files import atomic_output
 
 FORMAT = "acrl_lfd.gvf_weights/1"
 

@@ -21,8 +21,16 @@ import numpy as np
 
 from acrl_lfd.config import check_config
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.schemas import NAME, POSITIVE, POSITIVE_INT, PRESET_SCHEMA
-from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping
+from acrl_lfd.schemas import PRESET_SCHEMA
+from bento_common.validation import (
+    NAME,
+    POSITIVE,
+    POSITIVE_INT,
+    ConfigError,
+    Problem,
+    check,
+    read_yaml_mapping,
+)
 
 SEARCHES = ("grid", "random")
 DISTRIBUTIONS = ("uniform", "log_uniform", "choice")

@@ -14,11 +14,11 @@ from typing import Any, Mapping
 import numpy as np
 
 from acrl_lfd.emulator.camera import CameraScene
-from acrl_lfd.files import atomic_output
 from acrl_lfd.messages import message_class
 from acrl_lfd.subject.object_task import ObjectSession
 from acrl_lfd.vision.config import VisionConfig
 from acrl_lfd.vision.objects import ObjectDetector
+from bento_common.files import atomic_output
 
 
 def _stamp(seconds: float) -> Any:

@@ -10,9 +10,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.files import atomic_output
 from acrl_lfd.messages import message_class
 from acrl_lfd.subject.virtual_subject import Session
+from bento_common.files import atomic_output
 
 
 def _stamp(seconds: float) -> Any:
