@@ -9,10 +9,11 @@ import os
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import EmgDifferential
 from acrl_lfd.config import load_config
-from acrl_lfd.experiment_sim import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
-from acrl_lfd.launching import Child, LaunchError
-from acrl_lfd.lfd.features import EmgDifferential
+from acrl_lfd.experiments.simulated import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
+from bento_common.launcher import Child, LaunchError
+from bento_common.testing.launch_files import load_launch
 
 BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
 LAUNCH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch")
@@ -60,13 +61,13 @@ def write_trial(path: str, seconds: float = 8.0, joint_gap: tuple = (), emg: boo
 
 @pytest.fixture(scope="module")
 def policy():
-    from acrl_lfd.lfd.policy import Policy
+    from acrl_lfd.agent.policy import Policy
 
     return Policy.load(os.path.join(BAGS, "demo_policy.npz"))
 
 
 def trial_of(paths: list, policy):
-    from acrl_lfd.lfd.deployment import read_trial, trial_config
+    from acrl_lfd.scoring.deployment import read_trial, trial_config
 
     config = trial_config(policy.metadata["config"], "/live_subject/intent")
     return read_trial(paths, config, EmgDifferential.from_settings(policy.metadata["emg"]))
@@ -77,7 +78,7 @@ def trial_of(paths: list, policy):
 
 @pytest.mark.ros
 def test_the_deployed_error_is_the_arms_distance_from_the_intended_angles(tmp_path, policy):
-    from acrl_lfd.lfd.deployment import score_trial
+    from acrl_lfd.scoring.deployment import score_trial
 
     path = str(tmp_path / "trial_0.bag")
     write_trial(path)
@@ -112,7 +113,7 @@ def test_a_silent_arm_drops_its_steps_and_says_so(tmp_path, policy):
 
 @pytest.mark.ros
 def test_a_trial_without_emg_is_refused_naming_the_topic(tmp_path, policy):
-    from acrl_lfd.lfd.bags import BagError
+    from acrl_lfd.demonstrations.bags import BagError
 
     path = str(tmp_path / "trial_0.bag")
     write_trial(path, emg=False)
@@ -134,7 +135,7 @@ def test_the_last_seconds_of_a_split_recording_are_held_out_unchanged(tmp_path):
     import rosbag
     from sensor_msgs.msg import JointState
 
-    from acrl_lfd.lfd.bag_split import split_last
+    from acrl_lfd.demonstrations.bag_split import split_last
 
     parts = [str(tmp_path / f"rec_{i}.bag") for i in range(2)]
     for i, path in enumerate(parts):
@@ -163,16 +164,12 @@ def test_the_last_seconds_of_a_split_recording_are_held_out_unchanged(tmp_path):
 
 @pytest.mark.ros
 def test_the_trial_launch_is_deploy_launch_in_sim_with_the_subject_on_free_ports():
-    import roslaunch.config
-    import roslaunch.xmlloader
-
-    config = roslaunch.config.ROSLaunchConfig()
-    roslaunch.xmlloader.XmlLoader().load(os.path.join(LAUNCH, "deploy_trial.launch"), config, verbose=False,
-                                         argv=["roslaunch", "policy:=/p.npz", "bag:=/t/trial.bag", "seed:=5"])
-    nodes = {f"{n.namespace}{n.name}": n for n in config.nodes}
+    trial = load_launch(os.path.join(LAUNCH, "deploy_trial.launch"), "policy:=/p.npz", "bag:=/t/trial.bag",
+                        "seed:=5")
+    nodes = trial.nodes
     assert {"/dynamixel_sim", "/bento_controller", "/trigno_sim", "/trigno", "/bento_trigno", "/acrl_policy",
             "/live_subject", "/record_trial"} <= set(nodes)
-    params = {k: p.value for k, p in config.params.items()}
+    params = trial.params
     assert params["/acrl_policy/policy"] == "/p.npz" and params["/acrl_policy/learning"] is False
     assert params["/live_subject/seed"] == 5
     # the later values win over trigno.launch's standard ports
@@ -196,7 +193,7 @@ def _gone(pid: int) -> bool:
 
 def test_failures_are_read_up_to_the_launchs_own_shutdown(tmp_path):
     output = "\\n".join([
-        "[acrl_policy-5] process has died [pid 12, exit code 1, cmd acrl_policy]",
+        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
         "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
         "REQUIRED process [record_trial-9] has died!",
         "process has finished cleanly",
@@ -206,7 +203,7 @@ def test_failures_are_read_up_to_the_launchs_own_shutdown(tmp_path):
     child = Child("fake", ["sh", "-c", f"printf '{output}\\n'"], str(tmp_path / "log"), dict(os.environ))
     assert child.wait(10.0) == 0
     assert child.failures() == [
-        "[acrl_policy-5] process has died [pid 12, exit code 1, cmd acrl_policy]",
+        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
         "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
     ]
 
@@ -227,7 +224,7 @@ def test_a_child_that_overstays_is_stopped_with_its_whole_group(tmp_path):
 
 @pytest.mark.ros
 def test_the_private_master_is_on_a_free_port_and_stops(tmp_path):
-    from acrl_lfd.launching import PrivateMaster
+    from bento_common.launcher import PrivateMaster
 
     master = PrivateMaster(str(tmp_path / "logs"))
     try:

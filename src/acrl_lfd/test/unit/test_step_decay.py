@@ -7,13 +7,13 @@ import json
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.policy import Policy
 from acrl_lfd.config import ConfigError, check_config
 from acrl_lfd.learning.acrl import ACRL
 from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.step_decay import StepDecay
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.lfd.policy import Policy
 
 CODER = TileCoder(4, [(8, 4)], memory_size=509, hash_seed=1)
 BASE = dict(step_v=0.4 / 9, step_mu=0.08 / 9, step_sigma=0.02 / 9, gamma=0.96, lambda_=0.7)

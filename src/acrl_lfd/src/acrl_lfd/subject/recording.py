@@ -1,7 +1,7 @@
 """Writing a synthesized session as a bag with the record phase's topics and types.
 
 Batches are stamped and recorded as the Trigno driver does, so a synthesized bag reads like a recorded
-one; :mod:`acrl_lfd.lfd.bags` reads both.
+one; :mod:`acrl_lfd.demonstrations.bags` reads both.
 """
 
 from __future__ import annotations
@@ -10,9 +10,9 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from acrl_lfd.files import atomic_output
 from acrl_lfd.messages import message_class
 from acrl_lfd.subject.virtual_subject import Session
+from bento_common.files import atomic_output
 
 
 def _stamp(seconds: float) -> Any:
