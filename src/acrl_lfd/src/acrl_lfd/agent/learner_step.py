@@ -19,7 +19,7 @@ import numpy as np
 
 from acrl_lfd.agent.features import reward
 from acrl_lfd.learning.acrl_group import ACRLGroup
-from acrl_lfd.learning.group import DEFAULT_SIGMA_MAX
+from acrl_lfd.learning.group import DEFAULT_SIGMA_MAX, BlockNoise
 from acrl_lfd.learning.tiles import HistoryCoder, TileCoder
 
 ACTIONS = ("sample", "mean")
@@ -42,14 +42,17 @@ class Observer:
     """Each joint's tile-coder input, built in place: the shared signals row plus the joint's own angle.
 
     ``features`` codes all joints' inputs at once (one batch through the tile coder); with ``history > 1``
-    a :class:`~acrl_lfd.learning.tiles.HistoryCoder` keeps each joint's older observations' tiles.
+    a :class:`~acrl_lfd.learning.tiles.HistoryCoder` keeps each joint's older observations' tiles. The
+    joints may be several runs' (the seeds of a batch times the learned joints: their ranges tiled), all
+    sharing the signals row.
     """
 
     def __init__(self, coder: TileCoder, angle_lo: Sequence[float], angle_span: Sequence[float]) -> None:
         joints = len(angle_lo)
         self.obs = np.empty((joints, 4))
-        self.lo = [float(v) for v in angle_lo]
-        self.inv_span = [1.0 / float(v) for v in angle_span]
+        self.lo = np.array(angle_lo, dtype=np.float64)
+        self.inv_span = 1.0 / np.array(angle_span, dtype=np.float64)
+        self._angle = np.empty(joints)
         if coder.history == 1:
             self._code = coder.active_batch
         else:
@@ -57,11 +60,13 @@ class Observer:
 
     def features(self, row: np.ndarray, angles: Sequence[float]) -> np.ndarray:
         """Active features (joints, m) of the state <s_1, theta_e, dtheta_e, theta_j> of every joint."""
-        obs = self.obs
+        obs, u = self.obs, self._angle
         obs[:, :3] = row
-        for j, theta in enumerate(angles):
-            u = (theta - self.lo[j]) * self.inv_span[j]
-            obs[j, 3] = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        np.subtract(angles, self.lo, out=u)
+        u *= self.inv_span
+        np.maximum(u, 0.0, out=u)
+        np.minimum(u, 1.0, out=u)
+        obs[:, 3] = u
         return self._code(obs)
 
 
@@ -98,7 +103,8 @@ class LearnerStep:
             learners only act.
         action: ``"sample"`` (the Gaussian policy's sample) or ``"mean"`` (the deployed behaviour). Learners
             that learn always sample, as their updates assume.
-        seed: seed of a frozen policy's sampled actions (learning learners use their own noise).
+        seed: seed of a frozen policy's sampled actions (learning learners use their own noise), or one
+            seed per equal block of the learners (the seeds of a batch), each block drawing as alone.
         command: ``command(angles, actions) -> velocities`` (default: :func:`bounded_command` at ``bound``).
     """
 
@@ -110,7 +116,7 @@ class LearnerStep:
         bound: float,
         learn: bool = True,
         action: str = "sample",
-        seed: int = 0,
+        seed: int | Sequence[int] = 0,
         command: Command | None = None,
     ) -> None:
         if action not in ACTIONS:
@@ -126,8 +132,8 @@ class LearnerStep:
         self.learn = bool(learn)
         self.action = action
         self._command = command if command is not None else self._bounded
-        self._rng = np.random.default_rng(seed)
         joints = learners.learners
+        self._noise = BlockNoise(seed, joints)
         self.rewards = np.empty(joints)  # of the state reached: -|target - angle| [rad]
         self.actions = np.zeros(joints)  # the held actions (a learner's own, unbounded)
         self.commands = np.zeros(joints)  # what the joints are sent [rad/s]
@@ -152,7 +158,7 @@ class LearnerStep:
         elif new_action:
             mu, sigma = learners.policy(x)
             self.mu, self.sigma = mu, sigma
-            self.actions = mu if self.action == "mean" else mu + sigma * self._rng.standard_normal(len(mu))
+            self.actions = mu if self.action == "mean" else mu + sigma * self._noise.draw()
         self.updates += 1
         self.commands = self._command(angles, self.actions)
         return self.commands

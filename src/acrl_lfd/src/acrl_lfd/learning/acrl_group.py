@@ -17,6 +17,7 @@ from acrl_lfd.learning.acrl import LOG_2PI, ACRLSettings, acrl_parameters
 from acrl_lfd.learning.group import (
     DEFAULT_CULL_INTERVAL,
     DEFAULT_TRACE_CUTOFF,
+    BlockNoise,
     LearnerGroup,
     finite_vector,
     lambda_renamed,
@@ -24,14 +25,11 @@ from acrl_lfd.learning.group import (
 from acrl_lfd.learning.traces import DeferredTraces
 
 
-def batch_seeds(seed: Any, learners: int) -> int | list | None:
-    """A group's ``seed``: None, one int, or a list of ints, one per equal block of the learners."""
+def batch_seeds(seed: Any) -> int | list | None:
+    """A group's ``seed``: None, one int, or a list of ints (one per equal block of the learners)."""
     if seed is None or isinstance(seed, (int, np.integer)):
         return None if seed is None else int(seed)
-    seeds = [int(s) for s in seed]
-    if not seeds or learners % len(seeds):
-        raise ValueError(f"{len(seeds)} seed(s) do not split {learners} learners into equal blocks")
-    return seeds
+    return [int(s) for s in seed]
 
 
 class ACRLGroup(ACRLSettings, LearnerGroup):
@@ -61,18 +59,11 @@ class ACRLGroup(ACRLSettings, LearnerGroup):
     ) -> None:
         super().__init__(learners, num_features, trace_cutoff, cull_interval, repeats)
         self._settle(step_v, step_mu, step_sigma, gamma, lambda_, **settings)
-        self.seed = batch_seeds(seed, self.learners)
+        self.seed = batch_seeds(seed)
+        self._noise = BlockNoise(self.seed, self.learners)
+        self.block = self._noise.block  # learners per seed
         self._log_sigma_c = math.log(self.sigma_c)
         self._log_sigma_max = math.log(self.sigma_max)
-        if isinstance(self.seed, list):
-            self._rngs = [np.random.default_rng(s) for s in self.seed]
-            self.block = self.learners // len(self.seed)
-            self._noise = np.zeros(self.learners)
-            k = self.block
-            self._noise_blocks = [self._noise[b * k : (b + 1) * k] for b in range(len(self.seed))]
-        else:
-            self._rng = np.random.default_rng(self.seed)
-            self.block = self.learners
         self._steps = np.array([[self.step_v], [self.step_mu], [self.step_sigma]])
         self._steps_now = self._steps.copy()  # this update's, with a schedule
         self._coef = np.zeros((3, self.learners))
@@ -165,12 +156,7 @@ class ACRLGroup(ACRLSettings, LearnerGroup):
         """
         if self._g is None:
             raise RuntimeError("call start(x) before act()")
-        if isinstance(self.seed, list):
-            for rng, noise in zip(self._rngs, self._noise_blocks):
-                rng.standard_normal(out=noise)
-            self._action = self._mu + self._sigma * self._noise
-        else:
-            self._action = self._mu + self._sigma * self._rng.standard_normal(self.learners)
+        self._action = self._mu + self._sigma * self._noise.draw()
         return self._action.copy()
 
     def hold(self, actions: Any) -> None:

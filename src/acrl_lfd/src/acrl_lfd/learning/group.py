@@ -9,7 +9,7 @@ one update moves a prediction by about ``alpha * delta``.
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -99,6 +99,31 @@ def preset_section(config: Mapping[str, Any], section: str, required: tuple, opt
     if missing or unknown:
         raise ValueError(f"the {section!r} preset section lacks {missing} / has unknown keys {unknown}")
     return config
+
+
+class BlockNoise:
+    """Standard normal draws for learners split into equal blocks, one generator per block.
+
+    The blocks are the seeds of a batch of independent runs: each block draws exactly what one generator
+    with its seed draws for that many learners alone, so a batch's run equals the run alone. One seed (or
+    None, for fresh entropy) makes one block of every learner.
+    """
+
+    def __init__(self, seed: int | Sequence[int] | None, learners: int) -> None:
+        seeds = [seed] if seed is None or isinstance(seed, (int, np.integer)) else list(seed)
+        if not seeds or learners % len(seeds):
+            raise ValueError(f"{len(seeds)} seed(s) do not split {learners} learners into equal blocks")
+        self._rngs = [np.random.default_rng(s) for s in seeds]
+        self.block = learners // len(seeds)
+        self._values = np.zeros(learners)
+        k = self.block
+        self._blocks = [self._values[b * k : (b + 1) * k] for b in range(len(seeds))]
+
+    def draw(self) -> np.ndarray:
+        """One draw per learner (the noise's own array, overwritten by the next draw)."""
+        for rng, block in zip(self._rngs, self._blocks):
+            rng.standard_normal(out=block)
+        return self._values
 
 
 class LearnerGroup:
