@@ -27,15 +27,9 @@ from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.training.offline_learning import (
-    Problem,
-    build_problem,
-    make_plant,
-    play_policy,
-    reactive_baseline,
-    run_training,
-)
+from acrl_lfd.training.loop import play_policy, run_training
 from acrl_lfd.training.plant import JointPlant
+from acrl_lfd.training.problem import Problem, build_problem, make_plant, reactive_baseline
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 
@@ -89,7 +83,7 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             path = os.path.join(tmp, "policy.npz")
             wall, cpu = time.perf_counter(), time.process_time()
-            result = run_training(problem, run=0, seed=0, policy_path=path)
+            [result] = run_training(problem, [0], [0], [path])
             wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
             scoring = build_problem(config, name, preset, train, test, normalizer, limits)
             acrl, reactive = held_out_error(scoring, path)

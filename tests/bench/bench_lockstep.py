@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Seeds in lockstep against the single-run path: simulated minutes per wall second per core, study 1.
+"""Seeds in lockstep against one run: simulated minutes per wall second per core, study 1.
 
 On the fixture ``tests/bags/demo_train.bag``, in this one process (one core), alternating so that the
-machine's load affects both alike: the single-run path (``run_training``, one seed) and ``run_lockstep``
-with a batch of seeds, each timed in wall and CPU seconds, without held-out scoring. Prints simulated
-minutes per wall second (and per CPU second) of one core for each, their ratio, and checks that the
-batch's first seed ended with exactly the single run's errors and policy. The load average is printed
+machine's load affects both alike: the training loop (``run_training``) with one seed, as ``train`` runs
+it, and with a batch of seeds, as a sweep's task runs it, each timed in wall and CPU seconds, without
+held-out scoring. Prints simulated minutes per wall second (and per CPU second) of one core for each,
+their ratio, and checks that the batch's first seed ended with exactly the single run's errors and
+policy. The load average is printed
 before and after: other work on the machine inflates both.
 
 Usage: bench_lockstep.py [--minutes 5] [--batch 10 ...] [--repeats 2] [--preset study1]
@@ -31,8 +32,8 @@ from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.training.lockstep import run_lockstep
-from acrl_lfd.training.offline_learning import build_problem, run_training
+from acrl_lfd.training.loop import run_training
+from acrl_lfd.training.problem import build_problem
 
 BAGS = Path(__file__).resolve().parents[1] / "bags"
 
@@ -61,16 +62,16 @@ def main() -> None:
           f"load average {os.getloadavg()}")
     rates: dict = {"single": [], **{b: [] for b in sizes}}
     for _ in range(max(1, args.repeats)):
-        single, wall, cpu = timed(run_training, problem, 0, 0)
+        [single], wall, cpu = timed(run_training, problem, [0])
         rates["single"].append((args.minutes / wall, args.minutes / cpu))
         for size in sizes:
-            batch, wall, cpu = timed(run_lockstep, problem, list(range(size)))
+            batch, wall, cpu = timed(run_training, problem, list(range(size)))
             rates[size].append((args.minutes * size / wall, args.minutes * size / cpu))
             for key in ("window_error", "final_sigma", "late_angles"):
                 if not np.array_equal(batch[0][key], single[key]):
                     raise SystemExit(f"the batch's seed 0 differs from the single run in {key}")
     best_single = max(r[0] for r in rates["single"])
-    print(f"  single run (run_training):  {best_single:6.1f} simulated min per wall second "
+    print(f"  one seed:                   {best_single:6.1f} simulated min per wall second "
           f"(CPU: {max(r[1] for r in rates['single']):.1f}); rounds: "
           + ", ".join(f"{r[0]:.1f}" for r in rates["single"]))
     for size in sizes:

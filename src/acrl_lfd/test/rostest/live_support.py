@@ -102,7 +102,8 @@ def predicted_error(policy_path: str, bag: str, seconds: float, start: object = 
     from acrl_lfd.agent.features import EmgDifferential, Normalizer
     from acrl_lfd.agent.policy import Policy
     from acrl_lfd.demonstrations.dataset import load_dataset
-    from acrl_lfd.training.offline_learning import build_problem, play_policy
+    from acrl_lfd.training.loop import play_policy
+    from acrl_lfd.training.problem import build_problem
 
     policy = Policy.load(policy_path)
     meta = policy.metadata
@@ -125,7 +126,8 @@ def predicted_from_steps(policy_path: str, bag: str, steps: dict) -> np.ndarray:
     from acrl_lfd.agent.features import EmgDifferential, Normalizer
     from acrl_lfd.agent.policy import Policy
     from acrl_lfd.demonstrations.dataset import load_dataset
-    from acrl_lfd.training.offline_learning import build_problem, play_policy
+    from acrl_lfd.training.loop import play_policy
+    from acrl_lfd.training.problem import build_problem
 
     policy = Policy.load(policy_path)
     meta = policy.metadata

@@ -16,8 +16,8 @@ from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.scoring.reporting import time_at_limit
-from acrl_lfd.training.offline_learning import build_problem, learner_settings
 from acrl_lfd.training.plant import JointPlant
+from acrl_lfd.training.problem import build_problem, learner_settings
 from bento_common.validation import ConfigError
 
 PERIOD = 0.04

@@ -23,8 +23,9 @@ from acrl_lfd.runtime.live_policy import (
     load_checked_policy,
     policy_mismatches,
 )
-from acrl_lfd.training import offline_learning
+from acrl_lfd.training import loop
 from acrl_lfd.training.plant import JointPlant
+from acrl_lfd.training.problem import build_problem
 
 STEPS = 400
 
@@ -70,13 +71,13 @@ def test_the_online_learner_makes_exactly_the_updates_of_training(setup, monkeyp
     config, limits = setup
     data = synthetic_dataset(config, limits)
     normalizer = Normalizer.from_config(config, limits)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, None, normalizer,
+    problem = build_problem(config, "study1", load_preset("study1"), data, None, normalizer,
                                              limits)
     made = []
-    monkeypatch.setattr(offline_learning, "LearnerStep", lambda *a, **k: made.append(Recording(*a, **k))
+    monkeypatch.setattr(loop, "LearnerStep", lambda *a, **k: made.append(Recording(*a, **k))
                         or made[-1])
     path = str(tmp_path / "offline.npz")
-    result = offline_learning.run_training(problem, run=0, seed=5, policy_path=path)
+    [result] = loop.run_training(problem, [5], [0], [path])
     offline = made[0].log
     assert len(offline) == STEPS
 
@@ -122,12 +123,12 @@ def test_deployed_policy_takes_the_mean_action_play_policy_takes(setup, tmp_path
     config, limits = setup
     data = synthetic_dataset(config, limits, seed=1)
     normalizer = Normalizer.from_config(config, limits)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, data, normalizer,
+    problem = build_problem(config, "study1", load_preset("study1"), data, data, normalizer,
                                              limits)
     path = str(tmp_path / "p.npz")
-    offline_learning.run_training(problem, run=0, seed=2, policy_path=path)
+    loop.run_training(problem, [2], [0], [path])
     policy = Policy.load(path)
-    expected = offline_learning.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
+    expected = loop.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
                                             problem.test_targets)
     live = LivePolicy(load_checked_policy(path, config, limits), config, limits, learn=False,
                       stale_after=1.0, limit_margin=0.0)
@@ -283,10 +284,10 @@ def test_every_command_of_the_step_goes_through_its_command_function(setup):
 def test_play_policy_can_start_the_joints_where_an_arm_had_them(setup):
     config, limits = setup
     data = synthetic_dataset(config, limits, n=20)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, data,
+    problem = build_problem(config, "study1", load_preset("study1"), data, data,
                                              Normalizer.from_config(config, limits), limits)
     policy = fresh_policy(config, "study1", limits)
-    angles = offline_learning.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
+    angles = loop.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
                                           problem.test_targets, start=[0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[0], [0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[-1], [0.1, 0.2, 0.3])  # an untrained mean action is 0: no move

@@ -15,7 +15,8 @@ from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.experiments.held_out import train_and_report
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.scoring.evaluation import evaluate
-from acrl_lfd.training.offline_learning import build_problem, play_policy, run_training
+from acrl_lfd.training.loop import play_policy, run_training
+from acrl_lfd.training.problem import build_problem
 
 # Bag reading and writing go through rosbag and the generated message classes.
 pytestmark = pytest.mark.ros
@@ -115,7 +116,7 @@ def test_a_run_in_a_worker_process_equals_the_same_run_in_this_process(trained, 
     limits = {j: tuple(v) for j, v in meta["joint_limits"].items()}
     problem = build_problem(config, "study1", load_preset("study1"), train, None, normalizer, limits)
     here = str(tmp_path / "here.npz")
-    run_training(problem, run=1, seed=meta["seed"], policy_path=here)
+    run_training(problem, [meta["seed"]], [1], [here])
     local = Policy.load(here)
     for key, value in worker.learners.state_dict().items():
         np.testing.assert_array_equal(local.learners.state_dict()[key], value)

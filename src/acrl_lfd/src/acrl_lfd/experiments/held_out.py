@@ -1,8 +1,8 @@
 """One offline-learning experiment: read the bags, train every seed, score, write the files and plots.
 
 What ``train`` (and ``offline_experiment``) run: the training runs themselves are
-:mod:`acrl_lfd.training.offline_learning`'s, the tables and files :mod:`acrl_lfd.scoring.reporting`'s,
-the figures :mod:`acrl_lfd.scoring.plots`'.
+:mod:`acrl_lfd.training.loop`'s (in parallel, :mod:`acrl_lfd.training.parallel`), the tables and files
+:mod:`acrl_lfd.scoring.reporting`'s, the figures :mod:`acrl_lfd.scoring.plots`'.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.progress import ProgressBar
 from acrl_lfd.scoring import plots
 from acrl_lfd.scoring.reporting import representative_run, summarize, write_summary
-from acrl_lfd.training.offline_learning import build_problem, reactive_baseline, run_all
+from acrl_lfd.training.parallel import run_all
+from acrl_lfd.training.problem import build_problem, reactive_baseline
 
 
 def _log(quiet: bool, message: str) -> None:

@@ -28,7 +28,8 @@ from acrl_lfd.agent.policy import Policy
 from acrl_lfd.config import merge
 from acrl_lfd.demonstrations.bags import BagError, merge_streams, read_streams, recordings
 from acrl_lfd.demonstrations.dataset import Dataset, _hold
-from acrl_lfd.training.offline_learning import build_problem, play_policy, reactive_baseline
+from acrl_lfd.training.loop import play_policy
+from acrl_lfd.training.problem import build_problem, reactive_baseline
 
 
 @dataclass

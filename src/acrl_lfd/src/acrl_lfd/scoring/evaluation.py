@@ -19,7 +19,8 @@ from acrl_lfd.config import merge
 from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.scoring import plots
 from acrl_lfd.scoring.reporting import transfer_errors, write_transfer
-from acrl_lfd.training.offline_learning import build_problem, play_policy, reactive_baseline
+from acrl_lfd.training.loop import play_policy
+from acrl_lfd.training.problem import build_problem, reactive_baseline
 
 
 def evaluate(

@@ -24,7 +24,7 @@ from acrl_lfd.study.spec import Spec, batches, resolved_preset, settings
 from acrl_lfd.study.store import CellStore, digest, file_digest
 from acrl_lfd.study.table import cell_rows, write_table
 from acrl_lfd.study.tasks import run_task
-from acrl_lfd.training.offline_learning import build_problem
+from acrl_lfd.training.problem import build_problem
 
 #: Changes whenever a change of the code changes what a cell's results mean (part of every key).
 RESULT_FORMAT = 1

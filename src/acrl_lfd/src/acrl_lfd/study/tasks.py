@@ -11,7 +11,7 @@ import os
 import time
 from typing import Any, Mapping
 
-from acrl_lfd.training.lockstep import run_lockstep
+from acrl_lfd.training.loop import run_training
 
 
 def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
@@ -19,7 +19,7 @@ def run_task(task: Mapping[str, Any]) -> dict[str, Any]:
     began = time.perf_counter()
     problem = task["problem"]
     seeds = list(task["seeds"])
-    results = run_lockstep(problem, seeds, runs=seeds)
+    results = run_training(problem, seeds, runs=seeds)
     minutes = problem.total_steps * problem.period / 60.0
     per_seed = []
     for result in results:

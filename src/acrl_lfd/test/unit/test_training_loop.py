@@ -1,7 +1,9 @@
-"""Seeds in lockstep: a batch of runs gives each seed exactly what its run alone gives."""
+"""The training loop: the numbers it gave before ``train`` and ``sweep`` shared it, and a batch of seeds in
+lockstep giving each seed exactly what its run alone gives."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 
@@ -11,9 +13,9 @@ import pytest
 from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from acrl_lfd.training.lockstep import run_lockstep
-from acrl_lfd.training.offline_learning import Problem, run_training
-from acrl_lfd.training.plant import BatchedJointPlant, JointPlant
+from acrl_lfd.training.loop import run_training
+from acrl_lfd.training.plant import JointPlant
+from acrl_lfd.training.problem import Problem
 
 PERIOD = 0.04
 
@@ -30,20 +32,26 @@ def _curls(steps: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return signals, targets
 
 
+#: A limit guard that acts within a minute (the joints' upper limits are halved where it is used).
+GUARD = {"enabled": True, "margin": 0.02, "dwell": 0.2, "retreat_speed": 0.5, "retreat_distance": 0.2,
+         "long_at_limit": 0.1}
+
+
 def _problem(preset: dict, minutes: float = 1.0, lag: float = 0.0, test_action: str = "mean",
-             start: str = "target") -> Problem:
+             start: str = "target", guard: dict | None = None) -> Problem:
     train_signals, train_targets = _curls(900, 1)
     test_signals, test_targets = _curls(250, 2)
     total = round(minutes * 60.0 / PERIOD)
+    upper = np.array([1.2, 1.0, 1.0]) * (0.5 if guard else 1.0)
     return Problem(
         preset_name=preset["name"], preset=preset, joints=["wrist_rotation", "wrist_flexion", "hand"],
         period=PERIOD, hold_steps=2, bound=2.0, lag=lag,
-        lower=np.array([-1.2, -1.0, 0.0]), upper=np.array([1.2, 1.0, 1.0]),
+        lower=np.array([-1.2, -1.0, 0.0]), upper=upper,
         angle_lo=np.array([-1.2, -1.0, 0.0]), angle_span=np.array([2.4, 2.0, 1.0]),
         start=start, train_signals=train_signals, train_targets=train_targets,
         test_signals=test_signals, test_targets=test_targets, total_steps=total,
         window_steps=total // 4, checkpoints=[0, total // 2, total], trajectory_steps=100,
-        test_action=test_action, metadata={"source": "synthetic"},
+        test_action=test_action, metadata={"source": "synthetic"}, limit_guard=guard,
     )
 
 
@@ -76,23 +84,81 @@ def _scheduled_preset() -> dict:
     return preset
 
 
-@pytest.mark.parametrize("preset, lag, test_action, start", [
-    (load_preset("study1"), 0.0, "mean", "target"),
-    (load_preset("study1"), 0.05, "sample", "center"),
-    (_history_preset(), 0.0, "mean", "target"),
-    (_scheduled_preset(), 0.0, "mean", "target"),
-])
-def test_each_seed_of_a_batch_equals_its_run_alone(preset, lag, test_action, start, tmp_path):
-    problem = _problem(preset, lag=lag, test_action=test_action, start=start)
+CASES = {
+    "study1": (load_preset("study1"), 0.0, "mean", "target", None),
+    "lag_sample_center": (load_preset("study1"), 0.05, "sample", "center", None),
+    "history3": (_history_preset(), 0.0, "mean", "target", None),
+    "scheduled": (_scheduled_preset(), 0.0, "mean", "target", None),
+    "guarded": (load_preset("study1"), 0.05, "sample", "center", GUARD),
+}
+RESULTS = ("window_error", "test_error", "test_angles", "early_angles", "late_angles", "final_sigma",
+           "window_at_limit", "test_at_limit", "guard_seconds")
+#: What the loop gave for seeds 4, 9, 2 (runs 0-2), recorded when training and the sweeps' batches still
+#: ran two copies of it: per run, a digest of its RESULTS and one of its policy file's weights, and run
+#: 0's final test error per joint.
+PINNED = {
+    "study1": (
+        ("97b3ce39623145cf", "8f08c72d5806f1bb"),
+        ("ea9816f9c45731a4", "9be128cb33bce045"),
+        ("7b4084df18297d8f", "862e92dc3d7b3185"),
+        [0.394645688995, 0.262621963712, 0.229255852796],
+    ),
+    "lag_sample_center": (
+        ("43a86b55d34ed8ce", "4fb9e092aa2de900"),
+        ("6f08a0a6088ccb1d", "742d77c6fdeceb8e"),
+        ("e387df7c93279911", "fa221464ef10cac4"),
+        [0.661567221278, 0.454273417167, 0.292369838634],
+    ),
+    "history3": (
+        ("ee6c4d7b20650861", "79a6a8a4530dfcf0"),
+        ("33c32520c0d3daa3", "b998a238efb8910f"),
+        ("cc1c2ad025e30060", "b10fa8f1f42b7b91"),
+        [0.392447922852, 0.229711680056, 0.266458689505],
+    ),
+    "scheduled": (
+        ("2e43a72f552cc620", "ac3b356232eaf205"),
+        ("2820f51ee45493ac", "a16b7ecb611c839d"),
+        ("6feea86288a6c3bf", "808935e1dcfcc1fd"),
+        [0.344631782089, 0.19400080248, 0.20523144387],
+    ),
+    "guarded": (
+        ("b998225497397934", "ff84e4975fbf7ee8"),
+        ("614c9d21646c950b", "f599e9a2061e3718"),
+        ("6b74472ffe686118", "38a7af2950fd9d6e"),
+        [0.457315856301, 0.444654117683, 0.257844479022],
+    ),
+}
+
+
+def _digest(arrays) -> str:
+    h = hashlib.sha256()
+    for a in arrays:
+        h.update(np.ascontiguousarray(np.asarray(a, dtype=np.float64)).tobytes())
+    return h.hexdigest()[:16]
+
+
+def _weights(path: str) -> list:
+    with np.load(path, allow_pickle=False) as data:
+        return [data[key] for key in sorted(data.files) if key != "metadata"]
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_the_loop_gives_the_pinned_numbers_and_each_seed_of_a_batch_its_run_alone(case, tmp_path):
+    preset, lag, test_action, start, guard = CASES[case]
+    problem = _problem(preset, lag=lag, test_action=test_action, start=start, guard=guard)
     seeds, runs = [4, 9, 2], [0, 1, 2]
     paths = [str(tmp_path / f"batch{r}.npz") for r in runs]
-    batch = run_lockstep(problem, seeds, runs, paths)
+    batch = run_training(problem, seeds, runs, paths)
+    *digests, final = PINNED[case]
+    for got, path, (results, weights) in zip(batch, paths, digests):
+        assert _digest([got[key] for key in RESULTS]) == results
+        assert _digest(_weights(path)) == weights
+    assert [round(v, 12) for v in batch[0]["test_error"][-1]] == final
     for run, seed, path, got in zip(runs, seeds, paths, batch):
         alone_path = str(tmp_path / f"alone{run}.npz")
-        alone = run_training(problem, run, seed, alone_path)
-        assert got["run"] == run and got["seed"] == seed and got["batch"] == 3
-        for key in ("window_error", "test_error", "test_steps", "test_angles", "early_angles", "late_angles",
-                    "final_sigma"):
+        [alone] = run_training(problem, [seed], [run], [alone_path])
+        assert got["run"] == run and got["seed"] == seed and got["batch"] == 3 and alone["batch"] == 1
+        for key in (*RESULTS, "test_steps"):
             np.testing.assert_array_equal(got[key], alone[key], err_msg=key)
         assert got["steps"] == alone["steps"] and got["late_start"] == alone["late_start"]
         mine, theirs = _policy_file(path), _policy_file(alone_path)
@@ -137,11 +203,11 @@ def test_a_group_with_one_seed_per_block_acts_as_separate_groups():
         alone[0].member(0)
 
 
-def test_the_batched_plant_moves_every_joint_as_its_own_plant_does():
+def test_a_plant_of_a_batch_moves_every_joint_as_its_own_plant_does():
     lower, upper = [-1.0, 0.0, -0.5], [1.0, 1.0, 0.5]
     for lag in (0.0, 0.08):
         singles = [JointPlant(lower, upper, PERIOD, 2.0, lag) for _ in range(2)]
-        batched = BatchedJointPlant(lower * 2, upper * 2, PERIOD, 2.0, lag)
+        batched = JointPlant(lower * 2, upper * 2, PERIOD, 2.0, lag)
         start = [0.9, 0.1, -0.4, -0.9, 0.9, 0.4]
         batched.reset(start)
         for b, plant in enumerate(singles):
@@ -158,9 +224,9 @@ def test_the_batched_plant_moves_every_joint_as_its_own_plant_does():
         assert (got >= np.array(lower * 2)).all() and (got <= np.array(upper * 2)).all()
 
 
-def test_lockstep_refuses_mismatched_arguments():
+def test_the_loop_refuses_mismatched_arguments():
     problem = _problem(load_preset("study1"), minutes=0.1)
     with pytest.raises(ValueError, match="at least one seed"):
-        run_lockstep(problem, [])
+        run_training(problem, [])
     with pytest.raises(ValueError, match="one entry per seed"):
-        run_lockstep(problem, [1, 2], runs=[0])
+        run_training(problem, [1, 2], runs=[0])
