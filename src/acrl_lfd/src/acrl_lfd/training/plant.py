@@ -3,7 +3,8 @@
 Each learned joint takes a velocity command once per update period and holds it for the period. The
 command is clipped to the velocity bound, the joint's velocity follows it with an optional first-order
 servo lag, and the angle stays inside the joint limits. Between updates the motion is integrated in
-closed form, so one update costs a handful of float operations and no sub-steps.
+closed form, so one update costs a few array operations and no sub-steps, for one run's joints or a
+batch of runs' alike.
 
 With lag time constant tau and command c held for T, starting at velocity v0::
 
