@@ -8,7 +8,7 @@ elbow_joint: elbow_flexion
 # The arm whose joint limits bound the simulated plant (a file in bento_controller's config/).
 arm_config: bento_arm.yaml
 # The elbow's proportional EMG control (a file in bento_controller's config/). The learner's EMG features
-# are smoothed with its filter (tau = 0.037 per 2 kHz sample), and its group that drives elbow_joint gives
+# are smoothed with its filter (its `filter` section), and its group that drives elbow_joint gives
 # the biceps (positive side) and triceps (negative side) sensors: one home for both, so the features
 # always match the control that moved the elbow.
 proportional_control: bento_trigno.yaml

@@ -21,16 +21,17 @@ from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 from acrl_lfd.training.plant import JointPlant
 from bento_common.validation import ConfigError
+from bento_controller.mapping.emg_mapping import DEFAULT_TAU
 
 
 def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():
-    features = EmgDifferential([1, 2], [3, 4], {"type": "exponential", "tau": 0.037})
+    features = EmgDifferential([1, 2], [3, 4], {"type": "exponential", "tau": DEFAULT_TAU})
     rng = np.random.default_rng(0)
     raw = rng.standard_normal((500, 4)) * np.array([2e-4, 2e-4, 5e-5, 5e-5])
     smoothed = features.smooth(raw)
     expected = np.zeros(4)
     for row in raw:  # s = (1 - tau) s + tau |x|, sample by sample
-        expected = (1 - 0.037) * expected + 0.037 * np.abs(row)
+        expected = (1 - DEFAULT_TAU) * expected + DEFAULT_TAU * np.abs(row)
     np.testing.assert_allclose(smoothed[-1], expected, rtol=1e-10)
     diff = features.differential(smoothed)
     np.testing.assert_allclose(diff, smoothed[:, :2].mean(axis=1) - smoothed[:, 2:].mean(axis=1))
@@ -55,7 +56,7 @@ def test_the_emg_filter_and_placement_are_the_proportional_controls_own():
     (elbow,) = [g for g in mapping["groups"] if any(j["name"] == config["elbow_joint"] for j in g["joints"])]
     assert features.biceps == [sensor[n] for n in elbow["positive"]] == [1, 2]
     assert features.triceps == [sensor[n] for n in elbow["negative"]] == [3, 4]
-    assert features.filter_spec == mapping["filter"] == {"type": "exponential", "tau": 0.037}
+    assert features.filter_spec == mapping["filter"] == {"type": "exponential", "tau": DEFAULT_TAU}
     # the virtual subject drives the elbow with the same file
     assert VirtualSubject(load_config("subject.yaml"), config).control_path == path
 

@@ -20,6 +20,7 @@ from acrl_lfd.config import load_config
 from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
+from bento_controller.mapping.emg_mapping import DEFAULT_TAU
 
 JOINTS = ["wrist_rotation", "wrist_flexion", "hand"]
 BAGS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "tests", "bags")
@@ -36,7 +37,7 @@ def _metadata() -> dict:
         "normalization": ranges,
         "joint_limits": {j: [-1.5, 1.5] for j in JOINTS},
         "emg": {"biceps_sensors": [1, 2], "triceps_sensors": [3, 4],
-                "filter": {"type": "exponential", "tau": 0.037}},
+                "filter": {"type": "exponential", "tau": DEFAULT_TAU}},
         "final_test_error": [0.1, 0.08, 0.05],
         "run": 0,
     }

@@ -14,6 +14,7 @@ from typing import Sequence
 import numpy as np
 
 from acrl_lfd.prediction.config import HordeSpec
+from bento_controller.mapping.emg_mapping import ExponentialMav
 
 
 class SignalBoard:
@@ -26,7 +27,7 @@ class SignalBoard:
         self._by_topic: dict = {}
         for s in spec.signals.values():
             self._by_topic.setdefault(s.topic, []).append(s)
-        self._smoothed: dict = {}  # topic -> smoothed |x| per pod (emg_differential)
+        self._smoothers: dict = {}  # (topic, pods, tau) -> the two pods' filter (emg_differential)
         self.rejected = 0  # messages with NaN/inf values or missing joints
         self._lock = threading.Lock()
 
@@ -81,12 +82,21 @@ class SignalBoard:
                 if max(pods) >= samples.shape[1]:
                     self.rejected += 1
                     continue
-                key = (topic, s.channels, s.tau)
-                state = self._smoothed.get(key)
-                for row in np.abs(samples[:, pods]):
-                    state = row.copy() if state is None else (1.0 - s.tau) * state + s.tau * row
-                self._smoothed[key] = state
+                state = self._smoothed(topic, s.channels, s.tau, samples[:, pods])
                 self._set(s.name, float(state[0] - state[1]), stamp)
+
+    def _smoothed(self, topic: str, channels: tuple, tau: float, samples: np.ndarray) -> np.ndarray:
+        """The pods' rectified, smoothed values after ``samples``: the arm's own EMG filter, started at
+        the first sample's |x| (a stream has no earlier samples to average)."""
+        key = (topic, channels, tau)
+        smoother = self._smoothers.get(key)
+        if smoother is None:
+            smoother = self._smoothers[key] = ExponentialMav(samples.shape[1], tau)
+            smoother.reset(np.abs(samples[0]))
+            samples = samples[1:]
+        if len(samples):
+            smoother.filter(samples)
+        return smoother.value
 
     def missing(self, names: Sequence[str]) -> list:
         """The signals among ``names`` that have no value yet."""
