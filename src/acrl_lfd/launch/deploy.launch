@@ -7,7 +7,7 @@
          roslaunch acrl_lfd deploy.launch policy:=... sim:=true bag:=$(rospack find acrl_lfd)/../../tests/bags/demo_test.bag
        With bag:= a recorded session's EMG (and targets, for the diagnostics and learning) is played instead
        of the Trigno's. Safety: velocity bound and joint limits on every command; zero velocity when the EMG
-       or the joint states go stale (stale_after) or on rosservice call /acrl_policy/enable false; a policy
+       or the joint states go stale (stale_timeout) or on rosservice call /acrl_policy/enable false; a policy
        file that does not match the configuration stops acrl_policy before it sends anything. -->
   <arg name="policy" doc="the policy file (train's policy_runNN.npz, or learn.launch mode:=online's)"/>
   <arg name="learning" default="false" doc="keep learning (ACRL on): needs /lfd/targets"/>
@@ -15,7 +15,7 @@
   <arg name="save_to" default="" doc="with learning: where the policy is saved (periodically, at shutdown)"/>
   <arg name="config" default="" doc="YAML merged over acrl_lfd's config/lfd.yaml"/>
   <arg name="enabled" default="true" doc="start enabled (false: zero velocity until ~enable true)"/>
-  <arg name="stale_after" default="0.3" doc="an input silent this long [s] stops the learned joints"/>
+  <arg name="stale_timeout" default="" doc="an input silent this long [s] stops the learned joints (default: acrl_policy's, 0.3)"/>
   <arg name="limit_margin" default="0.02" doc="no velocity toward a joint limit closer than this [rad]"/>
   <arg name="sim" default="false" doc="emulated Trigno base station and servo bus"/>
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM" doc="sim: the servo emulator's pseudo-terminal link"/>
@@ -60,7 +60,7 @@
     <param name="config" value="$(arg config)"/>
     <param name="arm_config" value="$(arg arm_config)"/>
     <param name="enabled" value="$(arg enabled)"/>
-    <param name="stale_after" value="$(arg stale_after)"/>
+    <param if="$(eval bool(arg('stale_timeout')))" name="stale_timeout" type="double" value="$(arg stale_timeout)"/>
     <param name="limit_margin" value="$(arg limit_margin)"/>
   </node>
 </launch>

@@ -13,7 +13,7 @@ from acrl_lfd.runtime.live_mapping import LiveDemonstrationMapping
 from bento_common.validation import ConfigError
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
-SETTINGS = {"imu_timeout": 0.25, "wrist_joint": "wrist_rotation", "max_rate": 2.0}
+SETTINGS = {"stale_timeout": 0.25, "wrist_joint": "wrist_rotation", "max_rate": 2.0}
 QUAT = ["quat_w", "quat_x", "quat_y", "quat_z"]
 
 

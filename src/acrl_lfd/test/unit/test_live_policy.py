@@ -23,6 +23,7 @@ from acrl_lfd.runtime.live_policy import (
     load_checked_policy,
     policy_mismatches,
 )
+from acrl_lfd.staleness import checked_stale_timeout
 from acrl_lfd.training import loop
 from acrl_lfd.training.plant import JointPlant
 from acrl_lfd.training.problem import build_problem
@@ -84,7 +85,7 @@ def test_the_online_learner_makes_exactly_the_updates_of_training(setup, monkeyp
     # The same demonstration, live: signals as they would arrive, the joints on a plant like training's,
     # the commands that reach the joints sent back to it.
     live = LivePolicy(fresh_policy(config, "study1", limits, seed=5), config, limits, learn=True,
-                      stale_after=1.0, limit_margin=0.0)
+                      stale_timeout=1.0, limit_margin=0.0)
     plant = JointPlant(problem.lower, problem.upper, 0.04, problem.bound)
     plant.reset(data.targets[0])
     logs, angles = [], []
@@ -131,7 +132,7 @@ def test_deployed_policy_takes_the_mean_action_play_policy_takes(setup, tmp_path
     expected = loop.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
                                             problem.test_targets)
     live = LivePolicy(load_checked_policy(path, config, limits), config, limits, learn=False,
-                      stale_after=1.0, limit_margin=0.0)
+                      stale_timeout=1.0, limit_margin=0.0)
     plant = JointPlant(problem.lower, problem.upper, 0.04, problem.bound)
     plant.reset(data.targets[0])
     for k in range(STEPS):
@@ -145,7 +146,7 @@ def test_deployed_policy_takes_the_mean_action_play_policy_takes(setup, tmp_path
 
 def test_a_stale_input_or_disabling_gives_zero_velocity_and_a_new_episode(setup):
     config, limits = setup
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=0.3,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=0.3,
                       limit_margin=0.02)
     joints = live.joints
 
@@ -174,8 +175,8 @@ def test_a_stale_input_or_disabling_gives_zero_velocity_and_a_new_episode(setup)
     assert not tick.active and tick.reason == "disabled" and (tick.commands == 0).all()
     live.set_enabled(True)
     assert live.tick(0.68).active and live.step.updates == 1
-    frozen = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False, stale_after=0.3,
-                        limit_margin=0.02)
+    frozen = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False,
+                        stale_timeout=0.3, limit_margin=0.02)
     frozen.inputs.emg_differential, frozen.inputs.arrived["emg"] = 1e-4, 0.0
     frozen.inputs.on_joint_states(["elbow_flexion", *joints], [0.5, 0.0, 0.0, 0.5], [0.0] * 4, 0.0)
     assert frozen.tick(0.1).active  # a deployed policy needs no targets
@@ -269,7 +270,7 @@ def test_every_command_of_the_step_goes_through_its_command_function(setup):
         seen.append((list(angles), np.array(actions)))
         return np.zeros(len(actions))
 
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=1.0,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=1.0,
                       limit_margin=0.0, command=guard)
     joints = live.joints
     for k in range(5):
@@ -306,7 +307,17 @@ def test_a_new_episode_of_the_step_resets_its_command(setup):
             self.resets += 1
 
     command = Guard()
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=1.0,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=1.0,
                       limit_margin=0.0, command=command)
     live.step.restart()
     assert command.resets == 1
+
+
+@pytest.mark.parametrize("timeout", [0.0, -1.0, float("nan"), float("inf"), "soon"])
+def test_a_stale_timeout_that_is_not_a_positive_time_is_refused(setup, timeout):
+    config, limits = setup
+    with pytest.raises(ValueError, match="stale_timeout must be a number of seconds > 0"):
+        LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False,
+                   stale_timeout=timeout, limit_margin=0.02)
+    with pytest.raises(ValueError, match="stale_timeout must be"):
+        checked_stale_timeout(timeout)

@@ -335,7 +335,7 @@ def test_format_1_weights_load_with_their_step_size_renamed(spec, tmp_path):
 def test_the_runner_pauses_on_stale_signals_and_resumes(spec):
     horde = PredictionSet(spec)
     board = SignalBoard(spec)
-    runner = GvfRunner(horde, board, stale_after=0.5)
+    runner = GvfRunner(horde, board, stale_timeout=0.5)
     assert not runner.step(0.0) and runner.status(0.0).level == STALE
     fill(board, 1.0)
     assert runner.step(1.1) and runner.step(1.2)

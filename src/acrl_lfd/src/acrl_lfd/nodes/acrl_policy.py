@@ -12,7 +12,7 @@ Parameters  ~policy (a policy file from train, or from this node; empty: fresh l
             ~action (mean | sample, when not learning; default mean), ~config (a YAML merged over
             lfd.yaml), ~arm_config (the arm configuration whose limits bound the joints; default
             lfd.yaml's arm_config), ~save_to (where the policy is saved while learning: every
-            ~save_period [s] and at shutdown), ~stale_after [s] (0.3), ~limit_margin [rad] (0.02),
+            ~save_period [s] and at shutdown), ~stale_timeout [s] (0.3), ~limit_margin [rad] (0.02),
             ~enabled (true), ~seed (0), ~diagnostics_period [s] (1)
 A policy file that does not match the configuration (joints, EMG sensors and smoothing, state ranges,
 joint limits, update timing, tile coding) is refused before anything is published: the node logs every
@@ -31,7 +31,13 @@ from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
 from acrl_lfd.msg import EmgFeatures, LearnerStep
 from acrl_lfd.runtime.live_inputs import EMG_FEATURES
-from acrl_lfd.runtime.live_policy import LivePolicy, Tick, fresh_policy, load_checked_policy
+from acrl_lfd.runtime.live_policy import (
+    DEFAULT_STALE_TIMEOUT,
+    LivePolicy,
+    Tick,
+    fresh_policy,
+    load_checked_policy,
+)
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.nodes.run import run_node
 from bento_controller.msg import JointCommand
@@ -61,7 +67,7 @@ class AcrlPolicyNode:
             config,
             limits,
             learn=learning,
-            stale_after=float(rospy.get_param("~stale_after", 0.3)),
+            stale_timeout=rospy.get_param("~stale_timeout", DEFAULT_STALE_TIMEOUT),
             limit_margin=float(rospy.get_param("~limit_margin", 0.02)),
             action=rospy.get_param("~action", "mean"),
             seed=seed,

@@ -5,7 +5,7 @@ Subscribes  lfd.yaml's glove topic (/cyberglove/calibrated/joint_states), imu to
 Publishes   lfd.yaml's targets topic (/lfd/targets, sensor_msgs/JointState: wrist_rotation,
             wrist_flexion, hand [rad], stamped with the glove sample), /bento/joint_command (POSITION of
             the wrist rotation from the roll; bento_cyberglove drives wrist flexion and hand), /diagnostics
-Parameters  ~imu_timeout [s], ~wrist_joint, ~max_rate [rad/s] (config/demonstration_mapping.yaml),
+Parameters  ~stale_timeout [s], ~wrist_joint, ~max_rate [rad/s] (config/demonstration_mapping.yaml),
             ~arm_config (the arm configuration: the wrist's limits), ~config (YAML merged over lfd.yaml)
 """
 
@@ -30,7 +30,7 @@ from delsys_trigno.msg import AuxBatch
 class DemonstrationMappingNode:
     def __init__(self) -> None:
         lfd = load_config("lfd.yaml", rospy.get_param("~config", "") or None)
-        settings = {k: rospy.get_param("~" + k) for k in ("imu_timeout", "wrist_joint", "max_rate")
+        settings = {k: rospy.get_param("~" + k) for k in ("stale_timeout", "wrist_joint", "max_rate")
                     if rospy.has_param("~" + k)}
         arm = load_arm_config(rospy.get_param("~arm_config", "")
                               or package_config_path("bento_controller", lfd["arm_config"]))

@@ -7,7 +7,7 @@ Publishes   /gvf/predictions (acrl_lfd/GvfPredictions): names, cumulants, gamma,
 Services    ~save_weights (std_srvs/Trigger): write the weights to ~save_weights now
 Parameters  ~config (GVF YAML; default the package's config/gvf.yaml), ~without (a signal name: add a
             copy of every GVF without it, e.g. "object"), ~load_weights, ~save_weights (npz + json base
-            path; saved also at shutdown), ~stale_after [s] (default 0.5), ~diagnostics_period [s]
+            path; saved also at shutdown), ~stale_timeout [s] (default 0.5), ~diagnostics_period [s]
 The timer runs on ROS time, so with a bag played with --clock and /use_sim_time the GVFs update on the
 recording's clock.
 """
@@ -26,7 +26,7 @@ from acrl_lfd.msg import GvfPredictions, VisionObject
 from acrl_lfd.prediction.config import load_horde_spec
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.replay import feed
-from acrl_lfd.prediction.runner import GvfRunner
+from acrl_lfd.prediction.runner import DEFAULT_STALE_TIMEOUT, GvfRunner
 from acrl_lfd.prediction.signals import SignalBoard
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.nodes.run import run_node
@@ -54,7 +54,8 @@ class GvfNode:
             rospy.loginfo("gvf: weights loaded from %s (%d updates)", load, self.horde.updates)
         self.save_path = rospy.get_param("~save_weights", "")
         self.board = SignalBoard(spec)
-        self.runner = GvfRunner(self.horde, self.board, float(rospy.get_param("~stale_after", 0.5)))
+        stale_timeout = rospy.get_param("~stale_timeout", DEFAULT_STALE_TIMEOUT)
+        self.runner = GvfRunner(self.horde, self.board, stale_timeout)
         self.pub = rospy.Publisher("/gvf/predictions", GvfPredictions, queue_size=10)
         self.diag_pub = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=5)
         self.message = GvfPredictions(

@@ -6,7 +6,11 @@ from collections import deque
 
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.signals import SignalBoard
+from acrl_lfd.staleness import checked_stale_timeout, stale_inputs
 from bento_common.diagnostics import OK, STALE, WARN, Status
+
+#: A signal unchanged for longer than this [s] pauses learning, unless the node is told otherwise.
+DEFAULT_STALE_TIMEOUT = 0.5
 
 
 class GvfRunner:
@@ -14,13 +18,14 @@ class GvfRunner:
 
     Args:
         horde: the GVFs; board: the latest signal values (filled by the node's subscribers).
-        stale_after: a signal that has not changed for this long [s] pauses learning (the arm or a
+        stale_timeout: a signal that has not changed for this long [s] pauses learning (the arm or a
             sensor stopped); updating resumes with a new episode when it comes back.
     """
 
-    def __init__(self, horde: PredictionSet, board: SignalBoard, stale_after: float) -> None:
+    def __init__(self, horde: PredictionSet, board: SignalBoard,
+                 stale_timeout: float = DEFAULT_STALE_TIMEOUT) -> None:
         self.horde, self.board = horde, board
-        self.stale_after = float(stale_after)
+        self.stale_timeout = checked_stale_timeout(stale_timeout)
         self.paused_because = "no update yet"
         self._paused = True
         self._durations: deque = deque(maxlen=500)
@@ -28,11 +33,10 @@ class GvfRunner:
         self.late = 0  # updates that took longer than the period
 
     def stale(self, now: float) -> list:
-        """Signals the GVFs need that are missing or older than ``stale_after``."""
+        """Signals the GVFs need that are missing or older than ``stale_timeout``."""
         needed = self.horde.needed()
         missing = self.board.missing(needed)
-        ages = self.board.age(needed, now)
-        return sorted(set(missing) | {n for n, a in ages.items() if a > self.stale_after})
+        return sorted(set(missing) | set(stale_inputs(self.board.stamp, now, self.stale_timeout, needed)))
 
     def step(self, now: float) -> bool:
         """One timer tick at ``now``: update every GVF, or pause while a signal is stale."""

@@ -15,6 +15,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from acrl_lfd.agent.features import EmgDifferential, Normalizer
+from acrl_lfd.staleness import stale_inputs
 
 #: The inputs, by the names that staleness and diagnostics report.
 INPUTS = ("emg", "joint_states", "targets")
@@ -130,9 +131,9 @@ class LiveInputs:
 
     # -- what the learners see ----------------------------------------------------------------------------
 
-    def stale(self, now: float, stale_after: float, needed: Sequence[str] = INPUTS) -> list[str]:
-        """The ``needed`` inputs that never arrived or have been silent for longer than ``stale_after``."""
-        return [name for name in needed if now - self.arrived[name] > stale_after]
+    def stale(self, now: float, stale_timeout: float, needed: Sequence[str] = INPUTS) -> list[str]:
+        """The ``needed`` inputs that never arrived or have been silent for longer than ``stale_timeout``."""
+        return stale_inputs(self.arrived, now, stale_timeout, needed)
 
     def row(self) -> np.ndarray:
         """The normalized (s_1, theta_e, dtheta_e) of the latest signals."""

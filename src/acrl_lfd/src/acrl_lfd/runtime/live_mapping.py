@@ -19,14 +19,15 @@ import numpy as np
 
 from acrl_lfd.demonstrations.bags import quaternion_columns, sensor_ids
 from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll
+from acrl_lfd.staleness import is_stale
 from bento_common.validation import check
 
 SCHEMA = {
     "type": "object",
     "additionalProperties": False,
-    "required": ["imu_timeout", "wrist_joint", "max_rate"],
+    "required": ["stale_timeout", "wrist_joint", "max_rate"],
     "properties": {
-        "imu_timeout": {"type": "number", "exclusiveMinimum": 0},
+        "stale_timeout": {"type": "number", "exclusiveMinimum": 0},
         "wrist_joint": {"type": "string", "minLength": 1},
         "max_rate": {"type": "number", "exclusiveMinimum": 0},
     },
@@ -46,7 +47,7 @@ class LiveDemonstrationMapping:
                  wrist_limits: tuple[float, float], source: str = "") -> None:
         check(dict(settings), SCHEMA, (), source or None, "demonstration mapping parameters")
         self.mapping = mapping
-        self.imu_timeout = float(settings["imu_timeout"])
+        self.stale_timeout = float(settings["stale_timeout"])
         self.wrist_joint = str(settings["wrist_joint"])
         self.max_rate = float(settings["max_rate"])
         self.limits = wrist_limits
@@ -82,8 +83,8 @@ class LiveDemonstrationMapping:
         self.roll_received = received
 
     def fresh(self, now: float) -> bool:
-        """Whether an orientation of the training wrist arrived within ``imu_timeout`` of ``now``."""
-        return self.roll is not None and now - self.roll_received <= self.imu_timeout
+        """Whether an orientation of the training wrist arrived within ``stale_timeout`` of ``now``."""
+        return self.roll is not None and not is_stale(self.roll_received, now, self.stale_timeout)
 
     def on_glove(self, names: Sequence[str], positions: Sequence[float], stamp: float,
                  received: float) -> Targets | None:

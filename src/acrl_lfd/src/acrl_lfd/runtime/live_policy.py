@@ -9,7 +9,7 @@ deployment by default takes the policy mean. Around the step sits what a moving 
   is refused with every difference listed;
 * every command passes :class:`JointSafety` (the velocity bound, and no motion further out at a joint
   limit);
-* a stale input (no EMG, joint states or, when learning, targets for ``stale_after``) or a disabled
+* a stale input (no EMG, joint states or, when learning, targets for ``stale_timeout``) or a disabled
   controller commands zero velocity, and learning resumes with a new episode when it ends.
 """
 
@@ -30,6 +30,7 @@ from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset, preset_names
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.runtime.live_inputs import LiveInputs
+from acrl_lfd.staleness import checked_stale_timeout
 from bento_common.diagnostics import OK, STALE, WARN, Status
 
 _TOLERANCE = 1e-9
@@ -169,6 +170,10 @@ class Tick:
     stepped: dict[str, Any] = field(default_factory=dict)  # per-joint step record when active
 
 
+#: An input silent for longer than this [s] stops the learned joints, unless a node is told otherwise.
+DEFAULT_STALE_TIMEOUT = 0.3
+
+
 class LivePolicy:
     """The learned joints' learners on live inputs: one :class:`LearnerStep` per update period, made safe.
 
@@ -177,7 +182,7 @@ class LivePolicy:
         config: the lfd.yaml in force (plant timing, elbow joint, elbow velocity source).
         limits: the arm's joint limits of the learned joints.
         learn: whether the learners keep learning (they then need ``/lfd/targets`` for their reward).
-        stale_after: an input silent for longer than this [s] stops the joints.
+        stale_timeout: an input silent for longer than this [s] stops the joints.
         limit_margin: :class:`JointSafety`'s margin [rad].
         seed: seed of sampled actions of a frozen policy.
         command: the step's command (:class:`LearnerStep`); default: the limit guard training uses
@@ -190,14 +195,13 @@ class LivePolicy:
         config: Mapping[str, Any],
         limits: Mapping[str, Sequence[float]],
         learn: bool,
-        stale_after: float,
+        stale_timeout: float,
         limit_margin: float,
         action: str = "mean",
         seed: int = 0,
         command: Command | None = None,
     ) -> None:
-        if not stale_after > 0:
-            raise ValueError("stale_after must be > 0")
+        self.stale_timeout = checked_stale_timeout(stale_timeout)
         self.policy = policy
         self.joints = policy.joints
         plant = config["plant"]
@@ -233,7 +237,6 @@ class LivePolicy:
             [limits[j][0] for j in self.joints], [limits[j][1] for j in self.joints], self.bound, limit_margin
         )
         self.needed = ("emg", "joint_states", "targets") if self.learn else ("emg", "joint_states")
-        self.stale_after = float(stale_after)
         self.enabled = True
         self.updates = 0  # learning updates made (or actions taken, frozen) since start
         self.stopped = 0  # update periods with zero velocity
@@ -250,7 +253,7 @@ class LivePolicy:
         """One update period at time ``now`` [s]: the step on the latest inputs, or zero velocity."""
         reason = "" if self.enabled else "disabled"
         if not reason:
-            stale = self.inputs.stale(now, self.stale_after, self.needed)
+            stale = self.inputs.stale(now, self.stale_timeout, self.needed)
             if stale:
                 reason = "stale: " + ", ".join(stale)
         if reason:

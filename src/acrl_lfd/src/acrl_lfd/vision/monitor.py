@@ -12,12 +12,11 @@ class FrameMonitor:
 
     Args:
         window: seconds of history the rates and times are computed over.
-        stale_after: seconds without a frame after which the camera counts as silent.
         budget: processing time per frame above which the node cannot keep up [s].
     """
 
-    def __init__(self, window: float = 5.0, stale_after: float = 2.0, budget: float = 0.02) -> None:
-        self.window, self.stale_after, self.budget = float(window), float(stale_after), float(budget)
+    def __init__(self, window: float = 5.0, budget: float = 0.02) -> None:
+        self.window, self.budget = float(window), float(budget)
         self._received: deque = deque()
         self._processed: deque = deque()  # (time, seconds)
         self.errors = 0
