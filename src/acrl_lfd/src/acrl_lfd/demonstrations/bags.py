@@ -172,6 +172,73 @@ def _joint_table(messages: list[Any], names: Sequence[str], attribute: str) -> t
     return table, present
 
 
+def _emg_block(msg: Any, when: Any, topic: str, sensors: list[int], path: str,
+               report: BagReport) -> tuple[np.ndarray, np.ndarray] | None:
+    """An EmgBatch's sample times and its ``sensors``' columns, or None (malformed: skipped, noted)."""
+    ids = sensor_ids(msg.sensor_ids)
+    n = int(msg.samples)
+    data = np.asarray(msg.data, dtype=np.float64)
+    if n <= 0 or len(ids) == 0 or data.size != n * len(ids) or not msg.rate > 0:
+        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
+        return None
+    missing = [s for s in sensors if s not in ids]
+    if missing:
+        raise BagError(f"{path}: {topic} carries no EMG sensors {missing} (it has {ids})")
+    block = data.reshape(n, len(ids))[:, [ids.index(s) for s in sensors]]
+    return _header_time(msg, when) + np.arange(n) / float(msg.rate), block
+
+
+def _imu_block(msg: Any, when: Any, topic: str, imu_sensor: int,
+               report: BagReport) -> tuple[np.ndarray, np.ndarray] | None:
+    """An AuxBatch's sample times and the training wrist's quaternion columns, or None (malformed:
+    skipped and noted; not that sensor's orientation: skipped)."""
+    ids = sensor_ids(msg.sensor_ids)
+    names = list(msg.channel_names)
+    n = int(msg.samples)
+    data = np.asarray(msg.data, dtype=np.float64)
+    if n <= 0 or data.size != n * len(ids) or len(names) != len(ids):
+        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
+        return None
+    cols = quaternion_columns(ids, names, imu_sensor)
+    if cols is None:
+        return None  # not an orientation batch of the training-wrist sensor
+    return _header_time(msg, when) + np.arange(n) / float(msg.rate), data.reshape(n, len(ids))[:, cols]
+
+
+def _stacked(blocks: list[tuple[np.ndarray, np.ndarray]], width: int, topic: str, what: str,
+             report: BagReport) -> tuple[np.ndarray, np.ndarray]:
+    """The batches' samples in time order, those with non-finite values or times skipped (reported)."""
+    if not blocks:
+        return np.zeros(0), np.zeros((0, width))
+    t = np.concatenate([times for times, _ in blocks])
+    x = np.concatenate([rows for _, rows in blocks], axis=0)
+    good = np.isfinite(x).all(axis=1) & np.isfinite(t)
+    report.skip(topic, int((~good).sum()), what)
+    t, x = t[good], x[good]
+    order = np.argsort(t, kind="stable")
+    return t[order], x[order]
+
+
+def _joint_stream(msgs: list[Any], times: list[float], names: Sequence[str], topic: str, report: BagReport,
+                  velocity: bool = False) -> list[np.ndarray]:
+    """Times and positions (and velocities) of the JointState messages that carry every one of ``names``
+    with finite values, in time order; the others skipped and reported."""
+    t = np.asarray(times, dtype=np.float64)
+    pos, present = _joint_table(msgs, names, "position")
+    vel = _joint_table(msgs, names, "velocity")[0] if velocity else None
+    lacking = ~present.all(axis=1)
+    if msgs and lacking.any():
+        report.notes.append(f"{topic}: skipped {int(lacking.sum())} messages without all of {list(names)}")
+    bad = ~lacking & (~np.isfinite(pos).all(axis=1) | ~np.isfinite(t))
+    report.skip(topic, int(bad.sum()), "messages")
+    keep = ~lacking & ~bad
+    order = np.argsort(t[keep], kind="stable")
+    out = [t[keep][order], pos[keep][order]]
+    if velocity:
+        out.append(vel[keep][order])
+    return out
+
+
 def read_streams(
     path: str,
     topics: Mapping[str, str],
@@ -184,93 +251,38 @@ def read_streams(
     """Read the streams the learning pipeline uses from one bag; bad samples are skipped and reported."""
     report = BagReport(path=path)
     wanted = {topics[k]: k for k in ("emg", "imu", "glove", "joint_states", "targets")}
-    emg_times, emg_rows = [], []
-    imu_times, imu_rows = [], []
-    joint_msgs, joint_t, target_msgs, target_t, glove_msgs, glove_t = [], [], [], [], [], []
+    emg_blocks: list = []
+    imu_blocks: list = []
+    messages: dict = {"joint_states": ([], []), "targets": ([], []), "glove": ([], [])}  # (msgs, times)
     emg_sensors = [int(s) for s in emg_sensors]
     with _OpenBag(path, report) as bag:
         try:
-            iterator = bag.read_messages(topics=list(wanted))
-            for topic, msg, when in iterator:
+            for topic, msg, when in bag.read_messages(topics=list(wanted)):
                 kind = wanted[topic]
                 report.counts[topic] = report.counts.get(topic, 0) + 1
                 if kind == "emg":
-                    ids = sensor_ids(msg.sensor_ids)
-                    n = int(msg.samples)
-                    data = np.asarray(msg.data, dtype=np.float64)
-                    if n <= 0 or len(ids) == 0 or data.size != n * len(ids) or not msg.rate > 0:
-                        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
-                        continue
-                    missing = [s for s in emg_sensors if s not in ids]
-                    if missing:
-                        raise BagError(f"{path}: {topic} carries no EMG sensors {missing} (it has {ids})")
-                    block = data.reshape(n, len(ids))[:, [ids.index(s) for s in emg_sensors]]
-                    emg_times.append(_header_time(msg, when) + np.arange(n) / float(msg.rate))
-                    emg_rows.append(block)
+                    block = _emg_block(msg, when, topic, emg_sensors, path, report)
+                    if block is not None:
+                        emg_blocks.append(block)
                 elif kind == "imu":
-                    ids = sensor_ids(msg.sensor_ids)
-                    names = list(msg.channel_names)
-                    n = int(msg.samples)
-                    data = np.asarray(msg.data, dtype=np.float64)
-                    if n <= 0 or data.size != n * len(ids) or len(names) != len(ids):
-                        report.notes.append(f"{topic}: skipped a malformed batch at {when.to_sec():.3f} s")
-                        continue
-                    cols = quaternion_columns(ids, names, imu_sensor)
-                    if cols is None:
-                        continue  # not an orientation batch of the training-wrist sensor
-                    imu_times.append(_header_time(msg, when) + np.arange(n) / float(msg.rate))
-                    imu_rows.append(data.reshape(n, len(ids))[:, cols])
-                elif kind == "joint_states":
-                    joint_msgs.append(msg)
-                    joint_t.append(_header_time(msg, when))
-                elif kind == "targets":
-                    target_msgs.append(msg)
-                    target_t.append(_header_time(msg, when))
+                    block = _imu_block(msg, when, topic, imu_sensor, report)
+                    if block is not None:
+                        imu_blocks.append(block)
                 else:
-                    glove_msgs.append(msg)
-                    glove_t.append(_header_time(msg, when))
+                    msgs, times = messages[kind]
+                    msgs.append(msg)
+                    times.append(_header_time(msg, when))
         except BagError:
             raise
         except Exception as error:  # a damaged chunk ends the readable part; what came before is kept
             report.notes.append(f"reading stopped early at a damaged record: {error}")
-
-    def stack(times: list[np.ndarray], rows: list[np.ndarray], width: int, topic: str, what: str) -> tuple:
-        if not times:
-            return np.zeros(0), np.zeros((0, width))
-        t = np.concatenate(times)
-        x = np.concatenate(rows, axis=0)
-        good = np.isfinite(x).all(axis=1) & np.isfinite(t)
-        report.skip(topic, int((~good).sum()), what)
-        t, x = t[good], x[good]
-        order = np.argsort(t, kind="stable")
-        return t[order], x[order]
-
-    emg_time, emg = stack(emg_times, emg_rows, len(emg_sensors), topics["emg"], "EMG samples")
-    imu_time, imu = stack(imu_times, imu_rows, 4, topics["imu"], "orientation samples")
-
-    def table(msgs: list[Any], times: list[float], names: Sequence[str], topic: str, velocity: bool = False):
-        t = np.asarray(times, dtype=np.float64)
-        pos, present = _joint_table(msgs, names, "position")
-        vel = _joint_table(msgs, names, "velocity")[0] if velocity else None
-        lacking = ~present.all(axis=1)
-        if msgs and lacking.any():
-            report.notes.append(
-                f"{topic}: skipped {int(lacking.sum())} messages without all of {list(names)}"
-            )
-        bad = ~lacking & (~np.isfinite(pos).all(axis=1) | ~np.isfinite(t))
-        report.skip(topic, int(bad.sum()), "messages")
-        keep = ~lacking & ~bad
-        order = np.argsort(t[keep], kind="stable")
-        out = [t[keep][order], pos[keep][order]]
-        if velocity:
-            out.append(vel[keep][order])
-        return out
-
-    joint_time, joint_position, joint_velocity = table(
-        joint_msgs, joint_t, joint_names, topics["joint_states"], velocity=True
+    emg_time, emg = _stacked(emg_blocks, len(emg_sensors), topics["emg"], "EMG samples", report)
+    imu_time, imu = _stacked(imu_blocks, 4, topics["imu"], "orientation samples", report)
+    joint_time, joint_position, joint_velocity = _joint_stream(
+        *messages["joint_states"], joint_names, topics["joint_states"], report, velocity=True
     )
-    target_time, target = table(target_msgs, target_t, target_names, topics["targets"])
-    glove_time, glove = table(glove_msgs, glove_t, glove_names, topics["glove"])
+    target_time, target = _joint_stream(*messages["targets"], target_names, topics["targets"], report)
+    glove_time, glove = _joint_stream(*messages["glove"], glove_names, topics["glove"], report)
     return Streams(
         emg_time=emg_time,
         emg=emg,

@@ -65,6 +65,48 @@ def _hold(sample_times: np.ndarray, values: np.ndarray, grid: np.ndarray, max_ga
     return values[idx], fresh
 
 
+def _missing_streams(streams: Streams, config: Mapping[str, Any]) -> list[str]:
+    """The required streams a bag lacks (the targets may instead come from the glove and the wrist IMU)."""
+    topics = config["topics"]
+    missing = []
+    if streams.emg_time.size == 0:
+        missing.append(topics["emg"])
+    if streams.joint_time.size == 0:
+        missing.append(topics["joint_states"] + " (with {})".format(config["elbow_joint"]))
+    if streams.target_time.size == 0 and (streams.glove_time.size == 0 or streams.imu_time.size == 0):
+        missing.append(topics["targets"] + " (or {} and {})".format(topics["glove"], topics["imu"]))
+    return missing
+
+
+def _targets(streams: Streams, config: Mapping[str, Any], notes: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """The targets' times and rows: the bag's own, or the demonstration mapping's of the glove and the
+    training wrist's roll."""
+    if streams.target_time.size > 0:
+        return streams.target_time, streams.target
+    mapping = DemonstrationMapping(config["demonstration"])
+    roll = quaternion_roll(streams.imu_quaternion)
+    latest = np.clip(_latest(streams.imu_time, streams.glove_time), 0, streams.imu_time.size - 1)
+    notes.append("{}: no {}; targets computed from the glove and the wrist IMU".format(
+        streams.report.path, config["topics"]["targets"]))
+    return streams.glove_time, mapping.targets(streams.glove, roll[latest], streams.glove_names)
+
+
+def _elbow_velocity(streams: Streams, config: Mapping[str, Any], angle: np.ndarray, grid: np.ndarray,
+                    notes: list[str]) -> np.ndarray:
+    """The elbow's velocity on the grid: the one the joint states report, or the angle differentiated."""
+    period, max_gap = float(config["plant"]["update_period"]), float(config["alignment"]["max_gap"])
+    velocity_source = config["alignment"]["elbow_velocity"]
+    reported = streams.joint_velocity[:, streams.joint_names.index(config["elbow_joint"])]
+    if velocity_source == "joint_states" and np.isfinite(reported).all():
+        return _hold(streams.joint_time, reported, grid, max_gap)[0]
+    if velocity_source == "joint_states":
+        notes.append("{}: {} carries no usable elbow velocity; it is differentiated".format(
+            streams.report.path, config["topics"]["joint_states"]))
+    velocity = np.zeros_like(angle)
+    velocity[1:] = np.diff(angle) / period
+    return velocity
+
+
 def align_streams(
     streams: Streams, config: Mapping[str, Any], emg: EmgDifferential, notes: list[str]
 ) -> dict[str, np.ndarray] | None:
@@ -76,33 +118,14 @@ def align_streams(
     max_gap = float(config["alignment"]["max_gap"])
     path = streams.report.path
     topics = config["topics"]
-    missing = []
-    if streams.emg_time.size == 0:
-        missing.append(topics["emg"])
-    if streams.joint_time.size == 0:
-        missing.append(topics["joint_states"] + " (with {})".format(config["elbow_joint"]))
-    use_targets = streams.target_time.size > 0
-    if not use_targets and (streams.glove_time.size == 0 or streams.imu_time.size == 0):
-        missing.append(topics["targets"] + " (or {} and {})".format(topics["glove"], topics["imu"]))
+    missing = _missing_streams(streams, config)
     if missing:
         notes.append("{}: not used, it lacks {}".format(path, ", ".join(missing)))
         return None
 
     features = EmgDifferential.from_settings(emg.settings())
-    smoothed = features.smooth(streams.emg)
-    differential = features.differential(smoothed)
-
-    if use_targets:
-        target_t, targets = streams.target_time, streams.target
-    else:
-        mapping = DemonstrationMapping(config["demonstration"])
-        roll = quaternion_roll(streams.imu_quaternion)
-        latest = np.clip(_latest(streams.imu_time, streams.glove_time), 0, streams.imu_time.size - 1)
-        target_t = streams.glove_time
-        targets = mapping.targets(streams.glove, roll[latest], streams.glove_names)
-        notes.append(
-            "{}: no {}; targets computed from the glove and the wrist IMU".format(path, topics["targets"])
-        )
+    differential = features.differential(features.smooth(streams.emg))
+    target_t, targets = _targets(streams, config, notes)
 
     start = max(streams.emg_time[0], streams.joint_time[0], target_t[0])
     end = min(streams.emg_time[-1], streams.joint_time[-1], target_t[-1])
@@ -114,19 +137,7 @@ def align_streams(
     emg_row, emg_fresh = _hold(streams.emg_time, differential, grid, max_gap)
     elbow_col = streams.joint_names.index(config["elbow_joint"])
     angle, joint_fresh = _hold(streams.joint_time, streams.joint_position[:, elbow_col], grid, max_gap)
-    velocity_source = config["alignment"]["elbow_velocity"]
-    reported_velocity = streams.joint_velocity[:, elbow_col]
-    if velocity_source == "joint_states" and np.isfinite(reported_velocity).all():
-        velocity, _ = _hold(streams.joint_time, reported_velocity, grid, max_gap)
-    else:
-        if velocity_source == "joint_states":
-            notes.append(
-                "{}: {} carries no usable elbow velocity; it is differentiated".format(
-                    path, topics["joint_states"]
-                )
-            )
-        velocity = np.zeros_like(angle)
-        velocity[1:] = np.diff(angle) / period
+    velocity = _elbow_velocity(streams, config, angle, grid, notes)
     target_rows, target_fresh = _hold(target_t, targets, grid, max_gap)
 
     fresh = emg_fresh & joint_fresh & target_fresh
