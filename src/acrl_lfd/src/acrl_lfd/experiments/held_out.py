@@ -22,12 +22,62 @@ from acrl_lfd.progress import ProgressBar
 from acrl_lfd.scoring import plots
 from acrl_lfd.scoring.reporting import representative_run, summarize, write_summary
 from acrl_lfd.training.parallel import run_all
-from acrl_lfd.training.problem import build_problem, reactive_baseline
+from acrl_lfd.training.problem import Problem, build_problem, reactive_baseline
 
 
 def _log(quiet: bool, message: str) -> None:
     if not quiet:
         print(message, file=sys.stderr)
+
+
+def _read(train_bags: Sequence[str], test_bags: Sequence[str], config: dict[str, Any],
+          quiet: bool) -> tuple[Dataset, Dataset | None]:
+    """The training data and the held-out data (None without held-out bags), their notes logged."""
+    emg = EmgDifferential.from_config(config)
+    _log(quiet, "reading {}".format(", ".join(train_bags)))
+    train = load_dataset(train_bags, config, emg)
+    test: Dataset | None = None
+    if test_bags:
+        _log(quiet, "reading held-out {}".format(", ".join(test_bags)))
+        test = load_dataset(test_bags, config, emg)
+    for note in train.notes + (test.notes if test is not None else []):
+        _log(quiet, "  " + note)
+    return train, test
+
+
+def _trajectory_panels(problem: Problem, best: dict[str, Any], reactive: dict[str, np.ndarray],
+                       with_test: bool) -> list[dict[str, Any]]:
+    """The representative run's angles early and late in training (and on the held-out session), beside
+    the targets and reactive control's."""
+    traj = best["early_angles"].shape[0]
+    n = problem.train_targets.shape[0]
+    early_idx = np.arange(traj) % n
+    late_idx = (best["late_start"] + np.arange(traj)) % n
+    panels = [
+        {
+            "title": "early in training",
+            "target": problem.train_targets[early_idx],
+            "achieved": best["early_angles"],
+            "reactive": reactive["train_angles"][early_idx],
+        },
+        {
+            "title": "late in training (%.0f min)" % (problem.total_steps * problem.period / 60.0),
+            "target": problem.train_targets[late_idx],
+            "achieved": best["late_angles"],
+            "reactive": reactive["train_angles"][late_idx],
+        },
+    ]
+    if with_test and best["test_angles"] is not None:
+        m = min(traj, problem.test_targets.shape[0])
+        panels.append(
+            {
+                "title": "held-out test",
+                "target": problem.test_targets[:m],
+                "achieved": best["test_angles"][:m],
+                "reactive": reactive["test_angles"][:m],
+            }
+        )
+    return panels
 
 
 def train_and_report(
@@ -44,15 +94,7 @@ def train_and_report(
     """
     test_bags = [test_bag] if isinstance(test_bag, str) else list(test_bag or ())
     training = config["training"]
-    emg = EmgDifferential.from_config(config)
-    _log(quiet, "reading {}".format(", ".join(train_bags)))
-    train = load_dataset(train_bags, config, emg)
-    test: Dataset | None = None
-    if test_bags:
-        _log(quiet, "reading held-out {}".format(", ".join(test_bags)))
-        test = load_dataset(test_bags, config, emg)
-    for note in train.notes + (test.notes if test is not None else []):
-        _log(quiet, "  " + note)
+    train, test = _read(train_bags, test_bags, config, quiet)
     joints = list(config["learned_joints"])
     limits = arm_joint_limits(config["arm_config"], [config["elbow_joint"], *joints])
     normalizer = Normalizer.from_config(config, limits)
@@ -94,35 +136,7 @@ def train_and_report(
     summary["files"] = write_summary(summary, out_dir)
 
     pick = representative_run(results)
-    best = results[pick]
-    traj = best["early_angles"].shape[0]
-    n = problem.train_targets.shape[0]
-    early_idx = np.arange(traj) % n
-    late_idx = (best["late_start"] + np.arange(traj)) % n
-    panels = [
-        {
-            "title": "early in training",
-            "target": problem.train_targets[early_idx],
-            "achieved": best["early_angles"],
-            "reactive": reactive["train_angles"][early_idx],
-        },
-        {
-            "title": "late in training (%.0f min)" % (problem.total_steps * problem.period / 60.0),
-            "target": problem.train_targets[late_idx],
-            "achieved": best["late_angles"],
-            "reactive": reactive["train_angles"][late_idx],
-        },
-    ]
-    if test is not None and best["test_angles"] is not None:
-        m = min(traj, problem.test_targets.shape[0])
-        panels.append(
-            {
-                "title": "held-out test",
-                "target": problem.test_targets[:m],
-                "achieved": best["test_angles"][:m],
-                "reactive": reactive["test_angles"][:m],
-            }
-        )
+    panels = _trajectory_panels(problem, results[pick], reactive, test is not None)
     summary["plots"] = [
         plots.learning_curves(
             summary,
