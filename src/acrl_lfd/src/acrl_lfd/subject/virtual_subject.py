@@ -246,7 +246,7 @@ class VirtualSubject:
         seed = int(session["seed"] if seed is None else seed)
         rng = np.random.default_rng(seed)
         schedule = self._schedule(duration, rng)
-        sensors, noise = cfg["sensors"], cfg["noise"]
+        sensors = cfg["sensors"]
 
         # Training-wrist orientation (Trigno AUX, orientation mode) and the glove.
         aux_rate = float(sensors["aux_rate"])
@@ -257,40 +257,9 @@ class VirtualSubject:
         frame_dt = frame / emg_rate
         n_aux = n_frames * aux_frame
         aux_t = np.arange(n_aux) / aux_rate
-        rot_true = schedule.posture("wrist_rotation", aux_t)
-        roll = self.mapping.roll_for(rot_true) + float(noise["roll"]) * rng.standard_normal(
-            n_aux
-        )
-        wobble = float(noise["pitch_yaw"])
-        wrist_quat = roll_quaternion(
-            roll, wobble * rng.standard_normal(n_aux), wobble * rng.standard_normal(n_aux)
-        )
-        electrodes = [int(s) for s in sensors["electrodes"]]
-        imu_sensor = self.mapping.imu_sensor
-        if imu_sensor not in electrodes:
-            raise ConfigError([f"sensors.electrodes must include the training-wrist IMU sensor {imu_sensor}"])
-        aux_columns, aux_ids, aux_names = [], [], []
-        for sensor in electrodes:
-            if sensor == imu_sensor:
-                quat = wrist_quat
-            else:  # the upper-arm sensors hold still, each at its own orientation
-                sensor_roll = float(sensors["upper_arm_roll"]) * sensor
-                quat = roll_quaternion(np.full(n_aux, sensor_roll), np.zeros(n_aux), np.zeros(n_aux))
-            aux_columns.append(quat)
-            aux_ids.extend([sensor] * 4)
-            aux_names.extend(QUAT_CHANNELS)
-        aux = np.concatenate(aux_columns, axis=1).astype(np.float32)
-
-        glove_rate = float(sensors["glove_rate"])
-        glove_t = _sample_times(glove_rate, n_frames * frame_dt)
-        pitch_true = schedule.posture("wrist_flexion", glove_t)
-        hand_true = schedule.posture("hand", glove_t)
-        glove = glove_from_posture(
-            self.mapping, cfg["glove"], pitch_true, hand_true, float(noise["glove"]), rng
-        )
-        glove = _quantize(
-            glove, float(sensors["glove_resolution"])
-        )
+        wrist_quat, aux, aux_ids, aux_names = self._orientations(schedule, aux_t, rng)
+        glove_t = _sample_times(float(sensors["glove_rate"]), n_frames * frame_dt)
+        glove = self._glove(schedule, glove_t, rng)
         # /lfd/targets: the demonstration mapping of each glove sample and the latest wrist roll.
         latest_aux = np.clip(np.searchsorted(aux_t, glove_t, side="right") - 1, 0, n_aux - 1)
         targets = self.mapping.targets(
@@ -300,24 +269,9 @@ class VirtualSubject:
         emg, elbow, elbow_vel, distal, distal_vel = self._control_loop(
             schedule, targets, glove_t, n_frames, frame, emg_rate, rng
         )
-        js_rate = float(sensors["joint_state_rate"])
-        js_t = _sample_times(js_rate, n_frames * frame_dt)
         frame_end = (np.arange(n_frames) + 1) * frame_dt
-        idx = np.clip(np.searchsorted(frame_end, js_t, side="right") - 1, 0, n_frames - 1)
-        positions = np.zeros((js_t.size, len(self.joint_names)))
-        velocities = np.zeros_like(positions)
-        for column, name in enumerate(self.joint_names):  # joints the session does not move rest at 0
-            positions[:, column] = float(np.clip(0.0, *self.limits[name]))
-        elbow_column = self.joint_names.index(self.elbow_joint)
-        positions[:, elbow_column], velocities[:, elbow_column] = elbow[idx], elbow_vel[idx]
-        learned = [self.joint_names.index(name) for name in LEARNED_JOINTS]
-        positions[:, learned], velocities[:, learned] = distal[idx], distal_vel[idx]
-        positions = _quantize(positions, RAD_PER_TICK)
-        velocities = _quantize(
-            velocities,
-            float(sensors["joint_velocity_resolution"]),
-        )
-
+        js_t, positions, velocities = self._joint_states(frame_end, n_frames * frame_dt, elbow, elbow_vel,
+                                                         distal, distal_vel)
         intended, intended_vel = schedule.elbow(glove_t)
         truth = {
             "time": glove_t,
@@ -349,6 +303,61 @@ class VirtualSubject:
             joint_velocities=velocities,
             truth=truth,
         )
+
+    def _orientations(self, schedule: Schedule, aux_t: np.ndarray, rng: np.random.Generator) -> tuple:
+        """The training wrist's quaternion (its roll the wrist rotation's, with noise and wobble) and
+        every electrode's orientation channels: (wrist quaternion, AUX samples, sensor ids, channel names)."""
+        sensors, noise = self.config["sensors"], self.config["noise"]
+        n_aux = aux_t.size
+        rot_true = schedule.posture("wrist_rotation", aux_t)
+        roll = self.mapping.roll_for(rot_true) + float(noise["roll"]) * rng.standard_normal(n_aux)
+        wobble = float(noise["pitch_yaw"])
+        wrist_quat = roll_quaternion(
+            roll, wobble * rng.standard_normal(n_aux), wobble * rng.standard_normal(n_aux)
+        )
+        electrodes = [int(s) for s in sensors["electrodes"]]
+        imu_sensor = self.mapping.imu_sensor
+        if imu_sensor not in electrodes:
+            raise ConfigError([f"sensors.electrodes must include the training-wrist IMU sensor {imu_sensor}"])
+        aux_columns, aux_ids, aux_names = [], [], []
+        for sensor in electrodes:
+            if sensor == imu_sensor:
+                quat = wrist_quat
+            else:  # the upper-arm sensors hold still, each at its own orientation
+                sensor_roll = float(sensors["upper_arm_roll"]) * sensor
+                quat = roll_quaternion(np.full(n_aux, sensor_roll), np.zeros(n_aux), np.zeros(n_aux))
+            aux_columns.append(quat)
+            aux_ids.extend([sensor] * 4)
+            aux_names.extend(QUAT_CHANNELS)
+        return wrist_quat, np.concatenate(aux_columns, axis=1).astype(np.float32), aux_ids, aux_names
+
+    def _glove(self, schedule: Schedule, glove_t: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """The glove's 18 joints at ``glove_t``: the wrist flexion and hand postures, noisy and quantized."""
+        pitch_true = schedule.posture("wrist_flexion", glove_t)
+        hand_true = schedule.posture("hand", glove_t)
+        noise = float(self.config["noise"]["glove"])
+        glove = glove_from_posture(self.mapping, self.config["glove"], pitch_true, hand_true, noise, rng)
+        return _quantize(glove, float(self.config["sensors"]["glove_resolution"]))
+
+    def _joint_states(self, frame_end: np.ndarray, duration: float, elbow: np.ndarray,
+                      elbow_vel: np.ndarray, distal: np.ndarray, distal_vel: np.ndarray) -> tuple:
+        """The arm's joint states (times, positions, velocities) at the joint-state rate, as the driver
+        reports them: the latest EMG frame's, quantized to the servos' resolution."""
+        sensors = self.config["sensors"]
+        js_t = _sample_times(float(sensors["joint_state_rate"]), duration)
+        n_frames = frame_end.size
+        idx = np.clip(np.searchsorted(frame_end, js_t, side="right") - 1, 0, n_frames - 1)
+        positions = np.zeros((js_t.size, len(self.joint_names)))
+        velocities = np.zeros_like(positions)
+        for column, name in enumerate(self.joint_names):  # joints the session does not move rest at 0
+            positions[:, column] = float(np.clip(0.0, *self.limits[name]))
+        elbow_column = self.joint_names.index(self.elbow_joint)
+        positions[:, elbow_column], velocities[:, elbow_column] = elbow[idx], elbow_vel[idx]
+        learned = [self.joint_names.index(name) for name in LEARNED_JOINTS]
+        positions[:, learned], velocities[:, learned] = distal[idx], distal_vel[idx]
+        positions = _quantize(positions, RAD_PER_TICK)
+        velocities = _quantize(velocities, float(sensors["joint_velocity_resolution"]))
+        return js_t, positions, velocities
 
     def _schedule(self, duration: float, rng: np.random.Generator) -> Schedule:
         """The session's trials; a task whose trials differ (acrl_lfd.subject.object_task) overrides this."""
