@@ -82,6 +82,57 @@ def _border_colour(frame: np.ndarray) -> np.ndarray:
     return np.median(border, axis=0)
 
 
+def _object_order(pairs: list[tuple], names: Sequence[str] | None) -> list[str]:
+    """The objects' order (``names``, or the labels as they first appear), checked against the labels."""
+    order = list(names) if names else []
+    for label, _ in pairs:
+        if not names and label != NONE and label not in order:
+            order.append(label)
+    unknown = sorted({label for label, _ in pairs if label != NONE and label not in order})
+    if unknown:
+        raise ValueError(f"frames labelled with objects not in the list: {', '.join(unknown)}")
+    if not order:
+        raise ValueError("every frame is labelled 'none': there is no object to learn")
+    missing = [n for n in order if not any(label == n for label, _ in pairs)]
+    if missing:
+        raise ValueError(f"no labelled frame shows {', '.join(missing)}")
+    return order
+
+
+def _colour_range(name: str, index: int, pairs: list[tuple], backgrounds: list[np.ndarray],
+                  opts: CalibrationOptions) -> ObjectRange:
+    """The hue, saturation and value range of the pixels that differ from the background in the frames
+    labelled ``name`` (its id ``index + 1``; the threshold is set afterwards)."""
+    hues, sats, vals = [], [], []
+    for (label, frame), bg in zip(pairs, backgrounds):
+        if label != name:
+            continue
+        distance = np.linalg.norm(frame.astype(np.float64) - bg, axis=2)
+        hsv = to_hsv(frame)[distance > opts.foreground_distance]
+        hues.append(hsv[:, 0].astype(np.float64) * 2.0)
+        sats.append(hsv[:, 1] / 255.0)
+        vals.append(hsv[:, 2] / 255.0)
+    hue, sat, val = (np.concatenate(x) for x in (hues, sats, vals))
+    if hue.size == 0:
+        raise ValueError(f"no pixel of the frames labelled {name} differs from the background")
+    centre = _dominant_hue(hue, sat)
+    offset = _circular_offset(hue, centre)
+    keep = np.abs(offset) <= opts.hue_window
+    if not np.any(keep):
+        raise ValueError(f"the pixels of {name} have no dominant hue")
+    tail = (1.0 - opts.coverage) / 2.0 * 100.0
+    lo_off, hi_off = np.percentile(offset[keep], [tail, 100.0 - tail])
+    s_lo = float(np.percentile(sat[keep], tail))
+    v_lo = float(np.percentile(val[keep], tail))
+    h_lo = (centre + lo_off - opts.hue_margin) % 360.0
+    h_hi = (centre + hi_off + opts.hue_margin) % 360.0
+    return ObjectRange(
+        name=name, id=index + 1, hue=(round(h_lo, 1), round(h_hi, 1)),
+        saturation=(round(max(0.0, s_lo - opts.sv_margin), 3), 1.0),
+        value=(round(max(0.0, v_lo - opts.sv_margin), 3), 1.0),
+        min_fraction=1.0, display=_DISPLAY[index % len(_DISPLAY)])
+
+
 def calibrate(
     labelled: Iterable[tuple], names: Sequence[str] | None = None, options: CalibrationOptions | None = None
 ) -> tuple:
@@ -95,50 +146,9 @@ def calibrate(
              for label, frame in labelled]
     if not pairs:
         raise ValueError("no labelled frames to calibrate from")
-    order = list(names) if names else []
-    for label, _ in pairs:
-        if not names and label != NONE and label not in order:
-            order.append(label)
-    unknown = sorted({label for label, _ in pairs if label != NONE and label not in order})
-    if unknown:
-        raise ValueError(f"frames labelled with objects not in the list: {', '.join(unknown)}")
-    if not order:
-        raise ValueError("every frame is labelled 'none': there is no object to learn")
-    missing = [n for n in order if not any(label == n for label, _ in pairs)]
-    if missing:
-        raise ValueError(f"no labelled frame shows {', '.join(missing)}")
-
+    order = _object_order(pairs, names)
     backgrounds = [_border_colour(f) for _, f in pairs]
-    ranges = []
-    for index, name in enumerate(order):
-        hues, sats, vals = [], [], []
-        for (label, frame), bg in zip(pairs, backgrounds):
-            if label != name:
-                continue
-            distance = np.linalg.norm(frame.astype(np.float64) - bg, axis=2)
-            hsv = to_hsv(frame)[distance > opts.foreground_distance]
-            hues.append(hsv[:, 0].astype(np.float64) * 2.0)
-            sats.append(hsv[:, 1] / 255.0)
-            vals.append(hsv[:, 2] / 255.0)
-        hue, sat, val = (np.concatenate(x) for x in (hues, sats, vals))
-        if hue.size == 0:
-            raise ValueError(f"no pixel of the frames labelled {name} differs from the background")
-        centre = _dominant_hue(hue, sat)
-        offset = _circular_offset(hue, centre)
-        keep = np.abs(offset) <= opts.hue_window
-        if not np.any(keep):
-            raise ValueError(f"the pixels of {name} have no dominant hue")
-        tail = (1.0 - opts.coverage) / 2.0 * 100.0
-        lo_off, hi_off = np.percentile(offset[keep], [tail, 100.0 - tail])
-        s_lo = float(np.percentile(sat[keep], tail))
-        v_lo = float(np.percentile(val[keep], tail))
-        h_lo = (centre + lo_off - opts.hue_margin) % 360.0
-        h_hi = (centre + hi_off + opts.hue_margin) % 360.0
-        ranges.append(ObjectRange(
-            name=name, id=index + 1, hue=(round(h_lo, 1), round(h_hi, 1)),
-            saturation=(round(max(0.0, s_lo - opts.sv_margin), 3), 1.0),
-            value=(round(max(0.0, v_lo - opts.sv_margin), 3), 1.0),
-            min_fraction=1.0, display=_DISPLAY[index % len(_DISPLAY)]))
+    ranges = [_colour_range(name, index, pairs, backgrounds, opts) for index, name in enumerate(order)]
 
     # Thresholds: between the object's worst own frame and the best any other frame gives its range.
     probe = ObjectDetector(VisionConfig(tuple(ranges), downscale=1))
