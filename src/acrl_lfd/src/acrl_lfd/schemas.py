@@ -92,6 +92,15 @@ LFD_SCHEMA = section({
 })
 
 
+def list_entries(data: Any, key: str) -> Iterator[tuple[int, dict]]:
+    """(index, entry) of the mappings in ``data[key]``, a list: what a cross-field rule may read of a file
+    the schema has not accepted yet (anything else there is the schema's to report)."""
+    entries = data.get(key) if isinstance(data, dict) else None
+    for index, entry in enumerate(entries if isinstance(entries, list) else []):
+        if isinstance(entry, dict):
+            yield index, entry
+
+
 def _ranges_increase(data: Any) -> Iterator[Problem]:
     norm = data.get("normalization") if isinstance(data, dict) else None
     for key, value in (norm.items() if isinstance(norm, dict) else ()):

@@ -76,19 +76,17 @@ def test_every_problem_of_a_gvf_file_is_reported_at_once(data):
     bad["gvfs"][0]["signals"].append("heart_rate")
     bad["gvfs"][2]["gamma"] = 0.9
     bad["gvfs"][2]["cumulant"] = "nothing"
+    _refused_saying(bad, "only joint_state signals can take the joint's limits", "needs 'tau'",
+                    "lo 2.0 is not below", "name 'wrist_rotation' is used twice", "no signal 'heart_rate'",
+                    "exactly one of gamma and", "no signal 'nothing'", "bad.yaml")
+
+
+def _refused_saying(data, *fragments):
+    """The GVF file ``data`` is refused with one message that holds every fragment."""
     with pytest.raises(ConfigError) as caught:
-        parse_horde_spec(bad, "bad.yaml", LIMITS)
+        parse_horde_spec(data, "bad.yaml", LIMITS)
     text = str(caught.value)
-    for words in (
-        "only joint_state signals can take the joint's limits",
-        "needs 'tau'",
-        "lo 2.0 is not below",
-        "name 'wrist_rotation' is used twice",
-        "no signal 'heart_rate'",
-        "exactly one of gamma and",
-        "no signal 'nothing'",
-        "bad.yaml",
-    ):
+    for words in fragments:
         assert words in text, words
 
 
@@ -213,17 +211,8 @@ def test_tilings_must_name_signals_the_gvfs_read(data):
         {"tilings": 2, "resolution": {"object": 0}},
         {"tilings": 2, "resolution": {}},
     ]
-    with pytest.raises(ConfigError) as caught:
-        parse_horde_spec(data, "bad.yaml", LIMITS)
-    text = str(caught.value)
-    for words in (
-        "no signal 'colour'",
-        "no GVF reads signal 'hand_target'",
-        "tilings[2].tilings",
-        "tilings[3]",
-        "tilings[4]",
-    ):
-        assert words in text, words
+    _refused_saying(data, "no signal 'colour'", "no GVF reads signal 'hand_target'", "tilings[2].tilings",
+                    "tilings[3]", "tilings[4]")
 
 
 def test_weights_learned_with_other_tilings_are_refused(data, spec, tmp_path):

@@ -25,6 +25,7 @@ import os
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterator, Mapping
 
+from acrl_lfd.schemas import list_entries
 from bento_common.validation import Problem, check, read_yaml_mapping
 
 KINDS = ("joint_state", "object", "emg_differential")
@@ -127,13 +128,6 @@ def _signals(data: Any) -> dict:
     return signals if isinstance(signals, dict) else {}
 
 
-def _gvfs(data: Any) -> Iterator[tuple]:
-    gvfs = data.get("gvfs") if isinstance(data, dict) else None
-    for index, gvf in enumerate(gvfs if isinstance(gvfs, list) else []):
-        if isinstance(gvf, dict):
-            yield index, gvf
-
-
 def _kind_fields(data: Any) -> Iterator[Problem]:
     needs = {"joint_state": ("joint", "field"), "emg_differential": ("channels", "tau"), "object": ()}
     for name, spec in _signals(data).items():
@@ -161,7 +155,7 @@ def _kind_fields(data: Any) -> Iterator[Problem]:
 def _gvf_references(data: Any) -> Iterator[Problem]:
     known = set(_signals(data))
     seen: dict = {}
-    for index, gvf in _gvfs(data):
+    for index, gvf in list_entries(data, "gvfs"):
         name = gvf.get("name")
         if isinstance(name, str):
             if name in seen:
@@ -181,7 +175,8 @@ def _gvf_references(data: Any) -> Iterator[Problem]:
 
 def _tiling_references(data: Any) -> Iterator[Problem]:
     known = set(_signals(data))
-    used = {s for _, gvf in _gvfs(data) for s in (gvf.get("signals") or []) if isinstance(s, str)}
+    used = {s for _, gvf in list_entries(data, "gvfs") for s in (gvf.get("signals") or [])
+            if isinstance(s, str)}
     levels = data.get("tilings") if isinstance(data, dict) else None
     for index, level in enumerate(levels if isinstance(levels, list) else []):
         resolution = level.get("resolution") if isinstance(level, dict) else None

@@ -26,6 +26,7 @@ from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 
+from acrl_lfd.schemas import list_entries
 from bento_common.validation import Problem, check, read_yaml_mapping
 
 NONE = "none"
@@ -75,17 +76,10 @@ SCHEMA: dict = {
 }
 
 
-def _objects(data: Any) -> Iterator[tuple]:
-    objects = data.get("objects") if isinstance(data, dict) else None
-    for index, entry in enumerate(objects if isinstance(objects, list) else []):
-        if isinstance(entry, dict):
-            yield index, entry
-
-
 def _unique(data: Any) -> Iterator[Problem]:
     for key in ("name", "id"):
         seen: dict = {}
-        for index, entry in _objects(data):
+        for index, entry in list_entries(data, "objects"):
             value = entry.get(key)
             if isinstance(value, (str, int)) and value in seen:
                 yield Problem(("objects", index, key),
@@ -94,13 +88,13 @@ def _unique(data: Any) -> Iterator[Problem]:
 
 
 def _not_none(data: Any) -> Iterator[Problem]:
-    for index, entry in _objects(data):
+    for index, entry in list_entries(data, "objects"):
         if entry.get("name") == NONE:
             yield Problem(("objects", index, "name"), f"{NONE!r} is the name of seeing no object")
 
 
 def _ordered(data: Any) -> Iterator[Problem]:
-    for index, entry in _objects(data):
+    for index, entry in list_entries(data, "objects"):
         for key in ("saturation", "value"):
             pair = entry.get(key)
             if isinstance(pair, list) and len(pair) == 2 and all(isinstance(v, (int, float)) for v in pair) \
