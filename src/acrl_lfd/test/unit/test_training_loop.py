@@ -86,7 +86,7 @@ def _scheduled_preset() -> dict:
 
 CASES = {
     "study1": (load_preset("study1"), 0.0, "mean", "target", None),
-    "lag_sample_center": (load_preset("study1"), 0.05, "sample", "center", None),
+    "lagged": (load_preset("study1"), 0.05, "sample", "center", None),
     "history3": (_history_preset(), 0.0, "mean", "target", None),
     "scheduled": (_scheduled_preset(), 0.0, "mean", "target", None),
     "guarded": (load_preset("study1"), 0.05, "sample", "center", GUARD),
@@ -94,39 +94,21 @@ CASES = {
 RESULTS = ("window_error", "test_error", "test_angles", "early_angles", "late_angles", "final_sigma",
            "window_at_limit", "test_at_limit", "guard_seconds")
 #: What the loop gave for seeds 4, 9, 2 (runs 0-2), recorded when training and the sweeps' batches still
-#: ran two copies of it: per run, a digest of its RESULTS and one of its policy file's weights, and run
-#: 0's final test error per joint.
+#: ran two copies of it: per run, a digest of its RESULTS and one of its policy file's weights; and run 0's
+#: final test error per joint.
 PINNED = {
-    "study1": (
-        ("97b3ce39623145cf", "8f08c72d5806f1bb"),
-        ("ea9816f9c45731a4", "9be128cb33bce045"),
-        ("7b4084df18297d8f", "862e92dc3d7b3185"),
-        [0.394645688995, 0.262621963712, 0.229255852796],
-    ),
-    "lag_sample_center": (
-        ("43a86b55d34ed8ce", "4fb9e092aa2de900"),
-        ("6f08a0a6088ccb1d", "742d77c6fdeceb8e"),
-        ("e387df7c93279911", "fa221464ef10cac4"),
-        [0.661567221278, 0.454273417167, 0.292369838634],
-    ),
-    "history3": (
-        ("ee6c4d7b20650861", "79a6a8a4530dfcf0"),
-        ("33c32520c0d3daa3", "b998a238efb8910f"),
-        ("cc1c2ad025e30060", "b10fa8f1f42b7b91"),
-        [0.392447922852, 0.229711680056, 0.266458689505],
-    ),
-    "scheduled": (
-        ("2e43a72f552cc620", "ac3b356232eaf205"),
-        ("2820f51ee45493ac", "a16b7ecb611c839d"),
-        ("6feea86288a6c3bf", "808935e1dcfcc1fd"),
-        [0.344631782089, 0.19400080248, 0.20523144387],
-    ),
-    "guarded": (
-        ("b998225497397934", "ff84e4975fbf7ee8"),
-        ("614c9d21646c950b", "f599e9a2061e3718"),
-        ("6b74472ffe686118", "38a7af2950fd9d6e"),
-        [0.457315856301, 0.444654117683, 0.257844479022],
-    ),
+    "study1": ("97b3ce3962", "8f08c72d58", "ea9816f9c4", "9be128cb33", "7b4084df18", "862e92dc3d"),
+    "lagged": ("43a86b55d3", "4fb9e092aa", "6f08a0a608", "742d77c6fd", "e387df7c93", "fa221464ef"),
+    "history3": ("ee6c4d7b20", "79a6a8a453", "33c32520c0", "b998a238ef", "cc1c2ad025", "b10fa8f1f4"),
+    "scheduled": ("2e43a72f55", "ac3b356232", "2820f51ee4", "a16b7ecb61", "6feea86288", "808935e1dc"),
+    "guarded": ("b998225497", "ff84e4975f", "614c9d2164", "f599e9a206", "6b74472ffe", "38a7af2950"),
+}
+FINAL_TEST_ERROR = {
+    "study1": [0.394645688995, 0.262621963712, 0.229255852796],
+    "lagged": [0.661567221278, 0.454273417167, 0.292369838634],
+    "history3": [0.392447922852, 0.229711680056, 0.266458689505],
+    "scheduled": [0.344631782089, 0.19400080248, 0.20523144387],
+    "guarded": [0.457315856301, 0.444654117683, 0.257844479022],
 }
 
 
@@ -134,7 +116,7 @@ def _digest(arrays) -> str:
     h = hashlib.sha256()
     for a in arrays:
         h.update(np.ascontiguousarray(np.asarray(a, dtype=np.float64)).tobytes())
-    return h.hexdigest()[:16]
+    return h.hexdigest()[:10]
 
 
 def _weights(path: str) -> list:
@@ -149,11 +131,10 @@ def test_the_loop_gives_the_pinned_numbers_and_each_seed_of_a_batch_its_run_alon
     seeds, runs = [4, 9, 2], [0, 1, 2]
     paths = [str(tmp_path / f"batch{r}.npz") for r in runs]
     batch = run_training(problem, seeds, runs, paths)
-    *digests, final = PINNED[case]
-    for got, path, (results, weights) in zip(batch, paths, digests):
-        assert _digest([got[key] for key in RESULTS]) == results
-        assert _digest(_weights(path)) == weights
-    assert [round(v, 12) for v in batch[0]["test_error"][-1]] == final
+    digests = [(_digest([got[key] for key in RESULTS]), _digest(_weights(path)))
+               for got, path in zip(batch, paths)]
+    assert tuple(d for pair in digests for d in pair) == PINNED[case]
+    assert [round(v, 12) for v in batch[0]["test_error"][-1]] == FINAL_TEST_ERROR[case]
     for run, seed, path, got in zip(runs, seeds, paths, batch):
         alone_path = str(tmp_path / f"alone{run}.npz")
         [alone] = run_training(problem, [seed], [run], [alone_path])
