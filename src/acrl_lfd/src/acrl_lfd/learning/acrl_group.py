@@ -17,6 +17,7 @@ from acrl_lfd.learning.acrl import LOG_2PI, ACRLSettings, acrl_parameters
 from acrl_lfd.learning.group import (
     DEFAULT_CULL_INTERVAL,
     DEFAULT_TRACE_CUTOFF,
+    ArrayCopy,
     BlockNoise,
     LearnerGroup,
     finite_vector,
@@ -214,15 +215,8 @@ class ACRLGroup(ACRLSettings, LearnerGroup):
 
     # -- read-outs ----------------------------------------------------------------------------------------
 
-    @property
-    def mu(self) -> np.ndarray:
-        """Policy means in the current state."""
-        return self._mu.copy()
-
-    @property
-    def sigma(self) -> np.ndarray:
-        """Policy standard deviations in the current state (never below ``sigma_min``)."""
-        return self._sigma.copy()
+    mu = ArrayCopy("_mu", "Policy means in the current state.")
+    sigma = ArrayCopy("_sigma", "Policy deviations in the current state (never below ``sigma_min``).")
 
     @property
     def action(self) -> np.ndarray | None:

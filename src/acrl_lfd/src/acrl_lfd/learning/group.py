@@ -126,6 +126,17 @@ class BlockNoise:
         return self._values
 
 
+class ArrayCopy:
+    """A read-only attribute that gives a copy of a private array, so that what a caller does with a
+    read-out cannot change the learners."""
+
+    def __init__(self, private: str, doc: str) -> None:
+        self.private, self.__doc__ = private, doc
+
+    def __get__(self, obj: Any, owner: Any = None) -> Any:
+        return self if obj is None else getattr(obj, self.private).copy()
+
+
 class LearnerGroup:
     """The base of the fast groups: feature checking, the shared trace store, read-outs of any features.
 
@@ -204,15 +215,8 @@ class LearnerGroup:
         """The (critics') value estimates w . x of any features (learners, m), no learning."""
         return self._read(x)[0]
 
-    @property
-    def value(self) -> np.ndarray:
-        """The value estimates w . x of the current state, after the last update."""
-        return self._value.copy()
-
-    @property
-    def td_error(self) -> np.ndarray:
-        """The TD errors of the last update."""
-        return self._delta.copy()
+    value = ArrayCopy("_value", "The value estimates w . x of the current state, after the last update.")
+    td_error = ArrayCopy("_delta", "The TD errors of the last update.")
 
     @property
     def num_traced(self) -> int:

@@ -52,16 +52,6 @@ class JointPlant:
         self._spare = np.zeros(n)
         self.reset(0.5 * (self.lower + self.upper))
 
-    @property
-    def position(self) -> np.ndarray:
-        """Joint angles [rad] (a copy)."""
-        return self.positions.copy()
-
-    @property
-    def velocity(self) -> np.ndarray:
-        """Joint velocities [rad/s] (a copy)."""
-        return self.velocities.copy()
-
     def reset(self, position: Sequence[float]) -> None:
         """Place the joints at ``position`` (clamped to the limits), at rest; new position arrays."""
         values = np.array(position, dtype=float).reshape(-1)
