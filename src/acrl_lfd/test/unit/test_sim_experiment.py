@@ -1,5 +1,6 @@
 """The experiment in simulation, in parts: scoring a deployment trial, holding out the end of a recording,
-the launch file of the trial, the children and the private master, and the phases' failure paths."""
+the launch file of the trial, and the phases' failure paths (the private master and its children are
+bento_common.launcher's, tested there)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import pytest
 from acrl_lfd.agent.features import EmgDifferential
 from acrl_lfd.config import load_config
 from acrl_lfd.experiments.simulated import ExperimentError, Settings, SimExperiment, chunks, remove_outputs
-from bento_common.launcher import Child, LaunchError
+from bento_common.launcher import Child
 from bento_common.testing.launch_files import load_launch
 
 BAGS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..", "tests", "bags")
@@ -178,62 +179,6 @@ def test_the_trial_launch_is_deploy_launch_in_sim_with_the_subject_on_free_ports
     assert ["/lfd/targets", "/live_subject/intent"] in [list(r) for r in nodes["/acrl_policy"].remap_args]
     assert nodes["/record_trial"].required
     assert "--duration 60 --wait-for /acrl/hand/step" in " ".join(nodes["/record_trial"].args.split())
-
-
-# -- children and the private master ---------------------------------------------------------------------
-
-
-def _gone(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] == "Z"
-    except FileNotFoundError:
-        return True
-
-
-def test_failures_are_read_up_to_the_launchs_own_shutdown(tmp_path):
-    output = "\\n".join([
-        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
-        "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
-        "REQUIRED process [record_trial-9] has died!",
-        "process has finished cleanly",
-        "Initiating shutdown!",
-        "[trigno-3] process has died [pid 13, exit code -2, cmd trigno]",
-    ])
-    child = Child("fake", ["sh", "-c", f"printf '{output}\\n'"], str(tmp_path / "log"), dict(os.environ))
-    assert child.wait(10.0) == 0
-    assert child.failures() == [
-        "[acrl_policy-5] process has died [pid 12, exit code 2, cmd acrl_policy]",
-        "[FATAL] [1.0]: acrl_policy: refusing to start: policy.npz is not a usable policy",
-    ]
-
-
-def test_a_child_that_overstays_is_stopped_with_its_whole_group(tmp_path):
-    pid_file = tmp_path / "pid"
-    child = Child("slow", ["sh", "-c", f"sleep 30 & echo $! > {pid_file}; wait"], str(tmp_path / "log"),
-                  dict(os.environ))
-    from bento_common.waiting import wait_for
-
-    wait_for(lambda: pid_file.exists() and pid_file.read_text().strip(), "the background sleep", 10.0)
-    sleeper = int(pid_file.read_text())
-    with pytest.raises(LaunchError, match="slow did not end within 1 s"):
-        child.wait(1.0)
-    assert not child.running()
-    wait_for(lambda: _gone(sleeper), "the group's background sleep to be killed", 10.0)
-
-
-@pytest.mark.ros
-def test_the_private_master_is_on_a_free_port_and_stops(tmp_path):
-    from bento_common.launcher import PrivateMaster
-
-    master = PrivateMaster(str(tmp_path / "logs"))
-    try:
-        master.start(timeout=60.0)
-        assert master.online() and master.port != 11311
-        assert master.env["ROS_MASTER_URI"] == f"http://127.0.0.1:{master.port}"
-    finally:
-        master.stop()
-    assert not master.online()
 
 
 # -- the phases' failure paths ---------------------------------------------------------------------------
