@@ -4,8 +4,6 @@ user runs it (``roslaunch`` in a child process on the test's roscore), and recor
 from __future__ import annotations
 
 import os
-import signal
-import subprocess
 import tempfile
 import time
 
@@ -14,6 +12,7 @@ import rospy
 from sensor_msgs.msg import JointState
 
 from acrl_lfd.msg import LearnerStep
+from bento_common.launcher import Child
 from bento_common.waiting import Inbox
 
 BAGS = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "..",
@@ -32,29 +31,12 @@ def scratch(prefix: str) -> str:
     return tempfile.mkdtemp(prefix=prefix)
 
 
-class Launch:
-    """``roslaunch acrl_lfd <file> args...`` on the test's master; stopped with SIGINT like Ctrl-C."""
-
-    def __init__(self, launch_file: str, **args: object) -> None:
-        self.log_path = os.path.join(scratch("launch_log_"), "roslaunch.log")
-        argv = ["roslaunch", "--wait", "acrl_lfd", launch_file, *(f"{k}:={v}" for k, v in args.items())]
-        with open(self.log_path, "ab") as log:  # the child keeps its own descriptor
-            self.process = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
-                                            start_new_session=True)
-
-    def stop(self, timeout: float = 30.0) -> int:
-        if self.process.poll() is None:
-            os.killpg(self.process.pid, signal.SIGINT)
-            try:
-                self.process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, signal.SIGKILL)
-                self.process.wait()
-        return self.process.returncode
-
-    def output(self) -> str:
-        with open(self.log_path, errors="replace") as log:
-            return log.read()
+def roslaunch(launch_file: str, **args: object) -> Child:
+    """``roslaunch acrl_lfd <file> args...`` on the test's master, as a user runs it; ``stop()`` sends SIGINT
+    like Ctrl-C, ``output()`` is what it printed."""
+    log_path = os.path.join(scratch("launch_log_"), "roslaunch.log")
+    argv = ["roslaunch", "--wait", "acrl_lfd", launch_file, *(f"{k}:={v}" for k, v in args.items())]
+    return Child(launch_file, argv, log_path, dict(os.environ))
 
 
 def sim_link(name: str) -> str:

@@ -22,10 +22,10 @@ from live_support import (
     ELBOW,
     JOINTS,
     Arm,
-    Launch,
     fixture,
     predicted_error,
     predicted_from_steps,
+    roslaunch,
     scratch,
     sim_link,
     step_rate,
@@ -33,6 +33,7 @@ from live_support import (
 )
 
 from acrl_lfd.agent.policy import Policy
+from bento_common.launcher import Child
 from bento_common.waiting import Inbox, wait_for
 
 SECONDS = 20.0  # of demo_test.bag deployed
@@ -51,8 +52,8 @@ class TestDeployLaunch(unittest.TestCase):
         cls.wrong = os.path.join(out, "wrong_range.npz")
         Policy(metadata, trained.coder, trained.learners).save(cls.wrong)
 
-    def deploy(self, policy: str, name: str) -> Launch:
-        return Launch("deploy.launch", sim="true", policy=policy, bag=fixture("demo_test.bag"),
+    def deploy(self, policy: str, name: str) -> Child:
+        return roslaunch("deploy.launch", sim="true", policy=policy, bag=fixture("demo_test.bag"),
                       duration=SECONDS, sim_link=sim_link(name))
 
     def test_a_policy_that_does_not_fit_leaves_the_arm_still(self) -> None:

@@ -14,7 +14,7 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from live_support import JOINTS, Arm, Launch, fixture, scratch, sim_link, step_rate
+from live_support import JOINTS, Arm, fixture, roslaunch, scratch, sim_link, step_rate
 
 from acrl_lfd.agent.policy import Policy
 from acrl_lfd.msg import EmgFeatures
@@ -36,7 +36,7 @@ class TestLearnOnline(unittest.TestCase):
         arm = Arm()
         cls.features = Inbox()
         rospy.Subscriber("/lfd/emg_features", EmgFeatures, cls.features, queue_size=1000)
-        launch = Launch("learn.launch", mode="online", sim="true", bag=fixture("demo_train.bag"),
+        launch = roslaunch("learn.launch", mode="online", sim="true", bag=fixture("demo_train.bag"),
                         duration=SECONDS, loop="true", policy=cls.start_policy, save_to=cls.saved,
                         save_period=60, sim_link=sim_link("learn_online"), seed=1)
         try:
