@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from acrl_lfd.cli import goal_check, plot_preset_curves, preset_table
 from acrl_lfd.study import error_floor
@@ -44,6 +45,7 @@ def test_goal_check_refuses_a_missing_checkpoint(tmp_path, capsys):
     assert "no checkpoint at 20.0 min" in capsys.readouterr().err
 
 
+@pytest.mark.ros  # draws with matplotlib, which the Python 3.8 core run does not install
 def test_the_preset_table_and_curves_read_the_cells_a_setting_picks(tmp_path, capsys):
     minutes = [0.0, 20.0, 45.0]
     _cell(tmp_path / "sweep", "a", {"acrl.alpha_mu": 0.02}, np.full((4, 3, 3), 0.08), minutes)
