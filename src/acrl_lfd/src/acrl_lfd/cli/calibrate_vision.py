@@ -1,4 +1,4 @@
-"""Command line: learn the objects' HSV ranges from labelled frames or a bag, and write a vision YAML.
+"""calibrate_vision: learn the objects' HSV ranges from labelled frames or a bag, and write a vision YAML.
 
 Labelled frames are image files in one folder per label (``blue_ball/001.png``, ``none/001.png``, ...).
 A bag needs the camera's image topic and a label topic whose messages name the object in view (a
@@ -22,7 +22,7 @@ from acrl_lfd.vision.labelled_frames import frames_from_bag, frames_from_folders
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+    parser = argparse.ArgumentParser(prog="calibrate_vision", description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--frames", help="folder with one sub-folder of image files per label")
@@ -51,7 +51,7 @@ def main(argv: list | None = None) -> int:
         return 2
     source = args.frames or args.bag
     origin = os.path.basename(source.rstrip("/"))
-    header = [f"Learned by acrl_lfd.cli.calibrate_vision from {origin}", *report.lines()]
+    header = [f"Learned by calibrate_vision from {origin}", *report.lines()]
     save_vision_config(config, args.out, header)
     print("\n".join(report.lines()))
     print(f"wrote {args.out}")

@@ -1,4 +1,4 @@
-"""Command line: learn the GVFs of a GVF file over bags as fast as they can be read, and score them.
+"""predict: learn the GVFs of a GVF file over bags as fast as they can be read, and score them.
 
 The bags' messages go through the gvf node's path (latest values, fixed update period on the
 recording's clock). Every update's normalized predictions and cumulants are kept; the true discounted
@@ -34,7 +34,8 @@ from bento_common.validation import ConfigError
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+        prog="predict", description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("bags", nargs="+", help="bags, learned in this order")
     parser.add_argument("--config", help="GVF file (default: the package's config/gvf.yaml)")
