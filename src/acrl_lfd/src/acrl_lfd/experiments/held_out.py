@@ -29,9 +29,19 @@ def _log(quiet: bool, message: str) -> None:
         print(message, file=sys.stderr)
 
 
-def read_problem(train_bags: Sequence[str], test_bags: Sequence[str], config: dict[str, Any],
-                 quiet: bool) -> tuple:
-    """(training problem, training dataset, held-out dataset or None) of the bags under ``config``."""
+def train_and_report(
+    train_bags: Sequence[str],
+    test_bag: str | Sequence[str] | None,
+    out_dir: str,
+    config: dict[str, Any],
+    workers: int,
+    quiet: bool = False,
+) -> dict[str, Any]:
+    """The whole offline-learning run: read, train every seed, score, write files; returns the summary.
+
+    ``test_bag`` is one held-out bag or several read as one recording (the chunks of a split recording).
+    """
+    test_bags = [test_bag] if isinstance(test_bag, str) else list(test_bag or ())
     training = config["training"]
     emg = EmgDifferential.from_config(config)
     _log(quiet, "reading {}".format(", ".join(train_bags)))
@@ -52,59 +62,6 @@ def read_problem(train_bags: Sequence[str], test_bags: Sequence[str], config: di
         "test_bag": ", ".join(os.path.basename(p) for p in test_bags) or None,
     }
     problem = build_problem(config, preset_name, preset, train, test, normalizer, limits, metadata)
-    return problem, train, test
-
-
-def trajectory_panels(problem: Any, best: dict[str, Any], reactive: dict[str, Any], held_out: bool) -> list:
-    """Fig. 3.7's panels of one run: early and late in training and, with a held-out session, on it."""
-    traj = best["early_angles"].shape[0]
-    n = problem.train_targets.shape[0]
-    early_idx = np.arange(traj) % n
-    late_idx = (best["late_start"] + np.arange(traj)) % n
-    panels = [
-        {
-            "title": "early in training",
-            "target": problem.train_targets[early_idx],
-            "achieved": best["early_angles"],
-            "reactive": reactive["train_angles"][early_idx],
-        },
-        {
-            "title": "late in training (%.0f min)" % (problem.total_steps * problem.period / 60.0),
-            "target": problem.train_targets[late_idx],
-            "achieved": best["late_angles"],
-            "reactive": reactive["train_angles"][late_idx],
-        },
-    ]
-    if held_out and best["test_angles"] is not None:
-        m = min(traj, problem.test_targets.shape[0])
-        panels.append(
-            {
-                "title": "held-out test",
-                "target": problem.test_targets[:m],
-                "achieved": best["test_angles"][:m],
-                "reactive": reactive["test_angles"][:m],
-            }
-        )
-    return panels
-
-
-def train_and_report(
-    train_bags: Sequence[str],
-    test_bag: str | Sequence[str] | None,
-    out_dir: str,
-    config: dict[str, Any],
-    workers: int,
-    quiet: bool = False,
-) -> dict[str, Any]:
-    """The whole offline-learning run: read, train every seed, score, write files; returns the summary.
-
-    ``test_bag`` is one held-out bag or several read as one recording (the chunks of a split recording).
-    """
-    test_bags = [test_bag] if isinstance(test_bag, str) else list(test_bag or ())
-    training = config["training"]
-    problem, train, test = read_problem(train_bags, test_bags, config, quiet)
-    joints = list(config["learned_joints"])
-    preset_name = str(training["preset"])
     runs = int(training["runs"])
     seeds = [int(training["seed"]) + r for r in range(runs)]
     os.makedirs(out_dir, exist_ok=True)
@@ -137,7 +94,34 @@ def train_and_report(
 
     pick = representative_run(results)
     best = results[pick]
-    panels = trajectory_panels(problem, best, reactive, test is not None)
+    traj = best["early_angles"].shape[0]
+    n = problem.train_targets.shape[0]
+    early_idx = np.arange(traj) % n
+    late_idx = (best["late_start"] + np.arange(traj)) % n
+    panels = [
+        {
+            "title": "early in training",
+            "target": problem.train_targets[early_idx],
+            "achieved": best["early_angles"],
+            "reactive": reactive["train_angles"][early_idx],
+        },
+        {
+            "title": "late in training (%.0f min)" % (problem.total_steps * problem.period / 60.0),
+            "target": problem.train_targets[late_idx],
+            "achieved": best["late_angles"],
+            "reactive": reactive["train_angles"][late_idx],
+        },
+    ]
+    if test is not None and best["test_angles"] is not None:
+        m = min(traj, problem.test_targets.shape[0])
+        panels.append(
+            {
+                "title": "held-out test",
+                "target": problem.test_targets[:m],
+                "achieved": best["test_angles"][:m],
+                "reactive": reactive["test_angles"][:m],
+            }
+        )
     summary["plots"] = [
         plots.learning_curves(
             summary,
