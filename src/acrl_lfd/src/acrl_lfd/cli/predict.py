@@ -15,6 +15,7 @@ Example::
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import time
@@ -26,9 +27,10 @@ from acrl_lfd.demonstrations.bags import BagError
 from acrl_lfd.prediction.bound import bound_predictions
 from acrl_lfd.prediction.config import load_horde_spec
 from acrl_lfd.prediction.horde_set import PredictionSet
-from acrl_lfd.prediction.outputs import draw_figures, write_metrics, write_trace
+from acrl_lfd.prediction.plots import nrmse_figure, prediction_figure
 from acrl_lfd.prediction.replay import replay
 from acrl_lfd.prediction.returns import evaluate
+from bento_common.files import atomic_output
 from bento_common.validation import ConfigError
 
 
@@ -128,12 +130,47 @@ def main(argv: list | None = None) -> int:
         }
         if bound is not None:
             metrics["bound"] = bound.to_dict()["gvfs"]
-        metrics_path = write_metrics(args.out, metrics)
-        write_trace(args.out, trace, truth, scored, horde.names)
+        with atomic_output(os.path.join(args.out, "metrics.json"), ".json") as partial, open(
+            partial, "w"
+        ) as f:
+            json.dump(metrics, f, indent=1)
+        with atomic_output(os.path.join(args.out, "trace.npz"), ".npz") as partial, open(partial, "wb") as f:
+            np.savez_compressed(
+                f,
+                time=trace.time,
+                predictions=trace.predictions,
+                cumulants=trace.cumulants,
+                truth=truth,
+                scored=scored,
+                names=np.array(horde.names),
+                **{f"signal_{k}": v for k, v in trace.signals.items()},
+            )
         if not args.no_plots:
-            for path in draw_figures(args.out, horde.names, trace, truth, evaluation, args.without, objects):
-                print("figure: " + path)
-        print(f"metrics: {metrics_path}")
+            suffix = f"/no_{args.without}" if args.without else None
+            base = [n for n in horde.names if not (suffix and n.endswith(suffix))]
+            pairs = [(n, n + suffix if suffix and n + suffix in horde.names else None) for n in base]
+            obj = trace.signals.get(objects[0]) if objects else None
+            for name, other in pairs:
+                k = horde.names.index(name)
+                lines = [("prediction" + (" with vision" if other else ""), trace.predictions[:, k])]
+                if other:
+                    lines.append(
+                        ("prediction without vision", trace.predictions[:, horde.names.index(other)])
+                    )
+                print(
+                    "figure: "
+                    + prediction_figure(
+                        os.path.join(args.out, f"gvf_{name.replace('/', '_')}.png"),
+                        name,
+                        trace.time,
+                        trace.cumulants[:, k],
+                        truth[:, k],
+                        lines,
+                        obj,
+                    )
+                )
+            print("figure: " + nrmse_figure(os.path.join(args.out, "nrmse.png"), evaluation, pairs))
+        print(f"metrics: {os.path.join(args.out, 'metrics.json')}")
     return 0
 
 
