@@ -274,12 +274,18 @@ def test_the_object_signal_lets_the_gvfs_tell_the_objects_apart(data):
     assert all(w < o for w, o in zip(with_vision, without))
 
 
-def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_path):
+def _learned(spec, updates: int) -> tuple:
+    """GVFs after ``updates`` updates on steady signals, and their board."""
     horde = PredictionSet(spec)
     board = SignalBoard(spec)
     fill(board, 0.0, targets=(0.4, -0.3, 0.9))
-    for _ in range(200):
+    for _ in range(updates):
         horde.update(board)
+    return horde, board
+
+
+def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_path):
+    horde, board = _learned(spec, 200)
     npz, meta = horde.save(str(tmp_path / "weights"))
     assert npz.endswith("weights.npz") and meta.endswith("weights.json")
     fresh = PredictionSet(spec)
@@ -300,11 +306,7 @@ def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_pa
 def test_format_1_weights_load_with_their_step_size_renamed(spec, tmp_path):
     """Format 1 stored the learners' divided step size as ``alpha`` (the configuration's name for the
     numerator); such files still load, to the same learners."""
-    horde = PredictionSet(spec)
-    board = SignalBoard(spec)
-    fill(board, 0.0, targets=(0.4, -0.3, 0.9))
-    for _ in range(50):
-        horde.update(board)
+    horde, _ = _learned(spec, 50)
     _, meta_path = horde.save(str(tmp_path / "weights"))
     with open(meta_path) as f:
         meta = json.load(f)

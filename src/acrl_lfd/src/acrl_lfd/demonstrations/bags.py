@@ -284,21 +284,12 @@ def read_streams(
     target_time, target = _joint_stream(*messages["targets"], target_names, topics["targets"], report)
     glove_time, glove = _joint_stream(*messages["glove"], glove_names, topics["glove"], report)
     return Streams(
-        emg_time=emg_time,
-        emg=emg,
-        emg_sensors=emg_sensors,
-        joint_time=joint_time,
-        joint_names=list(joint_names),
-        joint_position=joint_position,
+        emg_time=emg_time, emg=emg, emg_sensors=emg_sensors,
+        joint_time=joint_time, joint_names=list(joint_names), joint_position=joint_position,
         joint_velocity=joint_velocity,
-        target_time=target_time,
-        target_names=list(target_names),
-        target=target,
-        glove_time=glove_time,
-        glove_names=list(glove_names),
-        glove=glove,
-        imu_time=imu_time,
-        imu_quaternion=imu,
+        target_time=target_time, target_names=list(target_names), target=target,
+        glove_time=glove_time, glove_names=list(glove_names), glove=glove,
+        imu_time=imu_time, imu_quaternion=imu,
         report=report,
     )
 
