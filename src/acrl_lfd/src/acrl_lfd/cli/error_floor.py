@@ -18,6 +18,7 @@ from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.bags import BagError
 from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.study.error_floor import neighbour_error, normalized
+from acrl_lfd.study.readouts import print_readout
 
 
 def floor_lines(train_bag: str, test_bag: str, ks: list) -> list:
@@ -44,13 +45,8 @@ def main(argv: list | None = None) -> int:
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
-    try:
-        lines = floor_lines(argv[0], argv[1], ks)
-    except (BagError, ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
-        print(f"error_floor: {error}", file=sys.stderr)
-        return 2
-    print("\n".join(lines))
-    return 0
+    errors = (BagError, ValueError, OSError, KeyError)
+    return print_readout("error_floor", lambda: floor_lines(argv[0], argv[1], ks), errors)
 
 
 if __name__ == "__main__":

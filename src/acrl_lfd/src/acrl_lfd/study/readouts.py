@@ -7,7 +7,8 @@ over the seeds of both, because near the error floor the settings differ by abou
 
 from __future__ import annotations
 
-from typing import Mapping
+import sys
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -51,3 +52,16 @@ def medians_at(out_dir: str, want: Mapping, minutes: list, update_period: float)
         medians = {minute: np.median(errors_at(at, errors, minute, out_dir), axis=0) for minute in minutes}
         out.append((setting, len(errors), medians))
     return out
+
+
+def print_readout(prog: str, lines_of: Callable[[], Sequence[str]],
+                  errors: tuple = (ValueError, OSError, KeyError)) -> int:
+    """A read-out command's output and exit status: its lines (0), or what stopped it, a bad argument or
+    file (2; a ConfigError is a ValueError)."""
+    try:
+        lines = lines_of()
+    except errors as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        return 2
+    print("\n".join(lines))
+    return 0
