@@ -14,6 +14,7 @@ import sys
 
 from acrl_lfd.agent.features import Normalizer
 from acrl_lfd.arm import arm_joint_limits
+from acrl_lfd.cli import REFUSALS, print_lines
 from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.bags import BagError
 from acrl_lfd.demonstrations.dataset import load_dataset
@@ -44,13 +45,7 @@ def main(argv: list | None = None) -> int:
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
-    try:
-        lines = floor_lines(argv[0], argv[1], ks)
-    except (BagError, ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
-        print(f"error_floor: {error}", file=sys.stderr)
-        return 2
-    print("\n".join(lines))
-    return 0
+    return print_lines("error_floor", lambda: floor_lines(argv[0], argv[1], ks), (BagError, *REFUSALS))
 
 
 if __name__ == "__main__":

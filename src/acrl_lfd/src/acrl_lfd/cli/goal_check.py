@@ -20,6 +20,7 @@ import sys
 
 import numpy as np
 
+from acrl_lfd.cli import print_lines
 from acrl_lfd.config import load_config
 from acrl_lfd.study.readouts import cell_curves, errors_at, median_difference
 
@@ -65,13 +66,8 @@ def main(argv: list | None = None) -> int:
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
-    try:
-        lines = compare(argv[0], argv[1], options["--early"], options["--final"], int(options["--draws"]))
-    except (ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
-        print(f"goal_check: {error}", file=sys.stderr)
-        return 2
-    print("\n".join(lines))
-    return 0
+    early, final, draws = options["--early"], options["--final"], int(options["--draws"])
+    return print_lines("goal_check", lambda: compare(argv[0], argv[1], early, final, draws))
 
 
 if __name__ == "__main__":

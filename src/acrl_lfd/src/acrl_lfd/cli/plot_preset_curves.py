@@ -12,9 +12,24 @@ from __future__ import annotations
 import json
 import sys
 
+from acrl_lfd.cli import print_lines
 from acrl_lfd.config import load_config
 from acrl_lfd.study.plots import preset_curves
 from acrl_lfd.study.readouts import cell_curves
+
+
+def draw(out: str, args: list) -> list:
+    """The figure of the cells each ``LABEL=SWEEP_DIR[=SETTING_JSON]`` of ``args`` picks, drawn to ``out``;
+    nothing to print."""
+    config = load_config("lfd.yaml")
+    period = float(config["plant"]["update_period"])
+    curves = []
+    for arg in args:
+        label, directory, *rest = arg.split("=", 2)
+        want = json.loads(rest[0]) if rest else {}
+        curves += [(label, minutes, errors) for _, minutes, errors in cell_curves(directory, want, period)]
+    preset_curves(curves, list(config["learned_joints"]), out)
+    return []
 
 
 def main(argv: list | None = None) -> int:
@@ -22,20 +37,7 @@ def main(argv: list | None = None) -> int:
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
-    try:
-        config = load_config("lfd.yaml")
-        period = float(config["plant"]["update_period"])
-        curves = []
-        for arg in argv[1:]:
-            label, directory, *rest = arg.split("=", 2)
-            want = json.loads(rest[0]) if rest else {}
-            curves += [(label, minutes, errors)
-                       for _, minutes, errors in cell_curves(directory, want, period)]
-        preset_curves(curves, list(config["learned_joints"]), argv[0])
-    except (ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
-        print(f"plot_preset_curves: {error}", file=sys.stderr)
-        return 2
-    return 0
+    return print_lines("plot_preset_curves", lambda: draw(argv[0], argv[1:]))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import sys
 
+from acrl_lfd.cli import print_lines
 from acrl_lfd.config import load_config
 from acrl_lfd.study.readouts import medians_at
 
@@ -39,13 +40,7 @@ def main(argv: list | None = None) -> int:
     if not argv:
         print(__doc__, file=sys.stderr)
         return 2
-    try:
-        lines = table_lines(argv, minutes)
-    except (ValueError, OSError, KeyError) as error:  # ConfigError is a ValueError
-        print(f"preset_table: {error}", file=sys.stderr)
-        return 2
-    print("\n".join(lines))
-    return 0
+    return print_lines("preset_table", lambda: table_lines(argv, minutes))
 
 
 if __name__ == "__main__":
