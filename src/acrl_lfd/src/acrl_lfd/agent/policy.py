@@ -25,6 +25,7 @@ from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.schemas import LFD_RULES, LFD_SCHEMA, TILES_SCHEMA
 from bento_common.files import atomic_output
 from bento_common.validation import (
+    FLAG,
     FRACTION,
     NAME,
     NON_NEGATIVE,
@@ -57,7 +58,7 @@ _LEARNERS_SCHEMA = section({
     "sigma_max": POSITIVE,
     "trace_cutoff": POSITIVE,
     "cull_interval": POSITIVE_INT,
-    "repeats": {"type": "boolean"},
+    "repeats": FLAG,
     "seed": {"type": ["integer", "null"]},
 })
 

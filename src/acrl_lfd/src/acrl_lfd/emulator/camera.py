@@ -15,7 +15,7 @@ from typing import Any, Mapping
 import cv2
 import numpy as np
 
-from bento_common.validation import check, read_yaml_mapping
+from bento_common.validation import NON_NEGATIVE, NON_NEGATIVE_INT, check, read_yaml_mapping
 
 SHAPES = ("ball", "sponge", "smiley")
 
@@ -36,7 +36,7 @@ SCHEMA: dict = {
                 "height": {"type": "integer", "minimum": 8, "maximum": 4096},
                 "background": _RGB,
                 "vignette": {"type": "number", "minimum": 0.0, "maximum": 1.0},
-                "noise": {"type": "number", "minimum": 0.0},
+                "noise": NON_NEGATIVE,
                 "gain": _PAIR,
                 "jitter": {"type": "number", "minimum": 0.0, "maximum": 0.5},
             },
@@ -58,7 +58,7 @@ SCHEMA: dict = {
                     "shape": {"enum": list(SHAPES)},
                     "colour": _RGB,
                     "size": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 0.5},
-                    "pores": {"type": "integer", "minimum": 0},
+                    "pores": NON_NEGATIVE_INT,
                 },
             },
         },

@@ -25,7 +25,7 @@ import os
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterator, Mapping
 
-from bento_common.validation import Problem, check, read_yaml_mapping
+from bento_common.validation import FLAG, NAME, POSITIVE, POSITIVE_INT, Problem, check, read_yaml_mapping
 
 KINDS = ("joint_state", "object", "emg_differential")
 #: How predict scores a run when the file has no ``evaluation`` section: windows [s], the NRMSE under
@@ -43,8 +43,8 @@ SCHEMA: dict = {
     "additionalProperties": False,
     "properties": {
         "update_period": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 10.0},
-        "preset": {"type": "string", "minLength": 1},
-        "arm_config": {"type": "string", "minLength": 1},
+        "preset": NAME,
+        "arm_config": NAME,
         "tilings": {
             "type": "array",
             "minItems": 1,
@@ -53,11 +53,11 @@ SCHEMA: dict = {
                 "required": ["tilings", "resolution"],
                 "additionalProperties": False,
                 "properties": {
-                    "tilings": {"type": "integer", "minimum": 1},
+                    "tilings": POSITIVE_INT,
                     "resolution": {
                         "type": "object",
                         "minProperties": 1,
-                        "additionalProperties": {"type": "integer", "minimum": 1},
+                        "additionalProperties": POSITIVE_INT,
                         "message": "resolution {value!r} is not a mapping of signal names to tile counts",
                     },
                 },
@@ -67,8 +67,8 @@ SCHEMA: dict = {
             "type": "object",
             "additionalProperties": False,
             "properties": {
-                "window": {"type": "number", "exclusiveMinimum": 0.0},
-                "accurate_nrmse": {"type": "number", "exclusiveMinimum": 0.0},
+                "window": POSITIVE,
+                "accurate_nrmse": POSITIVE,
                 "return_tolerance": {"type": "number", "exclusiveMinimum": 0.0, "exclusiveMaximum": 1.0},
             },
         },
@@ -86,7 +86,7 @@ SCHEMA: dict = {
                         "pattern": "^/",
                         "message": "topic {value!r} must start with /",
                     },
-                    "joint": {"type": "string", "minLength": 1},
+                    "joint": NAME,
                     "field": {"enum": ["position", "velocity"]},
                     "channels": {
                         "type": "array",
@@ -107,13 +107,13 @@ SCHEMA: dict = {
                 "required": ["name", "cumulant", "lambda", "alpha", "signals"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
-                    "cumulant": {"type": "string", "minLength": 1},
+                    "name": NAME,
+                    "cumulant": NAME,
                     "gamma": {"type": "number", "minimum": 0.0, "exclusiveMaximum": 1.0},
-                    "timescale": {"type": "number", "exclusiveMinimum": 0.0},
+                    "timescale": POSITIVE,
                     "lambda": {"type": "number", "minimum": 0.0, "maximum": 1.0},
-                    "alpha": {"type": "number", "exclusiveMinimum": 0.0},
-                    "true_online": {"type": "boolean"},
+                    "alpha": POSITIVE,
+                    "true_online": FLAG,
                     "signals": {"type": "array", "minItems": 1, "items": {"type": "string"}},
                 },
             },

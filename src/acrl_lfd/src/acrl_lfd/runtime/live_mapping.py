@@ -20,7 +20,7 @@ import numpy as np
 from acrl_lfd.demonstrations.bags import quaternion_columns, sensor_ids
 from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll
 from acrl_lfd.staleness import is_stale
-from bento_common.validation import check
+from bento_common.validation import NAME, check
 
 SCHEMA = {
     "type": "object",
@@ -28,7 +28,7 @@ SCHEMA = {
     "required": ["stale_timeout", "wrist_joint", "max_rate"],
     "properties": {
         "stale_timeout": {"type": "number", "exclusiveMinimum": 0},
-        "wrist_joint": {"type": "string", "minLength": 1},
+        "wrist_joint": NAME,
         "max_rate": {"type": "number", "exclusiveMinimum": 0},
     },
 }

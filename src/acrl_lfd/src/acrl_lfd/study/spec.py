@@ -24,6 +24,7 @@ from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.schemas import PRESET_SCHEMA
 from bento_common.validation import (
     NAME,
+    NON_NEGATIVE_INT,
     POSITIVE,
     POSITIVE_INT,
     ConfigError,
@@ -65,11 +66,11 @@ SPEC_SCHEMA = {
         },
         "search": {"enum": list(SEARCHES)},
         "samples": POSITIVE_INT,
-        "sampler_seed": {"type": "integer", "minimum": 0},
-        "seeds": {"anyOf": [POSITIVE_INT, {"type": "array", "items": {"type": "integer", "minimum": 0},
+        "sampler_seed": NON_NEGATIVE_INT,
+        "seeds": {"anyOf": [POSITIVE_INT, {"type": "array", "items": NON_NEGATIVE_INT,
                                            "minItems": 1, "uniqueItems": True}],
                   "message": "must be a count or a list of distinct seeds, got {value!r}"},
-        "first_seed": {"type": "integer", "minimum": 0},
+        "first_seed": NON_NEGATIVE_INT,
         "train": {"type": "array", "items": _BAGS, "minItems": 1},
         "test": {"anyOf": [NAME, {"type": "null"}]},
         "minutes": POSITIVE,

@@ -19,7 +19,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from acrl_lfd.subject.virtual_subject import LEARNED_JOINTS, Schedule, Session, VirtualSubject
-from bento_common.validation import ConfigError, check
+from bento_common.validation import NAME, NON_NEGATIVE_INT, POSITIVE_INT, ConfigError, check
 
 NONE = "none"
 
@@ -43,7 +43,7 @@ SCHEMA: dict = {
                 "additionalProperties": False,
                 "properties": {
                     "duration": {"type": "number", "exclusiveMinimum": 0},
-                    "seed": {"type": "integer", "minimum": 0},
+                    "seed": NON_NEGATIVE_INT,
                 },
             },
         },
@@ -53,7 +53,7 @@ SCHEMA: dict = {
             "required": ["names", "visible_before", "postures"],
             "additionalProperties": False,
             "properties": {
-                "names": {"type": "array", "minItems": 1, "items": {"type": "string", "minLength": 1}},
+                "names": {"type": "array", "minItems": 1, "items": NAME},
                 "visible_before": {"type": "number", "minimum": 0},
                 "postures": {"type": "object", "additionalProperties": _POSTURE},
             },
@@ -68,7 +68,7 @@ SCHEMA: dict = {
                 "sources": {
                     "type": "object",
                     "minProperties": 1,
-                    "additionalProperties": {"type": "integer", "minimum": 1},
+                    "additionalProperties": POSITIVE_INT,
                 },
                 "volts_per_count": {"type": "number", "exclusiveMinimum": 0},
                 "crosstalk": {"type": "number", "minimum": 0, "maximum": 1},

@@ -26,7 +26,7 @@ from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 
-from bento_common.validation import Problem, check, read_yaml_mapping
+from bento_common.validation import NAME, NON_NEGATIVE_INT, Problem, check, read_yaml_mapping
 
 NONE = "none"
 NONE_ID = 0
@@ -48,7 +48,7 @@ SCHEMA: dict = {
                 "required": ["name", "id", "hue", "saturation", "value", "min_fraction"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
+                    "name": NAME,
                     "id": {"type": "integer", "minimum": 1, "maximum": 255,
                            "message": "id {value!r} is not an integer in 1-255 (0 means none)"},
                     "hue": {"type": "array", "minItems": 2, "maxItems": 2,
@@ -68,7 +68,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "downscale": {"type": "integer", "minimum": 1, "maximum": 64},
-                "skip": {"type": "integer", "minimum": 0},
+                "skip": NON_NEGATIVE_INT,
             },
         },
     },
