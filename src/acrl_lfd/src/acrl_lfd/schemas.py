@@ -12,9 +12,11 @@ from typing import Any, Iterator
 
 from acrl_lfd.learning import acrl, td
 from bento_common.validation import (
+    FLAG,
     FRACTION,
     NAME,
     NON_NEGATIVE,
+    NON_NEGATIVE_INT,
     NUMBER,
     POSITIVE,
     POSITIVE_INT,
@@ -67,7 +69,7 @@ LFD_SCHEMA = section({
         "start": {"enum": ["target", "center"]},
         "policy_sigma_max": POSITIVE,
         "limit_guard": section({
-            "enabled": {"type": "boolean"},
+            "enabled": FLAG,
             "margin": POSITIVE,
             "dwell": POSITIVE,
             "retreat_speed": POSITIVE,
@@ -83,9 +85,9 @@ LFD_SCHEMA = section({
         "preset": NAME,
         "duration_minutes": POSITIVE,
         "runs": POSITIVE_INT,
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": NON_NEGATIVE_INT,
         "window_minutes": POSITIVE,
-        "test_checkpoints": {"type": "integer", "minimum": 0},
+        "test_checkpoints": NON_NEGATIVE_INT,
         "test_action": {"enum": ["mean", "sample"]},
         "trajectory_seconds": POSITIVE,
     }),
@@ -131,7 +133,7 @@ _POSTURE = section({"extended": NUMBER, "flexed": NUMBER, "delay": NON_NEGATIVE,
 SUBJECT_SCHEMA = section({
     "session": section({
         "duration": POSITIVE,
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": NON_NEGATIVE_INT,
         "start_time": NON_NEGATIVE,
         "lead_in": NON_NEGATIVE,
     }),
@@ -167,7 +169,7 @@ SUBJECT_SCHEMA = section({
     "noise": section({k: NON_NEGATIVE for k in ("glove", "roll", "pitch_yaw", "emg_baseline")}),
     "sensors": section({
         "gain": POSITIVE,
-        "retune_control": {"type": "boolean"},
+        "retune_control": FLAG,
         "emg_rate": POSITIVE,
         "emg_frame_samples": POSITIVE_INT,
         "emg_sensors": {"type": "integer", "minimum": 1, "maximum": 16},
@@ -218,9 +220,9 @@ TILES_SCHEMA = section({
     "history": POSITIVE_INT,
     "memory_size": {"anyOf": [POSITIVE_INT, {"type": "null"}],
                     "message": "must be an integer >= 1 or null, got {value!r}"},
-    "hash_seed": {"type": "integer", "minimum": 0},
+    "hash_seed": NON_NEGATIVE_INT,
     "offsets": {"enum": ["uniform", "asymmetric"]},
-    "bias": {"type": "boolean"},
+    "bias": FLAG,
 }, optional=("history", "memory_size", "hash_seed", "offsets", "bias"))
 
 _TRACES = {"trace_cutoff": POSITIVE, "trace_cull_interval": POSITIVE_INT}
@@ -231,11 +233,11 @@ _ACRL = section({
     "sigma_max": POSITIVE, **_TRACES,
     "step_decay_updates": {"anyOf": [POSITIVE, {"type": "null"}],
                            "message": "must be updates > 0 or null (constant steps), got {value!r}"},
-    "step_decay_floor": FRACTION, "step_decay_critic": {"type": "boolean"},
+    "step_decay_floor": FRACTION, "step_decay_critic": FLAG,
 }, optional=acrl.OPTIONAL_KEYS)
 
 _TD = section({
-    "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": {"type": "boolean"}, **_TRACES,
+    "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": FLAG, **_TRACES,
 }, optional=td.OPTIONAL_KEYS)
 
 PRESET_SCHEMA = {

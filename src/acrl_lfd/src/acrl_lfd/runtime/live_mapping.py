@@ -20,16 +20,16 @@ import numpy as np
 from acrl_lfd.demonstrations.bags import quaternion_columns, sensor_ids
 from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll
 from acrl_lfd.staleness import is_stale
-from bento_common.validation import NAME, check
+from bento_common.validation import NAME, POSITIVE, check
 
 SCHEMA = {
     "type": "object",
     "additionalProperties": False,
     "required": ["stale_timeout", "wrist_joint", "max_rate"],
     "properties": {
-        "stale_timeout": {"type": "number", "exclusiveMinimum": 0},
+        "stale_timeout": POSITIVE,
         "wrist_joint": NAME,
-        "max_rate": {"type": "number", "exclusiveMinimum": 0},
+        "max_rate": POSITIVE,
     },
 }
 
