@@ -14,11 +14,11 @@ import sys
 
 from acrl_lfd.agent.features import Normalizer
 from acrl_lfd.arm import arm_joint_limits
+from acrl_lfd.cli import REFUSALS, print_lines
 from acrl_lfd.config import load_config
 from acrl_lfd.demonstrations.bags import BagError
 from acrl_lfd.demonstrations.dataset import load_dataset
 from acrl_lfd.study.error_floor import neighbour_error, normalized
-from acrl_lfd.study.readouts import print_readout
 
 
 def floor_lines(train_bag: str, test_bag: str, ks: list) -> list:
@@ -45,8 +45,7 @@ def main(argv: list | None = None) -> int:
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
-    errors = (BagError, ValueError, OSError, KeyError)
-    return print_readout("error_floor", lambda: floor_lines(argv[0], argv[1], ks), errors)
+    return print_lines("error_floor", lambda: floor_lines(argv[0], argv[1], ks), (BagError, *REFUSALS))
 
 
 if __name__ == "__main__":

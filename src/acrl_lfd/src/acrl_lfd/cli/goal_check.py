@@ -20,8 +20,9 @@ import sys
 
 import numpy as np
 
+from acrl_lfd.cli import print_lines
 from acrl_lfd.config import load_config
-from acrl_lfd.study.readouts import cell_curves, errors_at, median_difference, print_readout
+from acrl_lfd.study.readouts import cell_curves, errors_at, median_difference
 
 
 def one_cell(arg: str, update_period: float) -> tuple:
@@ -66,7 +67,7 @@ def main(argv: list | None = None) -> int:
         print(__doc__, file=sys.stderr)
         return 2
     early, final, draws = options["--early"], options["--final"], int(options["--draws"])
-    return print_readout("goal_check", lambda: compare(argv[0], argv[1], early, final, draws))
+    return print_lines("goal_check", lambda: compare(argv[0], argv[1], early, final, draws))
 
 
 if __name__ == "__main__":

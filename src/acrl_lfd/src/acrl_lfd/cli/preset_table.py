@@ -12,8 +12,9 @@ from __future__ import annotations
 import json
 import sys
 
+from acrl_lfd.cli import print_lines
 from acrl_lfd.config import load_config
-from acrl_lfd.study.readouts import medians_at, print_readout
+from acrl_lfd.study.readouts import medians_at
 
 
 def table_lines(args: list, minutes: list) -> list:
@@ -39,7 +40,7 @@ def main(argv: list | None = None) -> int:
     if not argv:
         print(__doc__, file=sys.stderr)
         return 2
-    return print_readout("preset_table", lambda: table_lines(argv, minutes))
+    return print_lines("preset_table", lambda: table_lines(argv, minutes))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
-"""The emulator's command line: a Trigno base station on this computer, without ROS.
+"""trigno_emulator: a Trigno base station on this computer, without ROS.
 
-    python -m delsys_trigno.emulator --help
+    rosrun delsys_trigno trigno_emulator --help
+    python -m delsys_trigno.cli.trigno_emulator --help     (the same, where the workspace is on PYTHONPATH)
 
 Ports, the start delay and the roll profile default to those of the shipped preset
 (config/trigno_sim.yaml); the sensors are all paired, in EMG mode unless named as IMU or
@@ -11,11 +12,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from typing import Sequence
 
+from bento_common.launcher import wait_for_stop_signal
+from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.settings import DEFAULTS
-from delsys_trigno.emulator.trigno_sim import TrignoSim, sensors_from_config
+from delsys_trigno.emulator.trigno_sim import TrignoSim
 from delsys_trigno.protocol import SENSOR_COUNT, STREAMS
 
 
@@ -29,7 +31,7 @@ def _parse_levels(items: Sequence[str]) -> dict[int, float]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m delsys_trigno.emulator",
+        prog="trigno_emulator",
         description="Emulate a Trigno base station (TCU SDK server).",
     )
     parser.add_argument("--host", default=DEFAULTS["host"])
@@ -75,10 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("trigno_sim listening on " + ", ".join(f"{name} {port}" for name, port in sim.ports.items()))
     sys.stdout.flush()
     try:
-        while True:
-            time.sleep(1.0)
-    except KeyboardInterrupt:
-        pass
+        wait_for_stop_signal()
     finally:
         sim.stop()
     return 0
