@@ -30,6 +30,7 @@ from acrl_lfd.agent.policy import PolicyError
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config
 from acrl_lfd.msg import EmgFeatures, LearnerStep
+from acrl_lfd.nodes import save_reply
 from acrl_lfd.runtime.live_inputs import EMG_FEATURES
 from acrl_lfd.runtime.live_policy import (
     DEFAULT_STALE_TIMEOUT,
@@ -144,12 +145,7 @@ class AcrlPolicyNode:
         return self.save_to
 
     def on_save(self, _request: object) -> TriggerResponse:
-        if not self.save_to:
-            return TriggerResponse(success=False, message="~save_to is not set")
-        try:
-            return TriggerResponse(success=True, message=f"saved {self.save()}")
-        except OSError as error:
-            return TriggerResponse(success=False, message=f"cannot save: {error}")
+        return save_reply(self.save, self.save_to, "save_to")
 
     def on_save_timer(self, _event: object) -> None:
         try:

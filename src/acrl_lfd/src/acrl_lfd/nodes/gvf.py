@@ -23,6 +23,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from acrl_lfd.config import package_config_path
 from acrl_lfd.msg import GvfPredictions, VisionObject
+from acrl_lfd.nodes import save_reply
 from acrl_lfd.prediction.config import load_horde_spec
 from acrl_lfd.prediction.horde_set import PredictionSet
 from acrl_lfd.prediction.replay import feed
@@ -105,12 +106,7 @@ class GvfNode:
         return npz
 
     def on_save(self, _request: object) -> TriggerResponse:
-        if not self.save_path:
-            return TriggerResponse(success=False, message="~save_weights is not set")
-        try:
-            return TriggerResponse(success=True, message=f"saved {self.save()}")
-        except OSError as error:
-            return TriggerResponse(success=False, message=f"cannot save: {error}")
+        return save_reply(self.save, self.save_path, "save_weights")
 
     def on_shutdown(self) -> None:
         if self.save_path and self.horde.updates:
