@@ -14,10 +14,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import subprocess
 import sys
 
-from acrl_lfd.demonstrations.rosbag_record import parse_duration, rosbag_command, run_recording
+from acrl_lfd.demonstrations.rosbag_record import (
+    parse_duration,
+    rosbag_command,
+    run_recording,
+    wait_for_message,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,12 +45,7 @@ def main(argv: list | None = None) -> int:
         return 2
     if args.wait_for:
         print(f"record_bag: waiting for the first message on {args.wait_for}", flush=True)
-        try:
-            waited = subprocess.run(["rostopic", "echo", "-n", "1", "--noarr", args.wait_for],
-                                    stdout=subprocess.DEVNULL, check=False).returncode
-        except KeyboardInterrupt:  # stopped before the recording began: nothing to close
-            waited = 1
-        if waited != 0:
+        if not wait_for_message(args.wait_for):
             print(f"record_bag: stopped while waiting for {args.wait_for}", file=sys.stderr)
             return 1
     print(f"record_bag: recording {len(args.topics)} topics into {command[3]}", flush=True)

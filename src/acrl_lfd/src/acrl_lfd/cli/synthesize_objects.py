@@ -17,9 +17,8 @@ import sys
 import time
 
 from acrl_lfd.config import load_config, package_config_path
-from acrl_lfd.emulator.camera import CameraScene
-from acrl_lfd.subject.object_recording import write_object_session
-from acrl_lfd.subject.object_task import ObjectTaskSubject, check_task
+from acrl_lfd.subject.object_recording import synthesize_object_session, task_sessions
+from acrl_lfd.subject.object_task import check_task
 from acrl_lfd.vision.config import load_vision_config
 from bento_common.validation import read_yaml_mapping
 
@@ -43,29 +42,12 @@ def main(argv: list | None = None) -> int:
         task = read_yaml_mapping(task_path, "object task")
         check_task(task, task_path)
         vision = load_vision_config(args.vision or package_config_path("acrl_lfd", "vision.yaml"))
-        missing = [n for n in task["objects"]["names"] if n not in vision.names]
-        if missing:
-            raise ValueError(f"the vision configuration has no {', '.join(missing)}")
+        names = task_sessions(task, task_path, vision, args.session)
         lfd = load_config("lfd.yaml")
-        names = args.session or list(task["sessions"])
-        unknown = [n for n in names if n not in task["sessions"]]
-        if unknown:
-            raise ValueError(f"no session {', '.join(unknown)} in {task_path}")
-        camera = task["camera"]
-        scene = CameraScene.from_file(width=int(camera["width"]), height=int(camera["height"]))
         for name in names:
-            spec = task["sessions"][name]
-            duration = float(args.duration if args.duration is not None else spec["duration"])
-            seed = int(args.seed if args.seed is not None else spec["seed"])
-            override = {
-                **task["subject"],
-                "session": {**task["subject"].get("session", {}), "duration": duration, "seed": seed},
-            }
-            subject = ObjectTaskSubject(load_config("subject.yaml", override=override), lfd, task)
             started = time.time()
-            session = subject.synthesize_task(seed)
-            out = os.path.join(args.out, f"objects_{name}.bag")
-            result = write_object_session(session, out, task["topics"], scene, vision, seed, args.compression)
+            out, session, result = synthesize_object_session(task, name, lfd, vision, args.out, args.duration,
+                                                             args.seed, args.compression)
             print(
                 f"wrote {out}: {session.session.duration:.0f} s, {len(session.trial_objects)} trials, "
                 f"{os.path.getsize(out) / 1e6:.2f} MB, in {time.time() - started:.0f} s; "

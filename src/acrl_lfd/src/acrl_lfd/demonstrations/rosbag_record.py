@@ -1,5 +1,6 @@
-"""rosbag record as the record phase runs it: the command line for a bag or a prefix, and a child
-stopped with SIGINT (never killed) so the chunk being written is closed and indexed."""
+"""rosbag record as the record phase runs it: the command line for a bag or a prefix, the wait for a first
+message before it begins (in simulation, the subject going live), and a child stopped with SIGINT (never
+killed) so the chunk being written is closed and indexed."""
 
 from __future__ import annotations
 
@@ -51,3 +52,13 @@ def run_recording(command: list, duration: float | None) -> int:
         print(f"record_bag: {duration:.0f} s recorded: stopping", flush=True)
         stop()
     return child.wait()
+
+
+def wait_for_message(topic: str) -> bool:
+    """Whether a first message arrived on ``topic`` (False: stopped before it did, nothing to close)."""
+    try:
+        waited = subprocess.run(["rostopic", "echo", "-n", "1", "--noarr", topic],
+                                stdout=subprocess.DEVNULL, check=False).returncode
+    except KeyboardInterrupt:  # stopped before the recording began
+        return False
+    return waited == 0

@@ -9,13 +9,15 @@ keeps a ten-minute session to a few MB.
 
 from __future__ import annotations
 
-from typing import Mapping
+import os
+from typing import Mapping, Sequence
 
 import numpy as np
 
+from acrl_lfd.config import load_config
 from acrl_lfd.emulator.camera import CameraScene
 from acrl_lfd.messages import message_class
-from acrl_lfd.subject.object_task import ObjectSession
+from acrl_lfd.subject.object_task import ObjectSession, ObjectTaskSubject
 from acrl_lfd.subject.recording import joint_state_messages, stamp, write_streams
 from acrl_lfd.vision.config import VisionConfig
 from acrl_lfd.vision.objects import ObjectDetector
@@ -71,3 +73,35 @@ def write_object_session(
                                   (topics["targets"], targets), (topics["scene"], scenes),
                                   (topics["vision"], answers)], compression)
     return {"counts": counts, "frames": len(task_session.scene_time), "misclassified": wrong}
+
+
+def task_sessions(task: Mapping, task_path: str, vision: VisionConfig, names: Sequence[str] | None) -> list:
+    """The sessions of ``task`` to write (``names``, or all), once the task and ``vision`` fit together."""
+    missing = [n for n in task["objects"]["names"] if n not in vision.names]
+    if missing:
+        raise ValueError(f"the vision configuration has no {', '.join(missing)}")
+    names = list(names or task["sessions"])
+    unknown = [n for n in names if n not in task["sessions"]]
+    if unknown:
+        raise ValueError(f"no session {', '.join(unknown)} in {task_path}")
+    return names
+
+
+def synthesize_object_session(task: Mapping, name: str, lfd: Mapping, vision: VisionConfig, out_dir: str,
+                              duration: float | None = None, seed: int | None = None,
+                              compression: str = "bz2") -> tuple:
+    """Session ``name`` of the task (its length and seed, or these), synthesized and written as
+    ``out_dir/objects_<name>.bag``: (path, the session, what :func:`write_object_session` returns)."""
+    spec = task["sessions"][name]
+    duration = float(duration if duration is not None else spec["duration"])
+    seed = int(seed if seed is not None else spec["seed"])
+    override = {
+        **task["subject"],
+        "session": {**task["subject"].get("session", {}), "duration": duration, "seed": seed},
+    }
+    subject = ObjectTaskSubject(load_config("subject.yaml", override=override), lfd, task)
+    session = subject.synthesize_task(seed)
+    camera = task["camera"]
+    scene = CameraScene.from_file(width=int(camera["width"]), height=int(camera["height"]))
+    out = os.path.join(out_dir, f"objects_{name}.bag")
+    return out, session, write_object_session(session, out, task["topics"], scene, vision, seed, compression)
