@@ -15,7 +15,7 @@ from typing import Any, Mapping
 import cv2
 import numpy as np
 
-from bento_common.validation import NON_NEGATIVE, NON_NEGATIVE_INT, check, read_yaml_mapping
+from bento_common.validation import FRACTION, NON_NEGATIVE, NON_NEGATIVE_INT, check, read_yaml_mapping
 
 SHAPES = ("ball", "sponge", "smiley")
 
@@ -35,7 +35,7 @@ SCHEMA: dict = {
                 "width": {"type": "integer", "minimum": 8, "maximum": 4096},
                 "height": {"type": "integer", "minimum": 8, "maximum": 4096},
                 "background": _RGB,
-                "vignette": {"type": "number", "minimum": 0.0, "maximum": 1.0},
+                "vignette": FRACTION,
                 "noise": NON_NEGATIVE,
                 "gain": _PAIR,
                 "jitter": {"type": "number", "minimum": 0.0, "maximum": 0.5},

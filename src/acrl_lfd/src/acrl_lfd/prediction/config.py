@@ -26,7 +26,16 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Iterator, Mapping
 
 from acrl_lfd.schemas import list_entries
-from bento_common.validation import FLAG, NAME, POSITIVE, POSITIVE_INT, Problem, check, read_yaml_mapping
+from bento_common.validation import (
+    FLAG,
+    FRACTION,
+    NAME,
+    POSITIVE,
+    POSITIVE_INT,
+    Problem,
+    check,
+    read_yaml_mapping,
+)
 
 KINDS = ("joint_state", "object", "emg_differential")
 #: How predict scores a run when the file has no ``evaluation`` section: windows [s], the NRMSE under
@@ -112,7 +121,7 @@ SCHEMA: dict = {
                     "cumulant": NAME,
                     "gamma": {"type": "number", "minimum": 0.0, "exclusiveMaximum": 1.0},
                     "timescale": POSITIVE,
-                    "lambda": {"type": "number", "minimum": 0.0, "maximum": 1.0},
+                    "lambda": FRACTION,
                     "alpha": POSITIVE,
                     "true_online": FLAG,
                     "signals": {"type": "array", "minItems": 1, "items": {"type": "string"}},

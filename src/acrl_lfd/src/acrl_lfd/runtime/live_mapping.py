@@ -20,18 +20,9 @@ import numpy as np
 from acrl_lfd.demonstrations.bags import quaternion_columns, sensor_ids
 from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_roll
 from acrl_lfd.staleness import is_stale
-from bento_common.validation import NAME, POSITIVE, check
+from bento_common.validation import NAME, POSITIVE, check, section
 
-SCHEMA = {
-    "type": "object",
-    "additionalProperties": False,
-    "required": ["stale_timeout", "wrist_joint", "max_rate"],
-    "properties": {
-        "stale_timeout": POSITIVE,
-        "wrist_joint": NAME,
-        "max_rate": POSITIVE,
-    },
-}
+SCHEMA = section({"stale_timeout": POSITIVE, "wrist_joint": NAME, "max_rate": POSITIVE})
 
 
 @dataclass

@@ -19,7 +19,17 @@ from typing import Any, Mapping
 import numpy as np
 
 from acrl_lfd.subject.virtual_subject import LEARNED_JOINTS, Schedule, Session, VirtualSubject
-from bento_common.validation import NAME, NON_NEGATIVE_INT, POSITIVE_INT, ConfigError, check
+from bento_common.validation import (
+    FRACTION,
+    NAME,
+    NON_NEGATIVE,
+    NON_NEGATIVE_INT,
+    POSITIVE,
+    POSITIVE_INT,
+    ConfigError,
+    check,
+    section,
+)
 
 NONE = "none"
 
@@ -37,15 +47,7 @@ SCHEMA: dict = {
         "sessions": {
             "type": "object",
             "minProperties": 1,
-            "additionalProperties": {
-                "type": "object",
-                "required": ["duration", "seed"],
-                "additionalProperties": False,
-                "properties": {
-                    "duration": {"type": "number", "exclusiveMinimum": 0},
-                    "seed": NON_NEGATIVE_INT,
-                },
-            },
+            "additionalProperties": section({"duration": POSITIVE, "seed": NON_NEGATIVE_INT}),
         },
         "subject": {"type": "object"},
         "objects": {
@@ -54,7 +56,7 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "names": {"type": "array", "minItems": 1, "items": NAME},
-                "visible_before": {"type": "number", "minimum": 0},
+                "visible_before": NON_NEGATIVE,
                 "postures": {"type": "object", "additionalProperties": _POSTURE},
             },
         },
@@ -63,16 +65,16 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "required": ["rate", "pods", "sources", "volts_per_count", "crosstalk", "noise"],
             "properties": {
-                "rate": {"type": "number", "exclusiveMinimum": 0},
+                "rate": POSITIVE,
                 "pods": {"type": "integer", "minimum": 2, "maximum": 16},
                 "sources": {
                     "type": "object",
                     "minProperties": 1,
                     "additionalProperties": POSITIVE_INT,
                 },
-                "volts_per_count": {"type": "number", "exclusiveMinimum": 0},
-                "crosstalk": {"type": "number", "minimum": 0, "maximum": 1},
-                "noise": {"type": "number", "minimum": 0},
+                "volts_per_count": POSITIVE,
+                "crosstalk": FRACTION,
+                "noise": NON_NEGATIVE,
             },
         },
         "camera": {
@@ -80,7 +82,7 @@ SCHEMA: dict = {
             "required": ["rate", "width", "height"],
             "additionalProperties": False,
             "properties": {
-                "rate": {"type": "number", "exclusiveMinimum": 0},
+                "rate": POSITIVE,
                 "width": {"type": "integer", "minimum": 8},
                 "height": {"type": "integer", "minimum": 8},
             },

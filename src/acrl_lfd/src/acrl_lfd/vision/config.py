@@ -27,13 +27,13 @@ from typing import Any, Iterator, Mapping, Sequence
 import numpy as np
 
 from acrl_lfd.schemas import list_entries
-from bento_common.validation import NAME, NON_NEGATIVE_INT, Problem, check, read_yaml_mapping
+from bento_common.validation import FRACTION, NAME, NON_NEGATIVE_INT, Problem, check, read_yaml_mapping
 
 NONE = "none"
 NONE_ID = 0
 
 _PAIR_01 = {"type": "array", "minItems": 2, "maxItems": 2,
-            "items": {"type": "number", "minimum": 0.0, "maximum": 1.0},
+            "items": FRACTION,
             "message": "{value!r} is not a [min, max] pair of fractions in 0-1"}
 
 SCHEMA: dict = {
