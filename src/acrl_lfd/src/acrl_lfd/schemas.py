@@ -11,30 +11,26 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 from acrl_lfd.learning import acrl, td
-from bento_common.validation import Problem
+from bento_common.validation import (
+    FLAG,
+    FRACTION,
+    NAME,
+    NON_NEGATIVE,
+    NON_NEGATIVE_INT,
+    NUMBER,
+    POSITIVE,
+    POSITIVE_INT,
+    RANGE,
+    TOPIC,
+    YAML_FILE,
+    Problem,
+    section,
+)
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
 LEARNED_JOINTS = ("wrist_rotation", "wrist_flexion", "hand")
 
-# -- building blocks ---------------------------------------------------------------------------------------
-
-NUMBER = {"type": "number"}
-POSITIVE = {"type": "number", "exclusiveMinimum": 0}
-NONNEGATIVE = {"type": "number", "minimum": 0}
-FRACTION = {"type": "number", "minimum": 0, "maximum": 1}
-POSITIVE_INT = {"type": "integer", "minimum": 1}
-NAME = {"type": "string", "minLength": 1}
 GLOVE_JOINT = {"enum": list(GLOVE_18_JOINT_NAMES), "message": "{value!r} is not a glove joint"}
-TOPIC = {"type": "string", "pattern": "^/", "message": "{value!r} is not an absolute topic name"}
-RANGE = {"type": "array", "items": NUMBER, "minItems": 2, "maxItems": 2,
-         "message": "must be a [lo, hi] pair, got {value!r}"}
-YAML_FILE = {"type": "string", "pattern": r"\.yaml$", "message": "{value!r} is not a .yaml file name"}
-
-
-def section(properties: dict, optional: tuple = ()) -> dict:
-    """A mapping that holds exactly ``properties`` (all required but ``optional``)."""
-    return {"type": "object", "additionalProperties": False, "properties": properties,
-            "required": [k for k in properties if k not in optional]}
 
 
 # -- lfd.yaml -----------------------------------------------------------------------------------------------
@@ -69,11 +65,11 @@ LFD_SCHEMA = section({
         "update_period": POSITIVE,
         "action_period": POSITIVE,
         "velocity_bound": POSITIVE,
-        "servo_lag": NONNEGATIVE,
+        "servo_lag": NON_NEGATIVE,
         "start": {"enum": ["target", "center"]},
         "policy_sigma_max": POSITIVE,
         "limit_guard": section({
-            "enabled": {"type": "boolean"},
+            "enabled": FLAG,
             "margin": POSITIVE,
             "dwell": POSITIVE,
             "retreat_speed": POSITIVE,
@@ -89,13 +85,22 @@ LFD_SCHEMA = section({
         "preset": NAME,
         "duration_minutes": POSITIVE,
         "runs": POSITIVE_INT,
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": NON_NEGATIVE_INT,
         "window_minutes": POSITIVE,
-        "test_checkpoints": {"type": "integer", "minimum": 0},
+        "test_checkpoints": NON_NEGATIVE_INT,
         "test_action": {"enum": ["mean", "sample"]},
         "trajectory_seconds": POSITIVE,
     }),
 })
+
+
+def list_entries(data: Any, key: str) -> Iterator[tuple[int, dict]]:
+    """(index, entry) of the mappings in ``data[key]``, a list: what a cross-field rule may read of a file
+    the schema has not accepted yet (anything else there is the schema's to report)."""
+    entries = data.get(key) if isinstance(data, dict) else None
+    for index, entry in enumerate(entries if isinstance(entries, list) else []):
+        if isinstance(entry, dict):
+            yield index, entry
 
 
 def _ranges_increase(data: Any) -> Iterator[Problem]:
@@ -123,14 +128,14 @@ LFD_RULES = (_ranges_increase, _elbow_is_not_learned, _hand_opens_and_closes)
 
 # -- subject.yaml -------------------------------------------------------------------------------------------
 
-_POSTURE = section({"extended": NUMBER, "flexed": NUMBER, "delay": NONNEGATIVE, "duration": POSITIVE})
+_POSTURE = section({"extended": NUMBER, "flexed": NUMBER, "delay": NON_NEGATIVE, "duration": POSITIVE})
 
 SUBJECT_SCHEMA = section({
     "session": section({
         "duration": POSITIVE,
-        "seed": {"type": "integer", "minimum": 0},
-        "start_time": NONNEGATIVE,
-        "lead_in": NONNEGATIVE,
+        "seed": NON_NEGATIVE_INT,
+        "start_time": NON_NEGATIVE,
+        "lead_in": NON_NEGATIVE,
     }),
     "task": section({
         "tempo": POSITIVE,
@@ -140,10 +145,10 @@ SUBJECT_SCHEMA = section({
         "bottom_hold": POSITIVE,
         "elbow_extended": NUMBER,
         "amplitude": POSITIVE,
-        "variability": NONNEGATIVE,
+        "variability": NON_NEGATIVE,
         "period_range": RANGE,
         "amplitude_range": RANGE,
-        "posture_variation": NONNEGATIVE,
+        "posture_variation": NON_NEGATIVE,
         "postures": section({joint: _POSTURE for joint in LEARNED_JOINTS}),
     }),
     "glove": section({
@@ -156,15 +161,15 @@ SUBJECT_SCHEMA = section({
         },
     }),
     "subject_control": section({
-        "feedback_gain": NONNEGATIVE,
-        "rest_tone": NONNEGATIVE,
-        "deadband": NONNEGATIVE,
+        "feedback_gain": NON_NEGATIVE,
+        "rest_tone": NON_NEGATIVE,
+        "deadband": NON_NEGATIVE,
     }),
     "live": section({"rate": POSITIVE, "horizon": POSITIVE}),
-    "noise": section({k: NONNEGATIVE for k in ("glove", "roll", "pitch_yaw", "emg_baseline")}),
+    "noise": section({k: NON_NEGATIVE for k in ("glove", "roll", "pitch_yaw", "emg_baseline")}),
     "sensors": section({
         "gain": POSITIVE,
-        "retune_control": {"type": "boolean"},
+        "retune_control": FLAG,
         "emg_rate": POSITIVE,
         "emg_frame_samples": POSITIVE_INT,
         "emg_sensors": {"type": "integer", "minimum": 1, "maximum": 16},
@@ -215,9 +220,9 @@ TILES_SCHEMA = section({
     "history": POSITIVE_INT,
     "memory_size": {"anyOf": [POSITIVE_INT, {"type": "null"}],
                     "message": "must be an integer >= 1 or null, got {value!r}"},
-    "hash_seed": {"type": "integer", "minimum": 0},
+    "hash_seed": NON_NEGATIVE_INT,
     "offsets": {"enum": ["uniform", "asymmetric"]},
-    "bias": {"type": "boolean"},
+    "bias": FLAG,
 }, optional=("history", "memory_size", "hash_seed", "offsets", "bias"))
 
 _TRACES = {"trace_cutoff": POSITIVE, "trace_cull_interval": POSITIVE_INT}
@@ -228,11 +233,11 @@ _ACRL = section({
     "sigma_max": POSITIVE, **_TRACES,
     "step_decay_updates": {"anyOf": [POSITIVE, {"type": "null"}],
                            "message": "must be updates > 0 or null (constant steps), got {value!r}"},
-    "step_decay_floor": FRACTION, "step_decay_critic": {"type": "boolean"},
+    "step_decay_floor": FRACTION, "step_decay_critic": FLAG,
 }, optional=acrl.OPTIONAL_KEYS)
 
 _TD = section({
-    "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": {"type": "boolean"}, **_TRACES,
+    "alpha": POSITIVE, "gamma": FRACTION, "lambda": FRACTION, "true_online": FLAG, **_TRACES,
 }, optional=td.OPTIONAL_KEYS)
 
 PRESET_SCHEMA = {

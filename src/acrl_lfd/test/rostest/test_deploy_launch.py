@@ -22,17 +22,18 @@ from live_support import (
     ELBOW,
     JOINTS,
     Arm,
-    Launch,
     fixture,
     predicted_error,
     predicted_from_steps,
+    roslaunch,
     scratch,
     sim_link,
     step_rate,
     tracking_error,
 )
 
-from acrl_lfd.lfd.policy import Policy
+from acrl_lfd.agent.policy import Policy
+from bento_common.launcher import Child
 from bento_common.waiting import Inbox, wait_for
 
 SECONDS = 20.0  # of demo_test.bag deployed
@@ -51,8 +52,8 @@ class TestDeployLaunch(unittest.TestCase):
         cls.wrong = os.path.join(out, "wrong_range.npz")
         Policy(metadata, trained.coder, trained.learners).save(cls.wrong)
 
-    def deploy(self, policy: str, name: str) -> Launch:
-        return Launch("deploy.launch", sim="true", policy=policy, bag=fixture("demo_test.bag"),
+    def deploy(self, policy: str, name: str) -> Child:
+        return roslaunch("deploy.launch", sim="true", policy=policy, bag=fixture("demo_test.bag"),
                       duration=SECONDS, sim_link=sim_link(name))
 
     def test_a_policy_that_does_not_fit_leaves_the_arm_still(self) -> None:
@@ -64,8 +65,8 @@ class TestDeployLaunch(unittest.TestCase):
                                         if "refusing to start" in line], "acrl_policy's refusal", 90.0)[0]
             self.assertIn("does not match the configuration", refused)
             self.assertIn("normalization.emg_differential", refused)
-            wait_for(lambda: "[acrl_policy-" in launch.output() and "exit code 1" in launch.output(),
-                     "acrl_policy to exit with status 1", 30.0)
+            wait_for(lambda: "[acrl_policy-" in launch.output() and "exit code 2" in launch.output(),
+                     "acrl_policy to exit with status 2", 30.0)
             first = arm.wait_states()
             start = arm.angles(first, [ELBOW, *JOINTS])
             # the player waits for a subscriber of /lfd/targets: with the policy refused, this test is it

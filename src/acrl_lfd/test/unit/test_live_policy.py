@@ -8,23 +8,25 @@ import math
 import numpy as np
 import pytest
 
+from acrl_lfd.agent.features import EmgDifferential, Normalizer
+from acrl_lfd.agent.learner_step import LearnerStep, bounded_command
+from acrl_lfd.agent.policy import Policy, PolicyError
 from acrl_lfd.arm import arm_joint_limits
 from acrl_lfd.config import load_config, merge
+from acrl_lfd.demonstrations.dataset import Dataset
 from acrl_lfd.learning.presets import load_preset
-from acrl_lfd.lfd import offline_learning
-from acrl_lfd.lfd.dataset import Dataset
-from acrl_lfd.lfd.features import EmgDifferential, Normalizer
-from acrl_lfd.lfd.learner_step import LearnerStep, bounded_command
-from acrl_lfd.lfd.live_inputs import LiveInputs
-from acrl_lfd.lfd.live_policy import (
+from acrl_lfd.runtime.live_inputs import LiveInputs
+from acrl_lfd.runtime.live_policy import (
     JointSafety,
     LivePolicy,
     fresh_policy,
     load_checked_policy,
     policy_mismatches,
 )
-from acrl_lfd.lfd.plant import JointPlant
-from acrl_lfd.lfd.policy import Policy, PolicyError
+from acrl_lfd.staleness import checked_stale_timeout
+from acrl_lfd.training import loop
+from acrl_lfd.training.plant import JointPlant
+from acrl_lfd.training.problem import build_problem
 
 STEPS = 400
 
@@ -70,20 +72,20 @@ def test_the_online_learner_makes_exactly_the_updates_of_training(setup, monkeyp
     config, limits = setup
     data = synthetic_dataset(config, limits)
     normalizer = Normalizer.from_config(config, limits)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, None, normalizer,
+    problem = build_problem(config, "study1", load_preset("study1"), data, None, normalizer,
                                              limits)
     made = []
-    monkeypatch.setattr(offline_learning, "LearnerStep", lambda *a, **k: made.append(Recording(*a, **k))
+    monkeypatch.setattr(loop, "LearnerStep", lambda *a, **k: made.append(Recording(*a, **k))
                         or made[-1])
     path = str(tmp_path / "offline.npz")
-    result = offline_learning.run_training(problem, run=0, seed=5, policy_path=path)
+    [result] = loop.run_training(problem, [5], [0], [path])
     offline = made[0].log
     assert len(offline) == STEPS
 
     # The same demonstration, live: signals as they would arrive, the joints on a plant like training's,
     # the commands that reach the joints sent back to it.
     live = LivePolicy(fresh_policy(config, "study1", limits, seed=5), config, limits, learn=True,
-                      stale_after=1.0, limit_margin=0.0)
+                      stale_timeout=1.0, limit_margin=0.0)
     plant = JointPlant(problem.lower, problem.upper, 0.04, problem.bound)
     plant.reset(data.targets[0])
     logs, angles = [], []
@@ -122,15 +124,15 @@ def test_deployed_policy_takes_the_mean_action_play_policy_takes(setup, tmp_path
     config, limits = setup
     data = synthetic_dataset(config, limits, seed=1)
     normalizer = Normalizer.from_config(config, limits)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, data, normalizer,
+    problem = build_problem(config, "study1", load_preset("study1"), data, data, normalizer,
                                              limits)
     path = str(tmp_path / "p.npz")
-    offline_learning.run_training(problem, run=0, seed=2, policy_path=path)
+    loop.run_training(problem, [2], [0], [path])
     policy = Policy.load(path)
-    expected = offline_learning.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
+    expected = loop.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
                                             problem.test_targets)
     live = LivePolicy(load_checked_policy(path, config, limits), config, limits, learn=False,
-                      stale_after=1.0, limit_margin=0.0)
+                      stale_timeout=1.0, limit_margin=0.0)
     plant = JointPlant(problem.lower, problem.upper, 0.04, problem.bound)
     plant.reset(data.targets[0])
     for k in range(STEPS):
@@ -144,7 +146,7 @@ def test_deployed_policy_takes_the_mean_action_play_policy_takes(setup, tmp_path
 
 def test_a_stale_input_or_disabling_gives_zero_velocity_and_a_new_episode(setup):
     config, limits = setup
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=0.3,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=0.3,
                       limit_margin=0.02)
     joints = live.joints
 
@@ -173,8 +175,8 @@ def test_a_stale_input_or_disabling_gives_zero_velocity_and_a_new_episode(setup)
     assert not tick.active and tick.reason == "disabled" and (tick.commands == 0).all()
     live.set_enabled(True)
     assert live.tick(0.68).active and live.step.updates == 1
-    frozen = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False, stale_after=0.3,
-                        limit_margin=0.02)
+    frozen = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False,
+                        stale_timeout=0.3, limit_margin=0.02)
     frozen.inputs.emg_differential, frozen.inputs.arrived["emg"] = 1e-4, 0.0
     frozen.inputs.on_joint_states(["elbow_flexion", *joints], [0.5, 0.0, 0.0, 0.5], [0.0] * 4, 0.0)
     assert frozen.tick(0.1).active  # a deployed policy needs no targets
@@ -268,7 +270,7 @@ def test_every_command_of_the_step_goes_through_its_command_function(setup):
         seen.append((list(angles), np.array(actions)))
         return np.zeros(len(actions))
 
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=1.0,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=1.0,
                       limit_margin=0.0, command=guard)
     joints = live.joints
     for k in range(5):
@@ -283,10 +285,10 @@ def test_every_command_of_the_step_goes_through_its_command_function(setup):
 def test_play_policy_can_start_the_joints_where_an_arm_had_them(setup):
     config, limits = setup
     data = synthetic_dataset(config, limits, n=20)
-    problem = offline_learning.build_problem(config, "study1", load_preset("study1"), data, data,
+    problem = build_problem(config, "study1", load_preset("study1"), data, data,
                                              Normalizer.from_config(config, limits), limits)
     policy = fresh_policy(config, "study1", limits)
-    angles = offline_learning.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
+    angles = loop.play_policy(problem, policy.coder, policy.learners, problem.test_signals,
                                           problem.test_targets, start=[0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[0], [0.1, 0.2, 0.3])
     np.testing.assert_array_equal(angles[-1], [0.1, 0.2, 0.3])  # an untrained mean action is 0: no move
@@ -305,7 +307,17 @@ def test_a_new_episode_of_the_step_resets_its_command(setup):
             self.resets += 1
 
     command = Guard()
-    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_after=1.0,
+    live = LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=True, stale_timeout=1.0,
                       limit_margin=0.0, command=command)
     live.step.restart()
     assert command.resets == 1
+
+
+@pytest.mark.parametrize("timeout", [0.0, -1.0, float("nan"), float("inf"), "soon"])
+def test_a_stale_timeout_that_is_not_a_positive_time_is_refused(setup, timeout):
+    config, limits = setup
+    with pytest.raises(ValueError, match="stale_timeout must be a number of seconds > 0"):
+        LivePolicy(fresh_policy(config, "study1", limits), config, limits, learn=False,
+                   stale_timeout=timeout, limit_margin=0.02)
+    with pytest.raises(ValueError, match="stale_timeout must be"):
+        checked_stale_timeout(timeout)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import os
 
 import numpy as np
@@ -75,19 +76,17 @@ def test_every_problem_of_a_gvf_file_is_reported_at_once(data):
     bad["gvfs"][0]["signals"].append("heart_rate")
     bad["gvfs"][2]["gamma"] = 0.9
     bad["gvfs"][2]["cumulant"] = "nothing"
+    _refused_saying(bad, "only joint_state signals can take the joint's limits", "needs 'tau'",
+                    "lo 2.0 is not below", "name 'wrist_rotation' is used twice", "no signal 'heart_rate'",
+                    "exactly one of gamma and", "no signal 'nothing'", "bad.yaml")
+
+
+def _refused_saying(data, *fragments):
+    """The GVF file ``data`` is refused with one message that holds every fragment."""
     with pytest.raises(ConfigError) as caught:
-        parse_horde_spec(bad, "bad.yaml", LIMITS)
+        parse_horde_spec(data, "bad.yaml", LIMITS)
     text = str(caught.value)
-    for words in (
-        "only joint_state signals can take the joint's limits",
-        "needs 'tau'",
-        "lo 2.0 is not below",
-        "name 'wrist_rotation' is used twice",
-        "no signal 'heart_rate'",
-        "exactly one of gamma and",
-        "no signal 'nothing'",
-        "bad.yaml",
-    ):
+    for words in fragments:
         assert words in text, words
 
 
@@ -212,17 +211,8 @@ def test_tilings_must_name_signals_the_gvfs_read(data):
         {"tilings": 2, "resolution": {"object": 0}},
         {"tilings": 2, "resolution": {}},
     ]
-    with pytest.raises(ConfigError) as caught:
-        parse_horde_spec(data, "bad.yaml", LIMITS)
-    text = str(caught.value)
-    for words in (
-        "no signal 'colour'",
-        "no GVF reads signal 'hand_target'",
-        "tilings[2].tilings",
-        "tilings[3]",
-        "tilings[4]",
-    ):
-        assert words in text, words
+    _refused_saying(data, "no signal 'colour'", "no GVF reads signal 'hand_target'", "tilings[2].tilings",
+                    "tilings[3]", "tilings[4]")
 
 
 def test_weights_learned_with_other_tilings_are_refused(data, spec, tmp_path):
@@ -284,12 +274,18 @@ def test_the_object_signal_lets_the_gvfs_tell_the_objects_apart(data):
     assert all(w < o for w, o in zip(with_vision, without))
 
 
-def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_path):
+def _learned(spec, updates: int) -> tuple:
+    """GVFs after ``updates`` updates on steady signals, and their board."""
     horde = PredictionSet(spec)
     board = SignalBoard(spec)
     fill(board, 0.0, targets=(0.4, -0.3, 0.9))
-    for _ in range(200):
+    for _ in range(updates):
         horde.update(board)
+    return horde, board
+
+
+def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_path):
+    horde, board = _learned(spec, 200)
     npz, meta = horde.save(str(tmp_path / "weights"))
     assert npz.endswith("weights.npz") and meta.endswith("weights.json")
     fresh = PredictionSet(spec)
@@ -307,10 +303,30 @@ def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_pa
         fresh.load(str(tmp_path / "missing"))
 
 
+def test_format_1_weights_load_with_their_step_size_renamed(spec, tmp_path):
+    """Format 1 stored the learners' divided step size as ``alpha`` (the configuration's name for the
+    numerator); such files still load, to the same learners."""
+    horde, _ = _learned(spec, 50)
+    _, meta_path = horde.save(str(tmp_path / "weights"))
+    with open(meta_path) as f:
+        meta = json.load(f)
+    assert meta["format"] == "acrl_lfd.gvf_weights/2"
+    meta["format"] = "acrl_lfd.gvf_weights/1"
+    for group in meta["groups"]:
+        group["horde"]["td"]["alpha"] = group["horde"]["td"].pop("step")
+    with open(meta_path, "w") as f:
+        json.dump(meta, f)
+    old = PredictionSet(spec)
+    old.load(str(tmp_path / "weights"))
+    for (_, _, mine, _), (_, _, theirs, _) in zip(old.groups, horde.groups):
+        assert mine.config() == theirs.config()
+        np.testing.assert_array_equal(mine.state_dict()["w"], theirs.state_dict()["w"])
+
+
 def test_the_runner_pauses_on_stale_signals_and_resumes(spec):
     horde = PredictionSet(spec)
     board = SignalBoard(spec)
-    runner = GvfRunner(horde, board, stale_after=0.5)
+    runner = GvfRunner(horde, board, stale_timeout=0.5)
     assert not runner.step(0.0) and runner.status(0.0).level == STALE
     fill(board, 1.0)
     assert runner.step(1.1) and runner.step(1.2)

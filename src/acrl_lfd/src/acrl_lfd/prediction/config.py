@@ -25,7 +25,17 @@ import os
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterator, Mapping
 
-from bento_common.validation import Problem, check, read_yaml_mapping
+from acrl_lfd.schemas import list_entries
+from bento_common.validation import (
+    FLAG,
+    FRACTION,
+    NAME,
+    POSITIVE,
+    POSITIVE_INT,
+    Problem,
+    check,
+    read_yaml_mapping,
+)
 
 KINDS = ("joint_state", "object", "emg_differential")
 #: How predict scores a run when the file has no ``evaluation`` section: windows [s], the NRMSE under
@@ -43,8 +53,8 @@ SCHEMA: dict = {
     "additionalProperties": False,
     "properties": {
         "update_period": {"type": "number", "exclusiveMinimum": 0.0, "maximum": 10.0},
-        "preset": {"type": "string", "minLength": 1},
-        "arm_config": {"type": "string", "minLength": 1},
+        "preset": NAME,
+        "arm_config": NAME,
         "tilings": {
             "type": "array",
             "minItems": 1,
@@ -53,11 +63,11 @@ SCHEMA: dict = {
                 "required": ["tilings", "resolution"],
                 "additionalProperties": False,
                 "properties": {
-                    "tilings": {"type": "integer", "minimum": 1},
+                    "tilings": POSITIVE_INT,
                     "resolution": {
                         "type": "object",
                         "minProperties": 1,
-                        "additionalProperties": {"type": "integer", "minimum": 1},
+                        "additionalProperties": POSITIVE_INT,
                         "message": "resolution {value!r} is not a mapping of signal names to tile counts",
                     },
                 },
@@ -67,8 +77,8 @@ SCHEMA: dict = {
             "type": "object",
             "additionalProperties": False,
             "properties": {
-                "window": {"type": "number", "exclusiveMinimum": 0.0},
-                "accurate_nrmse": {"type": "number", "exclusiveMinimum": 0.0},
+                "window": POSITIVE,
+                "accurate_nrmse": POSITIVE,
                 "return_tolerance": {"type": "number", "exclusiveMinimum": 0.0, "exclusiveMaximum": 1.0},
             },
         },
@@ -86,7 +96,7 @@ SCHEMA: dict = {
                         "pattern": "^/",
                         "message": "topic {value!r} must start with /",
                     },
-                    "joint": {"type": "string", "minLength": 1},
+                    "joint": NAME,
                     "field": {"enum": ["position", "velocity"]},
                     "channels": {
                         "type": "array",
@@ -107,13 +117,13 @@ SCHEMA: dict = {
                 "required": ["name", "cumulant", "lambda", "alpha", "signals"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
-                    "cumulant": {"type": "string", "minLength": 1},
+                    "name": NAME,
+                    "cumulant": NAME,
                     "gamma": {"type": "number", "minimum": 0.0, "exclusiveMaximum": 1.0},
-                    "timescale": {"type": "number", "exclusiveMinimum": 0.0},
-                    "lambda": {"type": "number", "minimum": 0.0, "maximum": 1.0},
-                    "alpha": {"type": "number", "exclusiveMinimum": 0.0},
-                    "true_online": {"type": "boolean"},
+                    "timescale": POSITIVE,
+                    "lambda": FRACTION,
+                    "alpha": POSITIVE,
+                    "true_online": FLAG,
                     "signals": {"type": "array", "minItems": 1, "items": {"type": "string"}},
                 },
             },
@@ -125,13 +135,6 @@ SCHEMA: dict = {
 def _signals(data: Any) -> dict:
     signals = data.get("signals") if isinstance(data, dict) else None
     return signals if isinstance(signals, dict) else {}
-
-
-def _gvfs(data: Any) -> Iterator[tuple]:
-    gvfs = data.get("gvfs") if isinstance(data, dict) else None
-    for index, gvf in enumerate(gvfs if isinstance(gvfs, list) else []):
-        if isinstance(gvf, dict):
-            yield index, gvf
 
 
 def _kind_fields(data: Any) -> Iterator[Problem]:
@@ -161,7 +164,7 @@ def _kind_fields(data: Any) -> Iterator[Problem]:
 def _gvf_references(data: Any) -> Iterator[Problem]:
     known = set(_signals(data))
     seen: dict = {}
-    for index, gvf in _gvfs(data):
+    for index, gvf in list_entries(data, "gvfs"):
         name = gvf.get("name")
         if isinstance(name, str):
             if name in seen:
@@ -181,7 +184,8 @@ def _gvf_references(data: Any) -> Iterator[Problem]:
 
 def _tiling_references(data: Any) -> Iterator[Problem]:
     known = set(_signals(data))
-    used = {s for _, gvf in _gvfs(data) for s in (gvf.get("signals") or []) if isinstance(s, str)}
+    used = {s for _, gvf in list_entries(data, "gvfs") for s in (gvf.get("signals") or [])
+            if isinstance(s, str)}
     levels = data.get("tilings") if isinstance(data, dict) else None
     for index, level in enumerate(levels if isinstance(levels, list) else []):
         resolution = level.get("resolution") if isinstance(level, dict) else None

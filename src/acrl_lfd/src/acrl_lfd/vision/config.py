@@ -26,13 +26,14 @@ from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 
-from bento_common.validation import Problem, check, read_yaml_mapping
+from acrl_lfd.schemas import list_entries
+from bento_common.validation import FRACTION, NAME, NON_NEGATIVE_INT, Problem, check, read_yaml_mapping
 
 NONE = "none"
 NONE_ID = 0
 
 _PAIR_01 = {"type": "array", "minItems": 2, "maxItems": 2,
-            "items": {"type": "number", "minimum": 0.0, "maximum": 1.0},
+            "items": FRACTION,
             "message": "{value!r} is not a [min, max] pair of fractions in 0-1"}
 
 SCHEMA: dict = {
@@ -48,7 +49,7 @@ SCHEMA: dict = {
                 "required": ["name", "id", "hue", "saturation", "value", "min_fraction"],
                 "additionalProperties": False,
                 "properties": {
-                    "name": {"type": "string", "minLength": 1},
+                    "name": NAME,
                     "id": {"type": "integer", "minimum": 1, "maximum": 255,
                            "message": "id {value!r} is not an integer in 1-255 (0 means none)"},
                     "hue": {"type": "array", "minItems": 2, "maxItems": 2,
@@ -68,24 +69,17 @@ SCHEMA: dict = {
             "additionalProperties": False,
             "properties": {
                 "downscale": {"type": "integer", "minimum": 1, "maximum": 64},
-                "skip": {"type": "integer", "minimum": 0},
+                "skip": NON_NEGATIVE_INT,
             },
         },
     },
 }
 
 
-def _objects(data: Any) -> Iterator[tuple]:
-    objects = data.get("objects") if isinstance(data, dict) else None
-    for index, entry in enumerate(objects if isinstance(objects, list) else []):
-        if isinstance(entry, dict):
-            yield index, entry
-
-
 def _unique(data: Any) -> Iterator[Problem]:
     for key in ("name", "id"):
         seen: dict = {}
-        for index, entry in _objects(data):
+        for index, entry in list_entries(data, "objects"):
             value = entry.get(key)
             if isinstance(value, (str, int)) and value in seen:
                 yield Problem(("objects", index, key),
@@ -94,13 +88,13 @@ def _unique(data: Any) -> Iterator[Problem]:
 
 
 def _not_none(data: Any) -> Iterator[Problem]:
-    for index, entry in _objects(data):
+    for index, entry in list_entries(data, "objects"):
         if entry.get("name") == NONE:
             yield Problem(("objects", index, "name"), f"{NONE!r} is the name of seeing no object")
 
 
 def _ordered(data: Any) -> Iterator[Problem]:
-    for index, entry in _objects(data):
+    for index, entry in list_entries(data, "objects"):
         for key in ("saturation", "value"):
             pair = entry.get(key)
             if isinstance(pair, list) and len(pair) == 2 and all(isinstance(v, (int, float)) for v in pair) \
