@@ -21,7 +21,7 @@ from acrl_lfd.config import load_config, package_config_path
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 from acrl_lfd.training.plant import JointPlant
 from bento_common.validation import ConfigError
-from bento_controller.mapping.emg_mapping import DEFAULT_TAU
+from bento_teleop.mapping.emg_mapping import DEFAULT_TAU
 
 
 def test_emg_features_smooth_with_the_thesis_tau_and_difference_the_muscles():

@@ -20,7 +20,7 @@ from acrl_lfd.config import load_config
 from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.tiles import TileCoder
-from bento_controller.mapping.emg_mapping import DEFAULT_TAU
+from bento_teleop.mapping.emg_mapping import DEFAULT_TAU
 
 JOINTS = ["wrist_rotation", "wrist_flexion", "hand"]
 BAGS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "tests", "bags")

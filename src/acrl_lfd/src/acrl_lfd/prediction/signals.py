@@ -14,7 +14,7 @@ from typing import Sequence
 import numpy as np
 
 from acrl_lfd.prediction.config import HordeSpec
-from bento_controller.mapping.emg_mapping import ExponentialMav
+from bento_teleop.mapping.emg_mapping import ExponentialMav
 
 
 class SignalBoard:
