@@ -108,8 +108,11 @@ def _problems_of(error: Any) -> Iterator[Problem]:
         return
     if kind == "additionalProperties" and isinstance(value, Mapping):
         known = set(error.schema.get("properties", {}))
+        renamed = error.schema.get("renamed", {})
         for key in value:
-            if key not in known:
+            if key in renamed:
+                yield Problem((*path, key), f"unknown key: it is called {renamed[key]!r} now")
+            elif key not in known:
                 yield Problem((*path, key), "unknown key")
         return
     if own:
@@ -226,7 +229,13 @@ LISTEN_PORT = {"type": "integer", "minimum": 0, "maximum": 65535,
                "message": "{value!r} is not a TCP port number (0-65535, 0 = any free port)"}
 
 
-def section(properties: dict, optional: tuple = ()) -> dict:
-    """A mapping that holds exactly ``properties`` (all required but ``optional``)."""
-    return {"type": "object", "additionalProperties": False, "properties": properties,
-            "required": [k for k in properties if k not in optional]}
+def section(properties: dict, optional: tuple = (), renamed: Mapping[str, str] | None = None) -> dict:
+    """A mapping that holds exactly ``properties`` (all required but ``optional``).
+
+    ``renamed`` maps a key's earlier name to its name now, so a file written before the rename is refused
+    with the new name rather than only "unknown key"."""
+    schema = {"type": "object", "additionalProperties": False, "properties": properties,
+              "required": [k for k in properties if k not in optional]}
+    if renamed:
+        schema["renamed"] = dict(renamed)
+    return schema

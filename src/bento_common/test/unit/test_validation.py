@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import pytest
 
-from bento_common.validation import ConfigError, Problem, check, read_yaml_mapping, validate
+from bento_common.validation import (
+    POSITIVE,
+    ConfigError,
+    Problem,
+    check,
+    read_yaml_mapping,
+    section,
+    validate,
+)
 
 SCHEMA = {
     "type": "object",
@@ -109,3 +117,13 @@ def test_unreadable_and_malformed_files_name_the_file(tmp_path):
     scalar.write_text("42\n")
     with pytest.raises(ConfigError, match="must be a mapping, got int"):
         read_yaml_mapping(str(scalar))
+
+
+def test_a_renamed_key_is_refused_with_its_name_now() -> None:
+    schema = section({"stale_timeout": POSITIVE, "other": POSITIVE}, optional=("stale_timeout",),
+                     renamed={"watchdog_timeout": "stale_timeout"})
+    assert validate({"other": 1, "watchdog_timeout": 0.1, "extra": 2}, schema) == [
+        "watchdog_timeout: unknown key: it is called 'stale_timeout' now",
+        "extra: unknown key",
+    ]
+    assert validate({"other": 1, "stale_timeout": 0.1}, schema) == []

@@ -54,3 +54,15 @@ def test_unreadable_presets_and_arms_are_reported(tmp_path, capsys) -> None:
     assert "cannot read it" in capsys.readouterr().err
     assert main(["--arm", str(tmp_path / "absent_arm.yaml"), GLOVE]) == EXIT_BAD_CONFIG
     assert "invalid arm configuration" in capsys.readouterr().err
+
+
+def test_a_preset_with_the_stale_input_setting_under_its_earlier_name_is_told_the_name_now(tmp_path,
+                                                                                          capsys) -> None:
+    for shipped in (TRIGNO, GLOVE):
+        with open(shipped) as stream:
+            data = yaml.safe_load(stream)
+        data["watchdog_timeout"] = data.pop("stale_timeout", 0.1)
+        preset = tmp_path / os.path.basename(shipped)
+        preset.write_text(yaml.safe_dump(data))
+        assert main([str(preset)]) == EXIT_BAD_CONFIG
+        assert "watchdog_timeout: unknown key: it is called 'stale_timeout' now" in capsys.readouterr().err

@@ -75,7 +75,7 @@ MAPPING_SCHEMA: dict[str, Any] = section({
     "channels": {"type": "array", "minItems": 1, "message": "at least one EMG channel is needed",
                  "items": _CHANNEL},
     "groups": {"type": "array", "items": _GROUP},
-}, optional=("rate", "stale_timeout", "filter", "source"))
+}, optional=("rate", "stale_timeout", "filter", "source"), renamed={"watchdog_timeout": "stale_timeout"})
 
 
 def channel_names(value: Any) -> list[str]:

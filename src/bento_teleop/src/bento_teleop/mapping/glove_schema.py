@@ -41,7 +41,7 @@ GLOVE_SCHEMA: dict[str, Any] = section({
     "stale_timeout": STALE_TIMEOUT,
     "channels": {"type": "array", "minItems": 1, "message": "at least one glove channel is needed",
                  "items": _CHANNEL},
-}, optional=("glove_topic", "rate", "stale_timeout"))
+}, optional=("glove_topic", "rate", "stale_timeout"), renamed={"watchdog_timeout": "stale_timeout"})
 
 
 def _channel_rules(data: Any) -> Iterator[Problem]:
