@@ -64,7 +64,7 @@ def test_optional_preset_keys_can_be_swept_on_a_preset_without_them():
 
 
 def test_the_documented_subset_tilings_spec_makes_valid_coders_that_all_see_the_joint_angle():
-    """docs/sweeps/subset_tilings.yaml is run as it is (results_history.md): every entry must stay a valid preset."""
+    """docs/sweeps/subset_tilings.yaml is run as it is (results_history.md): each entry is a valid preset."""
     path = Path(__file__).resolve().parents[4] / "docs" / "sweeps" / "subset_tilings.yaml"
     spec = read_spec(str(path), {"train": ["a.bag"]})
     cells = settings(spec)
