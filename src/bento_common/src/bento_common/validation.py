@@ -125,35 +125,36 @@ _TYPE_NAMES = {"integer": "an integer", "number": "a number", "string": "a strin
                "boolean": "true or false", "array": "a list", "object": "a mapping", "null": "null"}
 
 
+def _type_wording(expected: Any, value: Any) -> str:
+    names = [expected] if isinstance(expected, str) else list(expected)
+    return f"must be {' or '.join(_TYPE_NAMES.get(n, n) for n in names)}, got {value!r}"
+
+
+def _length_wording(expected: Any, value: Any) -> str:
+    return "must not be empty" if expected == 1 else f"must be at least {expected} characters long"
+
+
+# A validator's wording from its expected value and the value found; a kind not here keeps jsonschema's.
+_WORDINGS: dict[str, Callable[[Any, Any], str]] = {
+    "type": _type_wording,
+    "enum": lambda expected, value: f"{value!r} is not one of {', '.join(repr(e) for e in expected)}",
+    "const": lambda expected, value: f"must be {expected!r}, got {value!r}",
+    "minimum": lambda expected, value: f"must be at least {expected}, got {value!r}",
+    "maximum": lambda expected, value: f"must be at most {expected}, got {value!r}",
+    "exclusiveMinimum": lambda expected, value: f"must be above {expected}, got {value!r}",
+    "exclusiveMaximum": lambda expected, value: f"must be below {expected}, got {value!r}",
+    "multipleOf": lambda expected, value: f"must be a multiple of {expected}, got {value!r}",
+    "minItems": lambda expected, value: f"must have at least {expected} entries, got {len(value)}",
+    "maxItems": lambda expected, value: f"must have at most {expected} entries, got {len(value)}",
+    "minLength": _length_wording,
+    "pattern": lambda expected, value: f"{value!r} does not match {expected!r}",
+    "uniqueItems": lambda expected, value: "must not repeat an entry",
+}
+
+
 def _wording(kind: str, expected: Any, value: Any) -> str | None:
-    if kind == "type":
-        names = [expected] if isinstance(expected, str) else list(expected)
-        return f"must be {' or '.join(_TYPE_NAMES.get(n, n) for n in names)}, got {value!r}"
-    if kind == "enum":
-        return f"{value!r} is not one of {', '.join(repr(e) for e in expected)}"
-    if kind == "const":
-        return f"must be {expected!r}, got {value!r}"
-    if kind == "minimum":
-        return f"must be at least {expected}, got {value!r}"
-    if kind == "maximum":
-        return f"must be at most {expected}, got {value!r}"
-    if kind == "exclusiveMinimum":
-        return f"must be above {expected}, got {value!r}"
-    if kind == "exclusiveMaximum":
-        return f"must be below {expected}, got {value!r}"
-    if kind == "multipleOf":
-        return f"must be a multiple of {expected}, got {value!r}"
-    if kind == "minItems":
-        return f"must have at least {expected} entries, got {len(value)}"
-    if kind == "maxItems":
-        return f"must have at most {expected} entries, got {len(value)}"
-    if kind == "minLength":
-        return "must not be empty" if expected == 1 else f"must be at least {expected} characters long"
-    if kind == "pattern":
-        return f"{value!r} does not match {expected!r}"
-    if kind == "uniqueItems":
-        return "must not repeat an entry"
-    return None
+    word = _WORDINGS.get(kind)
+    return word(expected, value) if word is not None else None
 
 
 def _non_finite(data: Any, path: Path) -> Iterator[Problem]:

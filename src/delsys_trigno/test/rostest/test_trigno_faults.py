@@ -13,18 +13,16 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from diagnostic_msgs.msg import DiagnosticArray
 
 from bento_common.waiting import wait_for
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trigno_test_support import record, trigno_status, trigno_statuses
+from trigno_test_support import attach, trigno_status, trigno_statuses
 
 from delsys_trigno.client.settings import StreamerConfig
 from delsys_trigno.emulator.sim_signal import COUNTER_EMG_STEP, COUNTER_MODULUS
-from delsys_trigno.msg import EmgBatch
 from delsys_trigno.protocol import FRAME_INTERVAL
-from delsys_trigno.srv import InjectFault, Query
+from delsys_trigno.srv import InjectFault
 
 STEP = COUNTER_EMG_STEP  # V per count of the emulator's counter signal
 MODULUS = COUNTER_MODULUS
@@ -40,13 +38,7 @@ class TestTrignoFaults(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("test_trigno_faults")
-        cls.emg = record("/trigno/emg", EmgBatch)
-        cls.diagnostics = record("/diagnostics", DiagnosticArray)
-        rospy.wait_for_service("/trigno/query", timeout=60.0)
-        rospy.wait_for_service("/trigno_sim/inject_fault", timeout=60.0)
-        cls.query = rospy.ServiceProxy("/trigno/query", Query)
-        cls.fault = rospy.ServiceProxy("/trigno_sim/inject_fault", InjectFault)
-        wait_for(lambda: len(cls.emg.items()) >= 20, "EMG batches", 60.0)
+        cls.emg, cls.diagnostics, cls.query, cls.fault = attach("/trigno_sim/inject_fault", InjectFault, 20)
 
     def status(self):
         """Diagnostics published after this call, so that counts are never stale."""

@@ -10,17 +10,16 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from diagnostic_msgs.msg import DiagnosticArray
 
 from bento_common.waiting import wait_for
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trigno_test_support import record, trigno_status
+from trigno_test_support import attach, record, trigno_status
 
 from delsys_trigno.client.settings import StreamerConfig
-from delsys_trigno.msg import Activation, AuxBatch, EmgBatch, Roll
+from delsys_trigno.msg import Activation, AuxBatch, Roll
 from delsys_trigno.protocol import FRAME_INTERVAL as FRAME
-from delsys_trigno.srv import Query, SetActivation
+from delsys_trigno.srv import SetActivation
 
 SHIPPED = StreamerConfig()  # the node runs with config/trigno.yaml, whose values these are
 MAX_SLEW, CATCH_UP_SLEW = SHIPPED.max_slew, SHIPPED.catch_up_slew  # the stamp filter's bounds [s/s]
@@ -31,15 +30,10 @@ class TestTrignoNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("test_trigno_node")
-        cls.emg = record("/trigno/emg", EmgBatch)
         cls.acc = record("/trigno/acc", AuxBatch)
         cls.imu = record("/trigno/imu", AuxBatch)
-        cls.diagnostics = record("/diagnostics", DiagnosticArray)
-        rospy.wait_for_service("/trigno/query", timeout=60.0)
-        rospy.wait_for_service("/trigno_sim/set_activation", timeout=60.0)
-        cls.query = rospy.ServiceProxy("/trigno/query", Query)
-        cls.set_activation = rospy.ServiceProxy("/trigno_sim/set_activation", SetActivation)
-        wait_for(lambda: len(cls.emg.items()) >= 150, "150 EMG batches", 60.0)
+        cls.emg, cls.diagnostics, cls.query, cls.set_activation = attach(
+            "/trigno_sim/set_activation", SetActivation, 150)
 
     def test_emg_batches(self) -> None:
         msgs = self.emg.items()

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 
-from bento_common.waiting import Inbox
+from bento_common.waiting import Inbox, wait_for
+from delsys_trigno.msg import EmgBatch
+from delsys_trigno.srv import Query
 
 
 def record(topic: str, msg_type) -> Inbox:
@@ -12,6 +15,21 @@ def record(topic: str, msg_type) -> Inbox:
     inbox = Inbox()
     inbox.subscriber = rospy.Subscriber(topic, msg_type, inbox, queue_size=1000)
     return inbox
+
+
+def attach(sim_service: str, sim_type, batches: int) -> tuple:
+    """Records /trigno/emg and /diagnostics, then waits until the node and the emulator serve and
+    `batches` EMG batches came, so that a test starts on a streaming node.
+
+    Returns (emg inbox, diagnostics inbox, the node's ~query proxy, the emulator service's proxy)."""
+    emg = record("/trigno/emg", EmgBatch)
+    diagnostics = record("/diagnostics", DiagnosticArray)
+    rospy.wait_for_service("/trigno/query", timeout=60.0)
+    rospy.wait_for_service(sim_service, timeout=60.0)
+    query = rospy.ServiceProxy("/trigno/query", Query)
+    sim = rospy.ServiceProxy(sim_service, sim_type)
+    wait_for(lambda: len(emg.items()) >= batches, f"{batches} EMG batches", 60.0)
+    return emg, diagnostics, query, sim
 
 
 def _values(status) -> tuple:

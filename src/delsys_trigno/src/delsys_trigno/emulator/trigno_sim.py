@@ -81,12 +81,9 @@ class TrignoSim(CommandGrammar, FrameStreaming):
         self.signal = make_signal(signal, EMG_SAMPLES_PER_FRAME / frame_interval, signal_config, signal_path)
         self._rng = np.random.default_rng(seed)
         self.ports: dict[str, int] = {}
-        self.backwards_compatibility = True
-        self.upsample = True
-        self.little_endian = True
-        self.trigger_start = False
-        self.trigger_stop_armed = False
-        self.streaming = False
+        # The base station as it powers on: its settings on, no trigger armed, not streaming.
+        self.backwards_compatibility = self.upsample = self.little_endian = True
+        self.trigger_start = self.trigger_stop_armed = self.streaming = False
         # The acquisition clock runs from the first START on, whether or not anyone is connected:
         # frame f is acquired at clock_start + (f + 1) x frame_interval, and a session starts on a frame.
         self.clock_start: float | None = None  # time.time() of sample 0 of frame 0
