@@ -7,15 +7,7 @@ import numpy as np
 from delsys_trigno.emulator.codec import CommandFramer, encode_reply, encode_samples, encode_stopped
 
 
-def feed_pieces(framer, data: bytes, cuts) -> list:
-    out = []
-    bounds = [0, *sorted(cuts), len(data)]
-    for a, b in zip(bounds, bounds[1:]):
-        out += framer.feed(data[a:b])
-    return out
-
-
-def test_server_side_packets_may_hold_several_commands() -> None:
+def test_server_side_packets_may_hold_several_commands(feed_pieces) -> None:
     data = b"SENSOR 1 PAIRED?\r\nSENSOR 1 MODE?\r\n\r\nSTART\r\n\r\n"
     expected = ["SENSOR 1 PAIRED?", "SENSOR 1 MODE?", "START"]
     for cut in range(len(data) + 1):
