@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping
+from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -42,34 +42,33 @@ def emg_columns(sensors: Iterable[int]) -> ColumnSet:
     return ColumnSet(np.array([n - 1 for n in ids], dtype=np.intp), ids, ["emg"] * len(ids), ["V"] * len(ids))
 
 
-def acc_columns(sensors: Iterable[int]) -> ColumnSet:
+def _channel_columns(stream: str, sensors: Iterable[int], channels: Callable[[int], Sequence]) -> ColumnSet:
+    """Sensor n's channels k stand in slots per x (n - 1) + k of a frame of `stream`."""
     out = ColumnSet()
     cols = []
-    per = STREAMS["acc"].values_per_sensor
+    per = STREAMS[stream].values_per_sensor
     for n in sensors:
-        for k, (name, unit) in enumerate(ACC_CHANNELS):
+        for k, (name, unit) in enumerate(channels(n)):
             cols.append(per * (n - 1) + k)
             out.sensor_ids.append(n)
             out.names.append(name)
             out.units.append(unit)
     out.columns = np.array(cols, dtype=np.intp)
     return out
+
+
+def acc_columns(sensors: Iterable[int]) -> ColumnSet:
+    return _channel_columns("acc", sensors, lambda n: ACC_CHANNELS)
 
 
 def imu_columns(sensors: Iterable[int], modes: Mapping[int, int | None]) -> ColumnSet:
     """IMU-mode sensors give acc/gyro/mag (9 slots), orientation-mode ones a quaternion (first 4 slots)."""
-    out = ColumnSet()
-    cols = []
-    per = STREAMS["im_aux"].values_per_sensor
-    for n in sensors:
+
+    def channels(n: int) -> Sequence:
         mode = modes.get(n)
-        for k, (name, unit) in enumerate(im_aux_layout(mode) if mode is not None else ()):
-            cols.append(per * (n - 1) + k)
-            out.sensor_ids.append(n)
-            out.names.append(name)
-            out.units.append(unit)
-    out.columns = np.array(cols, dtype=np.intp)
-    return out
+        return im_aux_layout(mode) if mode is not None else ()
+
+    return _channel_columns("im_aux", sensors, channels)
 
 
 def session_columns(
