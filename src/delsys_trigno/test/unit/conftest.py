@@ -1,10 +1,12 @@
-"""Fixtures shared by the framing tests of the client's and the emulator's codecs."""
+"""Fixtures shared by the client's and the emulator's tests: cut byte streams, refused preset files."""
 
 from __future__ import annotations
 
 from typing import Callable, Iterable
 
 import pytest
+
+from bento_common.validation import ConfigError
 
 
 def _feed_pieces(framer, data: bytes, cuts: Iterable[int]) -> list:
@@ -19,3 +21,17 @@ def _feed_pieces(framer, data: bytes, cuts: Iterable[int]) -> list:
 def feed_pieces() -> Callable[..., list]:
     """What a framer makes of `data` when it arrives cut at `cuts`: a byte stream may be cut anywhere."""
     return _feed_pieces
+
+
+@pytest.fixture
+def preset_problems(tmp_path) -> Callable[..., tuple]:
+    """A preset file `name` holding `text`, and the message of the ConfigError that `read` refuses it with."""
+
+    def problems(name: str, text: str, read: Callable[[str], object]) -> tuple:
+        path = tmp_path / name
+        path.write_text(text)
+        with pytest.raises(ConfigError) as raised:
+            read(str(path))
+        return path, str(raised.value)
+
+    return problems

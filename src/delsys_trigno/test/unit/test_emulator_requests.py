@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import re
-
 import pytest
 
 from bento_common.validation import ConfigError
@@ -117,10 +115,8 @@ def test_every_problem_is_named_in_the_order_of_the_parameters() -> None:
     ]
 
 
-def test_a_wrong_preset_file_is_named(tmp_path) -> None:
-    path = tmp_path / "sim.yaml"
-    path.write_text("start_delay: -0.5\nsignal: noise\n")
-    with pytest.raises(ConfigError, match=re.escape(f"invalid trigno_sim preset {path}:")) as raised:
-        read_file(str(path))
-    assert "start_delay: must be at least 0, got -0.5" in str(raised.value)
-    assert "signal: 'noise' is not one of 'synthetic', 'counter', 'file'" in str(raised.value)
+def test_a_wrong_preset_file_is_named(preset_problems) -> None:
+    path, message = preset_problems("sim.yaml", "start_delay: -0.5\nsignal: noise\n", read_file)
+    assert f"invalid trigno_sim preset {path}:" in message
+    assert "start_delay: must be at least 0, got -0.5" in message
+    assert "signal: 'noise' is not one of 'synthetic', 'counter', 'file'" in message

@@ -88,19 +88,15 @@ def test_every_problem_is_listed_in_order_with_where_it_came_from() -> None:
     ]
 
 
-def test_a_wrong_preset_file_is_named(tmp_path) -> None:
-    path = tmp_path / "lab.yaml"
-    path.write_text("host: tcu\nlatency: -1\ncatch_up_slew: fast\n")
-    with pytest.raises(ConfigError) as raised:
-        read_file(str(path))
-    assert str(raised.value).splitlines() == [
+def test_a_wrong_preset_file_is_named(preset_problems) -> None:
+    path, message = preset_problems("lab.yaml", "host: tcu\nlatency: -1\ncatch_up_slew: fast\n", read_file)
+    assert message.splitlines() == [
         f"invalid trigno preset {path}:",
         "  latency: must be at least 0, got -1",
         "  catch_up_slew: must be a number, got 'fast'",
     ]
-    path.write_text("host: [\n")
-    with pytest.raises(ConfigError, match="(?s)" + re.escape(str(path)) + ".*not valid YAML"):
-        read_file(str(path))
+    path, message = preset_problems("lab.yaml", "host: [\n", read_file)
+    assert re.search("(?s)" + re.escape(str(path)) + ".*not valid YAML", message)
 
 
 def test_sensor_choice() -> None:
