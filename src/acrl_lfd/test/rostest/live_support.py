@@ -31,6 +31,13 @@ def scratch(prefix: str) -> str:
     return tempfile.mkdtemp(prefix=prefix)
 
 
+def begin(node: str, policy: str) -> tuple:
+    """Starts the test's node on the test's master; returns the fixture policy the launch starts from and
+    a scratch folder for what the test writes."""
+    rospy.init_node(node)
+    return fixture(policy), scratch(node + "_")
+
+
 def roslaunch(launch_file: str, **args: object) -> Child:
     """``roslaunch acrl_lfd <file> args...`` on the test's master, as a user runs it; ``stop()`` sends SIGINT
     like Ctrl-C, ``output()`` is what it printed."""

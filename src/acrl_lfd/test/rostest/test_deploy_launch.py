@@ -22,11 +22,11 @@ from live_support import (
     ELBOW,
     JOINTS,
     Arm,
+    begin,
     fixture,
     predicted_error,
     predicted_from_steps,
     roslaunch,
-    scratch,
     sim_link,
     step_rate,
     tracking_error,
@@ -43,9 +43,7 @@ STILL = 0.005  # [rad]: a joint under zero velocity moves less than this (encode
 class TestDeployLaunch(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("test_deploy_launch")
-        out = scratch("deploy_policy_")
-        cls.policy = fixture("demo_policy.npz")
+        cls.policy, out = begin("test_deploy_launch", "demo_policy.npz")
         trained = Policy.load(cls.policy)
         metadata = dict(trained.metadata)
         metadata["normalization"] = dict(metadata["normalization"], emg_differential=[-0.001, 0.001])

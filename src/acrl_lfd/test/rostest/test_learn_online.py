@@ -14,7 +14,7 @@ import rospy
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from live_support import JOINTS, Arm, fixture, roslaunch, scratch, sim_link, step_rate
+from live_support import JOINTS, Arm, begin, fixture, roslaunch, sim_link, step_rate
 
 from acrl_lfd.agent.policy import Policy
 from acrl_lfd.msg import EmgFeatures
@@ -29,9 +29,7 @@ SKIP = 50  # updates at the start of each pass left out of the comparison (the f
 class TestLearnOnline(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("test_learn_online")
-        out = scratch("learn_online_")
-        cls.start_policy = fixture("demo_policy_early.npz")
+        cls.start_policy, out = begin("test_learn_online", "demo_policy_early.npz")
         cls.saved = os.path.join(out, "online.npz")
         arm = Arm()
         cls.features = Inbox()
