@@ -208,3 +208,13 @@ def wait_for_stop_signal(poll: float = 0.5) -> int:
     finally:
         restore(previous)
     return received[0]
+
+
+def serve_until_stop_signal(banner: str, stop: Callable[[], None]) -> None:
+    """An emulator's command line once its emulator runs: say where it serves (a launcher or a reader waits
+    for that line), serve until Ctrl-C or a launcher's stop, then `stop` it whatever happened."""
+    try:
+        print(banner, flush=True)
+        wait_for_stop_signal()
+    finally:
+        stop()

@@ -18,6 +18,7 @@ from bento_common.launcher import (
     on_signals,
     raise_stop_requested,
     restore,
+    serve_until_stop_signal,
     tail,
     wait_for_stop_signal,
 )
@@ -85,6 +86,14 @@ def test_a_command_line_waits_for_a_stop_signal_and_gives_its_handlers_back():
     timer.start()
     assert wait_for_stop_signal(poll=0.05) == signal.SIGTERM
     assert signal.getsignal(signal.SIGINT) == before
+
+
+def test_an_emulator_serves_until_a_stop_signal_and_is_stopped_after_its_banner(capsys):
+    stopped = []
+    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    serve_until_stop_signal("sim listening on 1234", lambda: stopped.append(capsys.readouterr().out))
+    assert stopped == ["sim listening on 1234\n"]
 
 
 def test_the_master_environment_points_at_its_own_port_and_log_directory(tmp_path):

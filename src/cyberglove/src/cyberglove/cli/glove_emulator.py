@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bento_common.launcher import wait_for_stop_signal
+from bento_common.launcher import serve_until_stop_signal
 from cyberglove.emulator.glove_sim import HAND_SOURCES, GloveSim, hand_from
 from cyberglove.joints import joint_names
 
@@ -25,12 +25,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     sim = GloveSim(args.sensors, hand_from(args.source, joint_names(args.sensors), args.file), link=args.link)
     sim.start()
-    print(f"glove_sim: {args.sensors}-sensor glove on {sim.port}" + (f" ({args.link})" if args.link else ""),
-          flush=True)
-    try:
-        wait_for_stop_signal()
-    finally:
-        sim.close()
+    link = f" ({args.link})" if args.link else ""
+    serve_until_stop_signal(f"glove_sim: {args.sensors}-sensor glove on {sim.port}{link}", sim.close)
     return 0
 
 

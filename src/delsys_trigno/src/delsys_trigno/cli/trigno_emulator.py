@@ -14,7 +14,7 @@ import argparse
 import sys
 from typing import Sequence
 
-from bento_common.launcher import wait_for_stop_signal
+from bento_common.launcher import serve_until_stop_signal
 from delsys_trigno.emulator.sensors import sensors_from_config
 from delsys_trigno.emulator.settings import DEFAULTS
 from delsys_trigno.emulator.trigno_sim import TrignoSim
@@ -74,12 +74,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     sim.start_delay = args.start_delay
     sim.split_writes(args.split_writes)
     sim.start()
-    print("trigno_sim listening on " + ", ".join(f"{name} {port}" for name, port in sim.ports.items()))
-    sys.stdout.flush()
-    try:
-        wait_for_stop_signal()
-    finally:
-        sim.stop()
+    listening = ", ".join(f"{name} {port}" for name, port in sim.ports.items())
+    serve_until_stop_signal(f"trigno_sim listening on {listening}", sim.stop)
     return 0
 
 

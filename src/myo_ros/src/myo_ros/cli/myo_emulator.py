@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from bento_common.launcher import wait_for_stop_signal
+from bento_common.launcher import serve_until_stop_signal
 from myo_ros.emulator.dongle_sim import DongleSim
 from myo_ros.emulator.myo_model import MyoModel
 from myo_ros.emulator.signals import make_source
@@ -39,10 +39,9 @@ def main(argv: list[str] | None = None) -> int:
         if os.path.lexists(args.link):
             os.remove(args.link)
         os.symlink(sim.device, args.link)
-    with sim:
-        print(f"myo_sim: BLED112 with a Myo {args.address} on {sim.device}"
-              + (f" (link {args.link})" if args.link else ""), flush=True)
-        wait_for_stop_signal()
+    sim.start()
+    link = f" (link {args.link})" if args.link else ""
+    serve_until_stop_signal(f"myo_sim: BLED112 with a Myo {args.address} on {sim.device}{link}", sim.stop)
     if args.link and os.path.islink(args.link):
         os.remove(args.link)
     return 0
