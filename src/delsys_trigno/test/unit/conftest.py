@@ -23,6 +23,18 @@ def feed_pieces() -> Callable[..., list]:
     return _feed_pieces
 
 
+def _refusal(call: Callable[..., object], *args: object) -> str:
+    with pytest.raises(ConfigError) as raised:
+        call(*args)
+    return str(raised.value)
+
+
+@pytest.fixture
+def refusal() -> Callable[..., str]:
+    """The message of the ConfigError that `call(*args)` refuses with: one refusal names every problem."""
+    return _refusal
+
+
 @pytest.fixture
 def preset_problems(tmp_path) -> Callable[..., tuple]:
     """A preset file `name` holding `text`, and the message of the ConfigError that `read` refuses it with."""
@@ -30,8 +42,6 @@ def preset_problems(tmp_path) -> Callable[..., tuple]:
     def problems(name: str, text: str, read: Callable[[str], object]) -> tuple:
         path = tmp_path / name
         path.write_text(text)
-        with pytest.raises(ConfigError) as raised:
-            read(str(path))
-        return path, str(raised.value)
+        return path, _refusal(read, str(path))
 
     return problems

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-from bento_common.validation import ConfigError
 from delsys_trigno.config import preset_path
 from delsys_trigno.emulator import control, faults
 from delsys_trigno.emulator.settings import DEFAULTS, read_file, settings_from_params, sim_from_settings
@@ -91,16 +90,14 @@ def test_parameters_left_out_take_the_preset_value() -> None:
     assert values["sensors"] == DEFAULTS["sensors"]
 
 
-def test_every_problem_is_named_in_the_order_of_the_parameters() -> None:
+def test_every_problem_is_named_in_the_order_of_the_parameters(refusal) -> None:
     params = {
         "command_port": -1,
         "sensors": [{"sensor": 1, "mode": 41}, {"sensor": 1, "type": "Q"}],
         "signal": "file",
         "synthetic": {"band_hz": [450.0, 20.0], "activation": {1: 1.5, 20: 0.5}, "rest_rmss": 1e-6},
     }
-    with pytest.raises(ConfigError) as raised:
-        settings_from_params(params, "/trigno_sim")
-    lines = str(raised.value).splitlines()
+    lines = refusal(settings_from_params, params, "/trigno_sim").splitlines()
     assert lines[0] == "invalid trigno_sim parameters /trigno_sim:"
     assert lines[1:] == [
         "  ~command_port: -1 is not a TCP port number (0-65535, 0 = any free port)",

@@ -77,10 +77,8 @@ def test_wrong_parameters_are_named(params: dict, message: str) -> None:
         from_params(params, "/trigno")
 
 
-def test_every_problem_is_listed_in_order_with_where_it_came_from() -> None:
-    with pytest.raises(ConfigError) as raised:
-        from_params({"host": "", "acc": "yes", "realign_after": 0}, "/trigno")
-    assert str(raised.value).splitlines() == [
+def test_every_problem_is_listed_in_order_with_where_it_came_from(refusal) -> None:
+    assert refusal(from_params, {"host": "", "acc": "yes", "realign_after": 0}, "/trigno").splitlines() == [
         "invalid trigno parameters /trigno:",
         "  ~host: must not be empty",
         "  ~acc: must be true or false, got 'yes'",
