@@ -17,7 +17,6 @@ import re
 import signal
 import socket
 import subprocess
-import threading
 import time
 from typing import Callable, Sequence
 
@@ -189,22 +188,22 @@ def raise_stop_requested(signum: int, _frame: object) -> None:
     raise StopRequest(signal.Signals(signum).name)
 
 
-def wait_for_stop_signal(poll: float = 0.5) -> int:
+def wait_for_stop_signal(poll: float = 0.1) -> int:
     """Block until SIGINT or SIGTERM arrives (a command line's Ctrl-C, a launcher's stop); return it.
 
+    The handler only records the signal: taking a lock inside a signal handler (``Event.set``) can
+    deadlock against the main thread holding it, so the wait polls the record every ``poll`` s instead.
     The previous handlers are back on return, so the caller's clean-up runs as if no signal came.
     """
-    done = threading.Event()
     received: list = []
 
     def handler(signum: int, _frame: object) -> None:
         received.append(signum)
-        done.set()
 
     previous = on_signals(handler)
     try:
-        while not done.wait(poll):
-            pass
+        while not received:
+            time.sleep(poll)
     finally:
         restore(previous)
     return received[0]
