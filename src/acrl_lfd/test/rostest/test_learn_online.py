@@ -67,9 +67,14 @@ class TestLearnOnline(unittest.TestCase):
         np.testing.assert_allclose(values[:, 0] - values[:, 1], values[:, 2], rtol=1e-9, atol=1e-15)
         self.assertTrue((values[:, :2] >= 0).all() and ((normalized >= 0) & (normalized <= 1)).all())
         self.assertGreater(np.ptp(normalized[:, 2]), 0.2)  # the session's contractions, not a constant
-        # the state the learners stepped from holds the same normalized differential
-        states = {round(m.state[0], 9) for m in self.steps[JOINTS[0]]}
-        self.assertGreater(len(states & {round(v, 9) for v in normalized[:, 2]}), SECONDS * 25)
+        # the state every learner update stepped from holds a published normalized differential. Strong
+        # contractions clip it at 0 or 1 for a while, and two updates between the same EMG batches see one
+        # value, so how many distinct values the updates saw depends on timing: the check is per update.
+        published = {round(v, 9) for v in normalized[:, 2]}
+        states = [round(m.state[0], 9) for m in self.steps[JOINTS[0]]]
+        seen = sum(state in published for state in states)
+        self.assertGreaterEqual(seen, 0.95 * len(states), f"{seen} of {len(states)} updates")
+        self.assertGreater(len(set(states)), SECONDS * 10)  # it follows the contractions, not one value
 
     def test_the_error_falls_from_the_first_pass_to_the_second(self) -> None:
         per_pass = int(SECONDS * 25)
