@@ -20,10 +20,12 @@ from acrl_lfd.agent.policy import Policy
 from acrl_lfd.msg import EmgFeatures
 from bento_common.waiting import Inbox, wait_for
 
-SECONDS = 15.0  # of demo_train.bag, played twice
+SECONDS = 60.0  # of demo_train.bag, played twice
 SKIP = 50  # updates at the start of each pass left out of the comparison (the first pass's start-up)
 # The learners start from demo_policy_early.npz, 1.5 simulated minutes into learning, where (offline, four
-# seeds) the error still falls by 10-20 % per half minute: half a minute online must show the same.
+# seeds) the error still falls by 10-20 % per half minute: a minute online must show the same. Passes of
+# 15 s were too short: the second pass's error was 0.95 of the first's with a spread of 0.08, so one run
+# in eight failed under load; passes of 60 s halve it.
 
 
 class TestLearnOnline(unittest.TestCase):
