@@ -10,10 +10,13 @@
        or the joint states go stale (stale_timeout) or on rosservice call /acrl_policy/enable false; a policy
        file that does not match the configuration stops acrl_policy before it sends anything. -->
   <arg name="policy" doc="the policy file (train's policy_runNN.npz, or learn.launch mode:=online's)"/>
+  <arg name="_policy" value="$(eval arg('policy') if arg('policy')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('policy'))"/>
   <arg name="learning" default="false" doc="keep learning (ACRL on): needs /lfd/targets"/>
   <arg name="action" default="mean" doc="mean | sample: the action a frozen policy takes"/>
   <arg name="save_to" default="" doc="with learning: where the policy is saved (periodically, at shutdown)"/>
+  <arg name="_save_to" value="$(eval arg('save_to') if arg('save_to')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('save_to'))"/>
   <arg name="config" default="" doc="YAML merged over acrl_lfd's config/lfd.yaml"/>
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
   <arg name="enabled" default="true" doc="start enabled (false: zero velocity until ~enable true)"/>
   <arg name="stale_timeout" default="" doc="an input silent this long [s] stops the learned joints (default: acrl_policy's, 0.3)"/>
   <arg name="limit_margin" default="0.02" doc="no velocity toward a joint limit closer than this [rad]"/>
@@ -25,6 +28,7 @@
   <arg name="host" default="127.0.0.1" doc="Trigno Control Utility host (without sim and bag)"/>
   <arg name="emg_config" default="$(find bento_teleop)/config/bento_trigno.yaml" doc="the elbow's EMG mapping"/>
   <arg name="bag" default="" doc="play this session's EMG and targets instead of the Trigno's"/>
+  <arg name="_bag" value="$(eval arg('bag') if arg('bag')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('bag'))"/>
   <arg name="start" default="0" doc="with bag: start this many seconds into it"/>
   <arg name="duration" default="0" doc="with bag: play only this many seconds (0: all)"/>
 
@@ -50,14 +54,14 @@
   </include>
   <!-- waits for acrl_policy (the only subscriber of /lfd/targets) before it plays -->
   <node if="$(eval bool(bag))" pkg="rosbag" type="play" name="session_player" output="screen"
-        args="--quiet --wait-for-subscribers $(arg play_options) --topics /trigno/emg /lfd/targets --bags=$(arg bag)"/>
+        args="--quiet --wait-for-subscribers $(arg play_options) --topics /trigno/emg /lfd/targets --bags=$(arg _bag)"/>
 
   <node pkg="acrl_lfd" type="acrl_policy" name="acrl_policy" output="screen" clear_params="true">
-    <param name="policy" value="$(arg policy)"/>
+    <param name="policy" value="$(arg _policy)"/>
     <param name="learning" value="$(arg learning)"/>
     <param name="action" value="$(arg action)"/>
-    <param name="save_to" value="$(arg save_to)"/>
-    <param name="config" value="$(arg config)"/>
+    <param name="save_to" value="$(arg _save_to)"/>
+    <param name="config" value="$(arg _config)"/>
     <param name="arm_config" value="$(arg arm_config)"/>
     <param name="enabled" value="$(arg enabled)"/>
     <param if="$(eval bool(arg('stale_timeout')))" name="stale_timeout" type="double" value="$(arg stale_timeout)"/>

@@ -22,9 +22,11 @@
          output       screen | log -->
   <arg name="policy"/>
   <arg name="bag"/>
+  <arg name="_bag" value="$(eval arg('bag') if arg('bag')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('bag'))"/>
   <arg name="duration" default="60"/>
   <arg name="seed" default="-1"/>
   <arg name="subject_config" default=""/>
+  <arg name="_subject_config" value="$(eval arg('subject_config') if arg('subject_config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('subject_config'))"/>
   <arg name="sim_link" default="$(env HOME)/.ros/ttyBENTO_SIM"/>
   <arg name="free_ports" default="true"/>
   <arg name="output" default="screen"/>
@@ -41,13 +43,13 @@
 
   <node pkg="acrl_lfd" type="live_subject" name="live_subject" output="$(arg output)" clear_params="true">
     <param name="emg" value="trigno"/>
-    <param name="config" value="$(arg subject_config)"/>
+    <param name="config" value="$(arg _subject_config)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="emg_config" value="$(find bento_teleop)/config/bento_trigno.yaml"/>
   </node>
 
   <node pkg="acrl_lfd" type="record_bag" name="record_trial" output="$(arg output)" required="true"
-        args="$(arg bag) --size 1024 --duration $(arg duration) --wait-for /acrl/hand/step
+        args="$(arg _bag) --size 1024 --duration $(arg duration) --wait-for /acrl/hand/step
               /trigno/emg /bento/joint_states /live_subject/intent /acrl/wrist_rotation/step
               /acrl/wrist_flexion/step /acrl/hand/step /bento/joint_command /bento_trigno/processed
               /diagnostics"/>

@@ -12,10 +12,14 @@
        the bag ends (the launch then stops). -->
   <arg name="mode" default="offline" doc="offline | online"/>
   <arg name="bag" doc="the demonstration bag (record_demonstration.launch, or synthesize_demonstration)"/>
+  <arg name="_bag" value="$(eval arg('bag') if arg('bag')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('bag'))"/>
   <arg name="out" default="$(env HOME)/.ros/lfd/learn" doc="output directory (offline: train's files)"/>
+  <arg name="_out" value="$(eval arg('out') if arg('out')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('out'))"/>
   <arg name="config" default="" doc="YAML merged over acrl_lfd's config/lfd.yaml"/>
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
   <!-- offline -->
   <arg name="test_bag" default="" doc="offline: held-out bag to score on"/>
+  <arg name="_test_bag" value="$(eval arg('test_bag') if arg('test_bag')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('test_bag'))"/>
   <arg name="preset" default="study1" doc="learning preset in config/learning.yaml"/>
   <arg name="minutes" default="45" doc="offline: simulated training time per run"/>
   <arg name="runs" default="10" doc="offline: independent runs"/>
@@ -26,7 +30,9 @@
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml" doc="online: the arm configuration"/>
   <arg name="elbow" default="true" doc="online: the replayed EMG drives the elbow (bento_trigno)"/>
   <arg name="policy" default="" doc="online: continue learning this policy file (empty: fresh learners of preset)"/>
-  <arg name="save_to" default="$(arg out)/policy_online.npz" doc="online: where the policy is saved"/>
+  <arg name="_policy" value="$(eval arg('policy') if arg('policy')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('policy'))"/>
+  <arg name="save_to" default="$(arg _out)/policy_online.npz" doc="online: where the policy is saved"/>
+  <arg name="_save_to" value="$(eval arg('save_to') if arg('save_to')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('save_to'))"/>
   <arg name="save_period" default="60" doc="online: seconds between saves"/>
   <arg name="start" default="0" doc="online: start this many seconds into the bag"/>
   <arg name="duration" default="0" doc="online: play only this many seconds of the bag (0: all)"/>
@@ -34,14 +40,14 @@
   <arg name="seed" default="0" doc="online: seed of the learners' action noise"/>
 
   <!-- the optional command-line parts (an eval must be a whole attribute) -->
-  <arg name="train_options" value="$(eval ('--test ' + test_bag if test_bag else '')
-       + (' --workers ' + str(workers) if int(workers) else '') + (' --config ' + config if config else ''))"/>
+  <arg name="train_options" value="$(eval ('--test ' + _test_bag if _test_bag else '')
+       + (' --workers ' + str(workers) if int(workers) else '') + (' --config ' + _config if _config else ''))"/>
   <arg name="play_options" value="$(eval '-s ' + str(start) + (' -u ' + str(duration) if float(duration) > 0 else '')
        + (' --loop' if loop else ''))"/>
 
   <group if="$(eval mode == 'offline')">
     <node pkg="acrl_lfd" type="train" name="train" output="screen" required="true"
-          args="$(arg bag) --out $(arg out) --preset $(arg preset) --minutes $(arg minutes) --runs $(arg runs) $(arg train_options)"/>
+          args="$(arg _bag) --out $(arg _out) --preset $(arg preset) --minutes $(arg minutes) --runs $(arg runs) $(arg train_options)"/>
   </group>
 
   <group if="$(eval mode == 'online')">
@@ -53,16 +59,16 @@
     <include if="$(arg elbow)" file="$(find bento_teleop)/launch/bento_trigno.launch"/>
     <node pkg="acrl_lfd" type="acrl_policy" name="acrl_policy" output="screen" clear_params="true">
       <param name="learning" value="true"/>
-      <param name="policy" value="$(arg policy)"/>
+      <param name="policy" value="$(arg _policy)"/>
       <param name="preset" value="$(arg preset)"/>
-      <param name="config" value="$(arg config)"/>
+      <param name="config" value="$(arg _config)"/>
       <param name="arm_config" value="$(arg arm_config)"/>
-      <param name="save_to" value="$(arg save_to)"/>
+      <param name="save_to" value="$(arg _save_to)"/>
       <param name="save_period" value="$(arg save_period)"/>
       <param name="seed" value="$(arg seed)"/>
     </node>
     <!-- waits for the learner (the only subscriber of /lfd/targets) before it plays; its end ends the run -->
     <node pkg="rosbag" type="play" name="demonstration_player" required="true" output="screen"
-          args="--quiet --wait-for-subscribers $(arg play_options) --topics /trigno/emg /lfd/targets --bags=$(arg bag)"/>
+          args="--quiet --wait-for-subscribers $(arg play_options) --topics /trigno/emg /lfd/targets --bags=$(arg _bag)"/>
   </group>
 </launch>

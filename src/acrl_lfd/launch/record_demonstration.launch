@@ -39,9 +39,11 @@
   <arg name="env_loader" default="$(find acrl_lfd)/env_loader.sh"/>
   <arg name="output" default="screen"/>
   <arg name="bag" default="~/.ros/lfd/demonstration"/>
+  <arg name="_bag" value="$(eval arg('bag') if arg('bag')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('bag'))"/>
   <arg name="split_size" default="64"/>
   <arg name="duration" default=""/>
   <arg name="lfd_config" default=""/>
+  <arg name="_lfd_config" value="$(eval arg('lfd_config') if arg('lfd_config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('lfd_config'))"/>
   <arg name="stop_with_recording" default="true" doc="the launch ends when the recording does (duration)"/>
   <arg name="start_on" default="$(eval '/live_subject/intent' if arg('sim') and arg('subject') else '')"/>
 
@@ -55,14 +57,14 @@
         required="true" clear_params="true">
     <rosparam command="load" file="$(find acrl_lfd)/config/demonstration_mapping.yaml"/>
     <param name="arm_config" value="$(arg arm_config)"/>
-    <param name="config" value="$(arg lfd_config)"/>
+    <param name="config" value="$(arg _lfd_config)"/>
   </node>
 
   <!-- The record phase's topics (lfd.yaml's topics, and what explains them). split: each chunk is a
        closed, indexed bag once the next begins; check_demonstration and train read the chunks together. -->
   <node pkg="acrl_lfd" type="record_bag" name="record_demonstration" output="$(arg output)"
         required="$(arg stop_with_recording)"
-        args="$(arg bag) --size $(arg split_size) --duration '$(arg duration)' --wait-for '$(arg start_on)'
+        args="$(arg _bag) --size $(arg split_size) --duration '$(arg duration)' --wait-for '$(arg start_on)'
               /trigno/emg /trigno/imu /cyberglove/calibrated/joint_states /bento/joint_states /lfd/targets
               /bento/joint_command /bento_trigno/processed /myo_emg /diagnostics /live_subject/intent"/>
 </launch>

@@ -5,6 +5,7 @@
   <arg name="sim" default="false"/>
   <arg name="image" default="/camera/image_raw" doc="sensor_msgs/Image topic of the camera"/>
   <arg name="config" default="$(find acrl_lfd)/config/vision.yaml" doc="objects and their HSV ranges"/>
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
   <arg name="downscale" default="2" doc="shrink frames this many times before counting"/>
   <arg name="skip" default="0" doc="frames dropped between two processed ones"/>
   <arg name="encoding" default="rgb8" doc="camera_sim's encoding: rgb8, bgr8 or mono8"/>
@@ -20,7 +21,7 @@
   </node>
   <node pkg="acrl_lfd" type="vision_features" name="vision_features" output="screen">
     <remap from="image" to="$(arg image)"/>
-    <param name="config" value="$(arg config)"/>
+    <param name="config" value="$(arg _config)"/>
     <param name="downscale" value="$(arg downscale)"/>
     <param name="skip" value="$(arg skip)"/>
   </node>

@@ -17,19 +17,21 @@
        publishes the states at 50 Hz (docs/bento_controller.md). -->
   <arg name="sim_loop_rate" default="100" doc="sim:=true: bus cycles/s against the emulator, unless loop_rate is set"/>
   <arg name="output" default="screen"/>
+  <!-- A relative config:= is the user's, from the folder roslaunch was started in (the nodes run in ~/.ros). -->
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
 
   <!-- clear_params: what an earlier launch on the same roscore left in a node's namespace (a key
        since removed from the YAML, a typo since fixed) must not stay in force. Both nodes read the
        YAML itself, whole, so ~reload_config after editing the file replaces the configuration. -->
   <node if="$(arg sim)" pkg="bento_controller" type="dynamixel_sim" name="dynamixel_sim" output="$(arg output)"
         clear_params="true">
-    <param name="config" value="$(arg config)"/>
+    <param name="config" value="$(arg _config)"/>
     <param name="link" value="$(arg sim_link)"/>
   </node>
 
   <node pkg="bento_controller" type="bento_controller" name="bento_controller" output="$(arg output)" required="true"
         clear_params="true">
-    <param name="config_file" value="$(arg config)"/>
+    <param name="config_file" value="$(arg _config)"/>
     <param if="$(arg sim)" name="port" value="$(arg sim_link)"/>
     <param unless="$(arg sim)" name="port" value="$(arg port)"/>
     <param name="connect_timeout" value="$(arg connect_timeout)"/>

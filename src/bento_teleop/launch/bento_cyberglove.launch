@@ -6,7 +6,9 @@
                                                                           dynamixel_sim -> bento_controller) -->
   <arg name="config" default="$(find bento_teleop)/config/bento_cyberglove.yaml"
        doc="mapping preset YAML: channels (glove joints, scale, offset, limits, max_rate), rate, stale_timeout"/>
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml" doc="arm configuration (joint limits)"/>
+  <arg name="_arm_config" value="$(eval arg('arm_config') if arg('arm_config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('arm_config'))"/>
   <arg name="sim" default="false" doc="also start the emulated glove path and the emulated arm"/>
   <arg name="glove_port" default="5050" doc="sim: the glove server's port (0 with glove_port_file: a free one)"/>
   <arg name="glove_port_file" default="" doc="sim: where the glove server writes its port"/>
@@ -24,13 +26,13 @@
     </include>
     <include file="$(find bento_controller)/launch/bento_arm.launch">
       <arg name="sim" value="true"/>
-      <arg name="config" value="$(arg arm_config)"/>
+      <arg name="config" value="$(arg _arm_config)"/>
       <arg name="sim_link" value="$(arg sim_link)"/>
     </include>
   </group>
 
   <node pkg="bento_teleop" type="bento_cyberglove" name="bento_cyberglove" output="screen" clear_params="true">
-    <param name="config_file" value="$(arg config)"/>
-    <param name="arm_config" value="$(arg arm_config)"/>
+    <param name="config_file" value="$(arg _config)"/>
+    <param name="arm_config" value="$(arg _arm_config)"/>
   </node>
 </launch>

@@ -5,7 +5,9 @@
        roslaunch bento_teleop bento_trigno.launch config:=$HOME/tuned.yaml -->
   <arg name="config" default="$(find bento_teleop)/config/bento_trigno.yaml"
        doc="mapping preset YAML: channels (gain/threshold/max), groups, rate, stale_timeout"/>
+  <arg name="_config" value="$(eval arg('config') if arg('config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('config'))"/>
   <arg name="save_file" default="" doc="where ~save_config writes the tuned mapping (empty: the config file)"/>
+  <arg name="_save_file" value="$(eval arg('save_file') if arg('save_file')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('save_file'))"/>
   <arg name="sim" default="false" doc="also start the Trigno base-station emulator and the trigno driver"/>
 
   <include if="$(arg sim)" file="$(find delsys_trigno)/launch/trigno.launch">
@@ -16,7 +18,7 @@
        dynamic_reconfigure values) must not outlive it: the preset file is the truth at start-up. -->
   <node pkg="bento_teleop" type="bento_trigno" name="bento_trigno" output="screen" required="false"
         clear_params="true">
-    <param name="config_file" value="$(arg config)"/>
-    <param name="save_file" value="$(arg save_file)"/>
+    <param name="config_file" value="$(arg _config)"/>
+    <param name="save_file" value="$(arg _save_file)"/>
   </node>
 </launch>

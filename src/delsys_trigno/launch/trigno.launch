@@ -12,6 +12,7 @@
   <arg name="sim_config" default="$(find delsys_trigno)/config/trigno_sim.yaml" doc="emulator preset"/>
   <arg name="signal" default="synthetic" doc="emulator signal: synthetic, counter or file"/>
   <arg name="signal_file" default="" doc="emulator signal file (.npz or .csv) for signal:=file"/>
+  <arg name="_signal_file" value="$(eval arg('signal_file') if arg('signal_file')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('signal_file'))"/>
   <arg name="ports_param" default="" doc="take the ports from this parameter (trigno_sim's ~bound_ports)"/>
   <arg name="output" default="screen"/>
 
@@ -24,7 +25,7 @@
     <param name="im_emg_port" value="$(arg im_emg_port)"/>
     <param name="im_aux_port" value="$(arg im_aux_port)"/>
     <param name="signal" value="$(arg signal)"/>
-    <param name="signal_file" value="$(arg signal_file)"/>
+    <param name="signal_file" value="$(arg _signal_file)"/>
   </node>
 
   <node pkg="delsys_trigno" type="trigno" name="trigno" output="$(arg output)" required="true" clear_params="true">

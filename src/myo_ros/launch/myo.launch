@@ -12,13 +12,14 @@
   <arg name="sim_config" default="$(find myo_ros)/config/myo_sim.yaml" doc="emulator preset"/>
   <arg name="signal" default="synthetic" doc="emulator signal: synthetic, file or counter"/>
   <arg name="signal_file" default="" doc="emulator EMG file for signal:=file"/>
+  <arg name="_signal_file" value="$(eval arg('signal_file') if arg('signal_file')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('signal_file'))"/>
   <arg name="sim_address" default="FA:3A:9A:16:C4:12" doc="the emulated armband's address"/>
   <arg name="output" default="screen"/>
 
   <node if="$(arg sim)" pkg="myo_ros" type="myo_sim" name="myo_sim" output="$(arg output)" clear_params="true">
     <rosparam command="load" file="$(arg sim_config)"/>
     <param name="signal" value="$(arg signal)"/>
-    <param name="signal_file" value="$(arg signal_file)"/>
+    <param name="signal_file" value="$(arg _signal_file)"/>
     <param name="address" value="$(arg sim_address)"/>
   </node>
 

@@ -44,6 +44,7 @@
   <arg name="arm_config" default="$(find bento_controller)/config/bento_arm.yaml"/>
   <arg name="emg_config" default=""/>
   <arg name="subject_config" default=""/>
+  <arg name="_subject_config" value="$(eval arg('subject_config') if arg('subject_config')[:1] in ('', '/', '~') else optenv('PWD', '.') + '/' + arg('subject_config'))"/>
   <arg name="seed" default="-1" doc="-1: the seed of subject.yaml"/>
   <arg name="free_ports" default="false"/>
   <arg name="sim_host" default="127.0.0.1"/>
@@ -116,7 +117,7 @@
   <node if="$(eval sim and subject)" pkg="acrl_lfd" type="live_subject" name="live_subject"
         output="$(arg output)" clear_params="true">
     <param name="emg" value="$(arg emg)"/>
-    <param name="config" value="$(arg subject_config)"/>
+    <param name="config" value="$(arg _subject_config)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="emg_config" value="$(arg _emg_config)"/>
   </node>

@@ -122,3 +122,25 @@ def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path
         second = launch(good, tmp_path / "second.out")
         assert interrupt_once_up(second, str(tmp_path / "second.out"), "hold") == 0
         assert "comm_timout" not in read_text(str(tmp_path / "second.out"))
+
+
+def test_a_relative_config_is_read_from_the_folder_roslaunch_runs_in(tmp_path):
+    """`config:=my_arm.yaml` in the file's folder: the driver (which runs in ROS_HOME) reads that file."""
+    needs_package("bento_controller")
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with open(shipped) as stream:
+        data = yaml.safe_load(stream)
+    data["bus"]["shutdown"] = "torque_off"  # only this file says so: the log proves which file was read
+    folder = tmp_path / "user"
+    folder.mkdir()
+    (folder / "my_arm.yaml").write_text(yaml.safe_dump(data))
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOME=str(tmp_path), PWD=str(folder))
+    output = str(tmp_path / "roslaunch.out")
+    with open(output, "w") as out:
+        proc = subprocess.Popen(
+            ["roslaunch", "-p", str(port), "bento_controller", "bento_arm.launch", "sim:=true",
+             "config:=my_arm.yaml", f"sim_link:={tmp_path / 'ttyBENTO'}"],
+            stdout=out, stderr=subprocess.STDOUT, env=env, cwd=str(folder))
+    assert interrupt_once_up(proc, output, "torque_off") == 0
+    assert "cannot read it" not in read_text(output)

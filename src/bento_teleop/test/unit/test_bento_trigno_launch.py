@@ -23,8 +23,9 @@ def test_bento_trigno_alone_and_with_the_emulated_base_station():
     assert params["/bento_trigno/save_file"] == ""
     nodes, params = load("bento_trigno.launch", "sim:=true", "config:=tuned.yaml", "save_file:=out.yaml")
     assert nodes == ["bento_trigno", "trigno", "trigno_sim"]
-    assert params["/bento_trigno/config_file"] == "tuned.yaml"
-    assert params["/bento_trigno/save_file"] == "out.yaml"
+    folder = os.environ.get("PWD", ".")  # a relative path is the user's, from where roslaunch runs
+    assert params["/bento_trigno/config_file"] == folder + "/tuned.yaml"
+    assert params["/bento_trigno/save_file"] == folder + "/out.yaml"
 
 
 def test_emg_control_brings_up_the_chain():
