@@ -6,9 +6,10 @@ from dataclasses import dataclass
 from typing import Sequence
 
 #: Glove conditions, as the bridge's status records carry them (docs/cyberglove.md).
-GLOVE_OK, SAMPLE_ERROR, UNPLUGGED, NO_GLOVE = 0, 1, 2, 3
+GLOVE_OK, SAMPLE_ERROR, UNPLUGGED, NO_GLOVE, BAD_CALIBRATION = 0, 1, 2, 3, 4
 CONDITION_NAMES = {GLOVE_OK: "ok", SAMPLE_ERROR: "sample error", UNPLUGGED: "glove unplugged",
-                   NO_GLOVE: "no glove (port missing or silent)"}
+                   NO_GLOVE: "no glove (port missing or silent)",
+                   BAD_CALIBRATION: "the calibration does not fit the glove"}
 
 
 @dataclass(frozen=True)

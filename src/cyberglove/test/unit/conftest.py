@@ -1,11 +1,14 @@
-"""Shared fixtures: a bridge server on a free loopback port, fed samples by the test."""
+"""Shared fixtures: a bridge server on a free loopback port, fed samples by the test, and the whole
+cyberglove_server reading glove_sim on a pseudo-terminal."""
 
 from __future__ import annotations
 
+import os
 import socket
 import time
 
 import pytest
+import yaml
 
 from bento_common.waiting import wait_for
 from cyberglove.bridge import protocol
@@ -115,3 +118,37 @@ def fed_server():
     yield make
     for s in servers:
         s.server.stop()
+
+
+CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
+SIM_CALIBRATION = os.path.join(CONFIG, "calibration", "glove_sim.cal")
+
+
+@pytest.fixture()
+def served_glove_with(tmp_path):
+    """``make(hand, **settings)``: glove_sim holding ``hand`` on a pty, read by a GloveServer on a free
+    loopback port; returns (glove, server, port). ``settings`` override cyberglove_server's defaults."""
+    from cyberglove.bridge.glove_server import GloveServer
+    from cyberglove.cli.cyberglove_server import DEFAULTS
+    from cyberglove.emulator.glove_sim import GloveSim
+
+    with open(os.path.join(CONFIG, "glove_sim.yaml")) as stream:
+        ranges = yaml.safe_load(stream)["sensor_ranges"]
+    running = []
+
+    def make(hand, **settings):
+        glove = GloveSim(18, hand, ranges, link=str(tmp_path / f"glove{len(running)}"))
+        glove.start()
+        port_file = str(tmp_path / f"port{len(running)}")
+        options = dict(DEFAULTS, glove=glove.link, calibration=SIM_CALIBRATION, host="127.0.0.1", port=0,
+                       port_file=port_file)
+        server = GloveServer(dict(options, **settings))
+        running.append((glove, server))
+        server.start()  # writes the port file before it returns
+        with open(port_file) as stream:
+            return glove, server, int(stream.read())
+
+    yield make
+    for glove, server in running:
+        server.stop()
+        glove.close()

@@ -8,22 +8,16 @@ end layouts, little-endian throughout. Nothing of the package's bridge codec is 
 from __future__ import annotations
 
 import json
-import os
 import socket
 import struct
 import zlib
 
 import pytest
-import yaml
 
 from bento_common.waiting import wait_for
-from cyberglove.bridge.glove_server import GloveServer
-from cyberglove.cli.cyberglove_server import DEFAULTS
-from cyberglove.emulator.glove_sim import GloveSim
 from cyberglove.emulator.hand import HeldHand
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
-CONFIG = os.path.join(os.path.dirname(__file__), "..", "..", "config")
 HELD = {"G_WristPitch": 0.3, "G_IndexMPJ": 1.0}
 
 
@@ -59,29 +53,18 @@ def read_records(sock: socket.socket, until_type: int, limit: int = 10000) -> li
 
 
 @pytest.fixture()
-def served_glove(tmp_path):
-    with open(os.path.join(CONFIG, "glove_sim.yaml")) as stream:
-        ranges = yaml.safe_load(stream)["sensor_ranges"]
+def served_glove(served_glove_with):
     # The held posture is there from the glove's first sample, so no sample can predate it.
     held = [HELD.get(name, 0.0) for name in GLOVE_18_JOINT_NAMES]
-    glove = GloveSim(18, HeldHand(GLOVE_18_JOINT_NAMES, held), ranges, link=str(tmp_path / "glove"))
-    glove.start()
-    calibration = os.path.join(CONFIG, "calibration", "glove_sim.cal")
-    settings = dict(DEFAULTS, glove=glove.link, calibration=calibration,
-                    host="127.0.0.1", port=0, port_file=str(tmp_path / "port"))
-    server = GloveServer(settings)
-    server.start()
+    glove, server, port = served_glove_with(HeldHand(GLOVE_18_JOINT_NAMES, held))
     wait_for(lambda: server.feed.counts["samples"] > 0, "the server reading the glove")
-    port = int((tmp_path / "port").read_text())
-    yield glove, port
-    server.stop()
-    glove.close()
+    return glove, port
 
 
 def test_a_client_from_the_documentation_alone(served_glove) -> None:
     _glove, port = served_glove
     sock = socket.create_connection(("127.0.0.1", port), timeout=10)
-    sock.sendall(b"connect 0.5\n")
+    sock.sendall(b"connect 1\n")
     line = b""
     while not line.endswith(b"\n"):
         line += sock.recv(1)
@@ -96,7 +79,8 @@ def test_a_client_from_the_documentation_alone(served_glove) -> None:
     kind, payload = records[0]
     assert kind == 3 and payload[4] == 0 and payload[5:].decode("utf-8")
     samples = [payload for kind, payload in records if kind == 1]
-    assert 2 <= len(samples) <= 16  # 0.5 s at 25 Hz: never more, and fewer only on a starved machine
+    # The example's count: the first at once, then one per 1/rate s: rate·D + 1, or rate·D.
+    assert info["duration"] == 1.0 and len(samples) in (25, 26), len(samples)
     for payload in samples:
         _seq, _index, _glove_time, _flags, n = struct.unpack_from("<IIdBB", payload)
         assert n == 18 and len(payload) == 18 + 8 * n

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import socket
+import time
 
 import pytest
 
@@ -197,3 +198,21 @@ def test_settings_are_checked() -> None:
     with pytest.raises(ValueError, match="port"):
         ServerSettings(port=70000)
     assert json.loads(json.dumps(ServerSettings().allow)) == []
+
+
+def test_a_client_sending_only_invalid_lines_is_closed_after_the_idle_timeout(fed_server) -> None:
+    """Garbage is not activity: a line every 0.1 s must not keep a connection past idle_timeout."""
+    fed = fed_server(idle_timeout=0.5)
+    babbler = fed.reader()
+    sent = 0
+    while fed.server.stats["closed_idle"] == 0:
+        try:
+            babbler.sock.sendall(b"hello\n")
+            assert babbler.line().startswith(b"ERR ")
+        except (ConnectionError, OSError):
+            break  # closed between a reply and the next line
+        sent += 1
+        assert sent < 100, "ten seconds of invalid lines and the connection is still open"
+        time.sleep(0.1)  # the pace of the lines, not a wait for a result
+    assert babbler.closed()
+    assert fed.server.stats["closed_idle"] == 1

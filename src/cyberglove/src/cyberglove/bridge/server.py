@@ -4,8 +4,8 @@ One thread runs a selector over the listening socket and every client; the glove
 in from its own thread through ``publish`` and a wake-up socket, so a sample goes out as soon as it
 is read. Clients never block each other: sockets are non-blocking, each client's unsent records wait
 in its own bounded queue (a full queue drops new samples for that client, which sees the gap in the
-sequence numbers), and a client that stays silent before ``connect``, sends an over-long line or
-accepts nothing for ``stall_timeout`` is closed on its own.
+sequence numbers), and a client that sends no valid command before ``connect`` (invalid lines do not
+count), sends an over-long line or accepts nothing for ``stall_timeout`` is closed on its own.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from cyberglove.bridge import protocol
-from cyberglove.sample import CONDITION_NAMES, NO_GLOVE, GloveSample
+from cyberglove.sample import BAD_CALIBRATION, CONDITION_NAMES, NO_GLOVE, GloveSample
 
 log = logging.getLogger("cyberglove_server")
 
@@ -34,7 +34,7 @@ class ServerSettings:
     rate: float = 25.0  # records per second sent to each client [Hz]
     allow: tuple[str, ...] = ()  # client addresses or networks allowed; empty allows everyone
     max_clients: int = 8
-    idle_timeout: float = 30.0  # [s] a connection that sends no complete command line for this long is closed
+    idle_timeout: float = 30.0  # [s] a connection that sends no valid command for this long is closed
     stall_timeout: float = 10.0  # [s] a client that accepts no bytes for this long while data waits is closed
     max_queued: int = 200  # records waiting for one client before new samples are dropped for it
     heartbeat: float = 1.0  # [s] a streaming client gets a status record after this long without a record
@@ -240,7 +240,6 @@ class BridgeServer:
                 break
             line = bytes(client.inbox[:end + 1])
             del client.inbox[:end + 1]
-            client.last_line = self._clock()
             if len(line) > protocol.MAX_LINE:
                 self._too_long(client)
                 return
@@ -266,6 +265,7 @@ class BridgeServer:
             if not client.streaming:  # a streaming connection carries records only
                 self._send(client, protocol.err_line(str(error)))
             return
+        client.last_line = self._clock()  # only a valid command is activity: garbage cannot hold a slot
         if verb == "stop":
             if client.streaming:
                 self._end(client, protocol.END_STOPPED)
@@ -280,7 +280,11 @@ class BridgeServer:
         info = dict(self._describe())
         self._slack = 0.5 / float(info.get("glove_rate") or 500.0)
         if not info.get("sensors"):
-            self._send(client, protocol.err_line(f"no glove yet ({self.condition[1]}); try again"))
+            condition, text = self.condition
+            if condition == BAD_CALIBRATION:
+                self._send(client, protocol.err_line(f"{CONDITION_NAMES[condition]}: {text}"))
+            else:
+                self._send(client, protocol.err_line(f"no glove yet ({text}); try again"))
             return
         info.update(protocol=protocol.PROTOCOL_NAME, version=protocol.VERSION, rate=self.settings.rate,
                     duration=seconds, units={"raw": "normalized 0-1", "angles": "rad", "glove_time": "s"})

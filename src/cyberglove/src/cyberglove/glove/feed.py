@@ -17,7 +17,7 @@ from cyberglove.calibration import Calibration, CalibrationError, JointCalibrati
 from cyberglove.glove.protocol import GloveUnpluggedError, NoReplyError, ProtocolError, SampleError
 from cyberglove.glove.reader import GloveInfo, GloveReader, ReaderSettings
 from cyberglove.joints import joint_names
-from cyberglove.sample import GLOVE_OK, NO_GLOVE, SAMPLE_ERROR, UNPLUGGED, GloveSample
+from cyberglove.sample import BAD_CALIBRATION, GLOVE_OK, NO_GLOVE, SAMPLE_ERROR, UNPLUGGED, GloveSample
 
 SampleCallback = Callable[[GloveSample], None]
 ConditionCallback = Callable[[int, str], None]
@@ -68,8 +68,9 @@ class GloveFeed:
                 self._report(UNPLUGGED, str(error))
             except ProtocolError as error:  # a reply at set-up that is no reply of a glove
                 self._report(NO_GLOVE, f"{self.settings.port}: {error}")
-            except CalibrationError as error:
-                self._report(NO_GLOVE, str(error))
+            except CalibrationError as error:  # a glove is there: its joints are what the file lacks
+                problems = "; ".join(error.problems)
+                self._report(BAD_CALIBRATION, f"calibration {self.calibration.id}: {problems}")
             finally:
                 reader.close()
             if self._stop.wait(delay):
@@ -78,8 +79,10 @@ class GloveFeed:
             delay = min(delay * 2.0, self.retry_max)
 
     def _bind(self, info: GloveInfo) -> JointCalibration:
-        self.names = joint_names(info.sensors)
-        return self.calibration.for_joints(self.names)
+        names = joint_names(info.sensors)
+        bound = self.calibration.for_joints(names)
+        self.names = names  # only a glove the calibration fits is described to clients
+        return bound
 
     def _read(self, reader: GloveReader, calibration: JointCalibration) -> None:
         while not self._stop.is_set():
