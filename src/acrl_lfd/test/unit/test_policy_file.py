@@ -196,9 +196,21 @@ def test_files_that_are_not_policies_are_refused(tmp_path):
     with open(npy, "wb") as stream:
         np.save(stream, np.zeros(3))
     for path in (junk, truncated, npy, tmp_path / "missing.npz"):
-        with pytest.raises(PolicyError, match="not a readable policy file") as caught:
+        with pytest.raises(PolicyError, match="not a (readable )?policy file") as caught:
             Policy.load(str(path))
         assert str(path) in str(caught.value)
+
+
+def test_random_bytes_and_an_empty_file_are_not_policy_files(tmp_path):
+    noise = tmp_path / "noise.npz"
+    noise.write_bytes(np.random.default_rng(3).integers(0, 256, 4096, dtype=np.uint8).tobytes())
+    empty = tmp_path / "empty.npz"
+    empty.write_bytes(b"")
+    for path, says in ((noise, "not an .npz archive"), (empty, "an empty file")):
+        with pytest.raises(PolicyError, match="not a policy file") as caught:
+            Policy.load(str(path))
+        assert str(path) in str(caught.value) and says in str(caught.value)
+        assert "pickled" not in str(caught.value)
 
 
 def test_a_good_policy_loads_and_the_format_is_current(good):

@@ -301,6 +301,12 @@ def test_saved_weights_load_into_the_same_gvfs_and_predict_the_same(spec, tmp_pa
         fresh.load(str(tmp_path / "weights"))
     with pytest.raises(ValueError, match="cannot read"):
         fresh.load(str(tmp_path / "missing"))
+    for name, content, says in (("noise", bytes(range(256)) * 8, "not an .npz archive"),
+                                ("empty", b"", "an empty file")):
+        (tmp_path / f"{name}.json").write_text((tmp_path / "weights.json").read_text())
+        (tmp_path / f"{name}.npz").write_bytes(content)
+        with pytest.raises(ValueError, match=f"not a GVF weights file: {says}"):
+            fresh.load(str(tmp_path / name))
 
 
 def test_format_1_weights_load_with_their_step_size_renamed(spec, tmp_path):

@@ -37,3 +37,18 @@ def write_text_atomically(path: str, text: str) -> None:
         stream.write(text)
         stream.flush()
         os.fsync(stream.fileno())
+
+
+def not_an_npz_archive(path: str) -> str | None:
+    """Why ``path`` cannot be a NumPy .npz archive from its first bytes (an empty file, other content),
+    or None when it may be one; a file that cannot be opened is left to the reader to report."""
+    try:
+        with open(path, "rb") as stream:
+            head = stream.read(4)
+    except OSError:
+        return None
+    if not head:
+        return "an empty file, not an .npz archive"
+    if head != b"PK\x03\x04":  # every zip archive, so every .npz, begins so
+        return f"not an .npz archive (it begins with {head!r})"
+    return None

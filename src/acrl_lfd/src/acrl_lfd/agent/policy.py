@@ -23,7 +23,7 @@ import numpy as np
 from acrl_lfd.learning.acrl_group import ACRLGroup
 from acrl_lfd.learning.tiles import TileCoder
 from acrl_lfd.schemas import LFD_RULES, LFD_SCHEMA, TILES_SCHEMA
-from bento_common.files import atomic_output
+from bento_common.files import atomic_output, not_an_npz_archive
 from bento_common.validation import (
     FLAG,
     FRACTION,
@@ -193,6 +193,9 @@ class Policy:
 
 
 def _read_arrays(path: str) -> dict[str, np.ndarray]:
+    problem = not_an_npz_archive(path)  # before np.load, which calls other bytes "pickled data"
+    if problem:
+        raise PolicyError(path, f"not a policy file: {problem}")
     try:
         with np.load(path, allow_pickle=False) as data:
             return {key: data[key] for key in data.files}

@@ -20,7 +20,7 @@ from acrl_lfd.learning.presets import load_preset
 from acrl_lfd.learning.td import Horde
 from acrl_lfd.prediction.config import GvfSpec, HordeSpec
 from acrl_lfd.prediction.signals import SignalBoard
-from bento_common.files import atomic_output
+from bento_common.files import atomic_output, not_an_npz_archive
 
 FORMAT = "acrl_lfd.gvf_weights/2"
 #: Format 1 stored the learners' step size (already divided by m) as ``alpha``, the configuration's name
@@ -125,6 +125,9 @@ class PredictionSet:
     def load(self, path: str) -> None:
         """Take the weights saved by :meth:`save` for the same GVFs (same names, signals and coders)."""
         base = path[:-4] if path.endswith(".npz") else (path[:-5] if path.endswith(".json") else path)
+        problem = not_an_npz_archive(base + ".npz")
+        if problem:
+            raise ValueError(f"{base}.npz is not a GVF weights file: {problem}")
         try:
             with open(base + ".json") as f:
                 meta = json.load(f)
