@@ -70,6 +70,8 @@ plant:
 alignment:
   max_gap: 0.5                            # a stream silent longer than this [s] is reported as a gap
   elbow_velocity: joint_states            # joint_states (its velocity field) | differentiate
+  min_duration: 300.0                     # check_demonstration warns below this much learning data [s]
+                                          # (the study records at least 5 minutes); 0: no warning
 
 training:
   preset: study1

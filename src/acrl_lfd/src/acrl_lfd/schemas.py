@@ -80,6 +80,7 @@ LFD_SCHEMA = section({
     "alignment": section({
         "max_gap": POSITIVE,
         "elbow_velocity": {"enum": ["joint_states", "differentiate"]},
+        "min_duration": NON_NEGATIVE,
     }),
     "training": section({
         "preset": NAME,

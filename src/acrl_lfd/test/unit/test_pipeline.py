@@ -146,7 +146,7 @@ def test_a_file_that_is_not_a_policy_is_refused(tmp_path):
     with pytest.raises(PolicyError, match="no metadata"):
         Policy.load(str(path))
     (tmp_path / "junk.npz").write_bytes(b"junk")
-    with pytest.raises(PolicyError, match="not a policy file: not an .npz archive"):
+    with pytest.raises(PolicyError, match=r"not a policy file: not an \.npz archive"):
         Policy.load(str(tmp_path / "junk.npz"))
 
 

@@ -196,7 +196,7 @@ def test_files_that_are_not_policies_are_refused(tmp_path):
     with open(npy, "wb") as stream:
         np.save(stream, np.zeros(3))
     for path in (junk, truncated, npy, tmp_path / "missing.npz"):
-        with pytest.raises(PolicyError, match="not a (readable )?policy file") as caught:
+        with pytest.raises(PolicyError, match=r"not a (readable )?policy file") as caught:
             Policy.load(str(path))
         assert str(path) in str(caught.value)
 

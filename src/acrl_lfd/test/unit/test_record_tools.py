@@ -91,6 +91,20 @@ def test_check_accepts_a_complete_demonstration(whole, lfd, capsys):
 
 
 @pytest.mark.ros
+def test_a_short_demonstration_is_usable_with_a_warning(whole, lfd, tmp_path, capsys):
+    result = check_demonstration([whole], lfd)  # about ten seconds, against the default five minutes
+    assert lfd["alignment"]["min_duration"] == 300.0
+    assert result.usable and len(result.warnings) == 1 and "alignment.min_duration" in result.warnings[0]
+    assert check_main([whole]) == 0  # a warning, not a refusal
+    out = capsys.readouterr().out
+    assert "warning: only" in out and "less than the 300 s" in out
+    enough = tmp_path / "enough.yaml"
+    enough.write_text("alignment:\n  min_duration: 5.0\n")
+    assert check_main([whole, "--config", str(enough)]) == 0
+    assert "warning" not in capsys.readouterr().out
+
+
+@pytest.mark.ros
 def test_check_reports_a_gap_and_refuses_what_train_cannot_use(lfd, tmp_path, whole, capsys):
     import rosbag
 

@@ -60,6 +60,7 @@ class CheckResult:
     usable: bool
     duration: float = 0.0  # [s] of aligned learning data train would use
     problems: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)  # usable, but short of what the study asks
 
     def lines(self) -> list[str]:
         width = max([len(t) for t in self.topics] + [len(t) for t in self.expected] + [5])
@@ -82,6 +83,7 @@ class CheckResult:
             out.extend("  " + line for note in self.notes for line in note.splitlines())
         if self.usable:
             out.append(f"usable by train: yes, {self.duration:.1f} s of aligned learning data")
+            out.extend("  warning: " + w for w in self.warnings)
         else:
             out.append("usable by train: NO")
             out.extend("  " + p for p in self.problems)
@@ -130,4 +132,8 @@ def check_demonstration(paths: Sequence[str], config: Mapping[str, Any]) -> Chec
     result.notes.extend(dataset.notes)
     result.usable = len(dataset) > 0
     result.duration = dataset.duration
+    minimum = float(config["alignment"]["min_duration"])
+    if result.usable and result.duration < minimum:
+        result.warnings.append(f"only {result.duration:.1f} s of learning data, less than the {minimum:g} s "
+                               "of alignment.min_duration (the study records at least 5 minutes)")
     return result
