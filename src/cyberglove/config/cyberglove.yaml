@@ -8,6 +8,8 @@ prefix: /cyberglove       # topics <prefix>/raw/joint_states and <prefix>/calibr
 frame_id: cyberglove
 expected_rate: 25.0       # [Hz] the server's rate; diagnostics warn below 80 % of it
 stale_timeout: 0.5        # [s] no sample for this long makes the stream stale
+sample_error_window: 10.0 # [s] glove sample errors keep the diagnostics at WARN this long after the
+                          # last one, and are logged at most once per this period, with their count
 receive_timeout: 3.0      # [s] silence (no record, no heartbeat) that counts as a lost server
 retry_max: 5.0            # [s] longest wait between reconnection attempts
 diagnostics_period: 1.0   # [s]

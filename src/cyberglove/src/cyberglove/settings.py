@@ -29,6 +29,7 @@ SCHEMA = {
         "diagnostics_period": POSITIVE,
         "expected_rate": POSITIVE,
         "stale_timeout": POSITIVE,
+        "sample_error_window": POSITIVE,
         "receive_timeout": {"type": "number", "exclusiveMinimum": 1},
         "retry_max": POSITIVE,
     },
@@ -63,6 +64,7 @@ class NodeSettings:
     diagnostics_period: float = 1.0
     expected_rate: float = 25.0  # [Hz] below 80 % of this, diagnostics warn
     stale_timeout: float = 0.5  # [s] no sample for this long is stale
+    sample_error_window: float = 10.0  # [s] sample errors warn this long, are logged at most this often
     receive_timeout: float = 3.0
     retry_max: float = 5.0
 

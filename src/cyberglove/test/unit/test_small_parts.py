@@ -11,7 +11,7 @@ from cyberglove.emulator import serial_codec
 from cyberglove.emulator.hand import HeldHand, RecordedHand, SyntheticHand
 from cyberglove.health import StreamHealth
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
-from cyberglove.sample import UNPLUGGED
+from cyberglove.sample import GLOVE_OK, SAMPLE_ERROR, UNPLUGGED
 from cyberglove.settings import node_settings
 
 
@@ -32,22 +32,25 @@ def test_health_rules() -> None:
         health.sample(i * 0.04)
     (status,) = health.statuses(1.0)
     assert status.level == OK and "25.0 Hz" in status.message
-    health.counts = {"sample_errors": 2}
+    health.condition_changed(SAMPLE_ERROR, "e s", 0.9)
+    health.condition_changed(SAMPLE_ERROR, "e s", 0.95)
     (status,) = health.statuses(1.0)
-    assert status.level == WARN and "2 sample errors" in status.message
+    assert status.level == WARN and "2 sample errors in the last 10 s" in status.message
     (status,) = health.statuses(1.0)
-    assert status.level == OK  # only new errors warn
+    assert status.level == WARN  # for the whole error window, not only at the next report
     (status,) = health.statuses(2.0)
     assert status.level == STALE
     health.condition = UNPLUGGED
     (status,) = health.statuses(2.0)
     assert status.level == ERROR and "unplugged" in status.message
+    assert "sample errors" in status.message
+    assert "sample errors" not in health.statuses(11.0)[0].message  # the error window has passed
     slow = StreamHealth("x", "h", 25.0, 0.5)
     slow.connected = True
     for i in range(11):
         slow.sample(i * 0.1)
     assert slow.statuses(1.0)[0].level == WARN
-    slow.counts = {"sample_errors": 1}
+    slow.condition_changed(SAMPLE_ERROR, "e s", 1.0)
     message = slow.statuses(1.0)[0].message
     assert "rate" in message and "1 sample errors" in message  # every reason is named
 
@@ -105,3 +108,29 @@ def test_recorded_hand_from_csv(tmp_path) -> None:
     path.write_text("t,other\n0,0\n")
     with pytest.raises(ValueError, match="'time' column"):
         RecordedHand.from_csv(str(path), GLOVE_18_JOINT_NAMES)
+
+
+def test_a_stream_of_sample_errors_is_named_and_logged_and_warned_without_flipping() -> None:
+    """45 s of a sample error every 0.09 s, each followed by a good sample, as the glove feed reports
+    them: a handful of named log lines, and one WARN that holds until the errors stop."""
+    health = StreamHealth("cyberglove: glove stream", "h:1", 10.0, 0.5, error_window=10.0)
+    health.connected = True
+    lines, levels = [], []
+    assert health.condition_changed(GLOVE_OK, "reading 18 sensors at 100 Hz", 0.0) == (
+        True, "glove ok: reading 18 sensors at 100 Hz")
+    now = 0.0
+    for _ in range(500):
+        now += 0.09
+        for condition, text in ((SAMPLE_ERROR, "the glove reported a sample error (e s)"),
+                                (GLOVE_OK, "reading 18 sensors at 100 Hz")):
+            changed, line = health.condition_changed(condition, text, now)
+            assert not changed  # neither the error nor the good sample after it is a new condition
+            if line:
+                lines.append(line)
+        health.sample(now)
+        levels.append(health.statuses(now)[0].level)
+    assert 4 <= len(lines) <= 6, lines  # the first at once, then one per 10 s of the 45
+    assert all("sample error" in line for line in lines) and "reading 18" not in " ".join(lines)
+    assert "further ones are counted" in lines[0] and lines[1].startswith("glove sample errors: ")
+    flips = sum(1 for a, b in zip(levels, levels[1:]) if a != b)
+    assert flips == 0 and levels[0] == WARN, levels[:5]

@@ -21,7 +21,7 @@ from cyberglove.clock import ClockMapper
 from cyberglove.glove.feed import GloveFeed
 from cyberglove.glove.reader import ReaderSettings
 from cyberglove.health import StreamHealth
-from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, SAMPLE_ERROR
+from cyberglove.sample import CONDITION_NAMES, GLOVE_OK, NO_GLOVE
 from cyberglove.settings import node_settings
 
 
@@ -48,7 +48,8 @@ class CybergloveNode:
                                                  s.status_byte), load_calibration(s.calibration),
                                   self.on_glove_sample, self.on_condition, lambda info: self.on_event(
                                       "session", f"{info.sensors} sensors at {1.0 / info.period:g} Hz"))
-        self.health = StreamHealth("cyberglove: glove stream", hardware, s.expected_rate, s.stale_timeout)
+        self.health = StreamHealth("cyberglove: glove stream", hardware, s.expected_rate, s.stale_timeout,
+                                   error_window=s.sample_error_window)
         rospy.Timer(rospy.Duration(s.diagnostics_period), lambda _: self.publish_diagnostics())
         rospy.on_shutdown(self.shutdown)
         (self.client or self.feed).start()
@@ -84,7 +85,8 @@ class CybergloveNode:
             self.clock.reset()
             rospy.loginfo("cyberglove: %s", text)
         elif kind == "status":
-            self.on_condition(self.client.condition, text)
+            if not self.on_condition(self.client.condition, text):
+                return  # a sample error or no change: the periodic diagnostics carry it
         elif kind == "lost":
             if self.health.connected or self.health.link_text != text:
                 rospy.logwarn("cyberglove: server lost or unreachable: %s (retrying)", text)
@@ -96,17 +98,15 @@ class CybergloveNode:
             rospy.loginfo("cyberglove: %s", text)
         self.publish_diagnostics()
 
-    def on_condition(self, condition: int, text: str) -> None:
-        previous = self.health.condition
-        self.health.condition, self.health.condition_text = condition, text
-        if self.feed is not None:
-            self.health.connected = condition != 3
+    def on_condition(self, condition: int, text: str) -> bool:
+        """Whether the glove's condition changed (a sample error is none)."""
+        changed, line = self.health.condition_changed(condition, text, rospy.get_time())
+        if self.feed is not None and changed:
+            self.health.connected = condition != NO_GLOVE
             self.health.link_text = CONDITION_NAMES.get(condition, "?")
-        if condition == SAMPLE_ERROR:
-            rospy.logdebug("cyberglove: %s", text)
-        elif condition != previous:
-            (rospy.loginfo if condition == GLOVE_OK else rospy.logwarn)(
-                "cyberglove: glove %s: %s", CONDITION_NAMES.get(condition, "?"), text)
+        if line is not None:
+            (rospy.loginfo if condition == GLOVE_OK else rospy.logwarn)("cyberglove: %s", line)
+        return changed
 
     def publish_diagnostics(self) -> None:
         source = self.client or self.feed
