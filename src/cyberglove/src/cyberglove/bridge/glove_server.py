@@ -32,6 +32,7 @@ class GloveServer:
             host=settings["host"], port=int(settings["port"]), rate=float(settings["rate"]),
             allow=tuple(settings["allow"]), max_clients=int(settings["max_clients"]),
             idle_timeout=float(settings["idle_timeout"]), stall_timeout=float(settings["stall_timeout"]),
+            max_queued=int(settings["max_queued"]), send_buffer=int(settings["send_buffer"]),
         ), self.describe)
         self.info: GloveInfo | None = None
         self.feed = GloveFeed(self.reader_settings, self.calibration, self.server.publish, self.on_condition,

@@ -36,7 +36,11 @@ class ServerSettings:
     max_clients: int = 8
     idle_timeout: float = 30.0  # [s] a connection that sends no valid command for this long is closed
     stall_timeout: float = 10.0  # [s] a client that accepts no bytes for this long while data waits is closed
-    max_queued: int = 200  # records waiting for one client before new samples are dropped for it
+    max_queued: int = 25  # records waiting for one client before its new samples are dropped (1 s at 25 Hz)
+    # [bytes] the kernel's send buffer per client (SO_SNDBUF; Linux doubles it). Small, so that what a
+    # reader does not take waits in the bounded queue above, where the stall timer sees it, not in a
+    # send buffer the kernel would grow to megabytes (minutes of records) first.
+    send_buffer: int = 8192
     heartbeat: float = 1.0  # [s] a streaming client gets a status record after this long without a record
 
     def __post_init__(self) -> None:
@@ -48,6 +52,8 @@ class ServerSettings:
             ipaddress.ip_network(entry, strict=False)  # raises ValueError naming a bad entry
         if self.max_clients < 1 or self.max_queued < 1:
             raise ValueError("max_clients and max_queued must be at least 1")
+        if not 1024 <= self.send_buffer <= 4 * 1024 * 1024:
+            raise ValueError(f"send_buffer must be within 1024 B-4 MiB, got {self.send_buffer}")
         if not (self.idle_timeout > 0 and self.stall_timeout > 0 and 0 < self.heartbeat <= 1.0):
             raise ValueError("idle_timeout and stall_timeout must be positive, heartbeat within 0-1 s")
 
@@ -199,6 +205,7 @@ class BridgeServer:
             return
         sock.setblocking(False)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, self.settings.send_buffer)
         now = self._clock()
         client = _Client(sock, address, now, last_line=now, last_progress=now)
         self._clients[sock.fileno()] = client

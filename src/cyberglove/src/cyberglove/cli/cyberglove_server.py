@@ -25,6 +25,7 @@ DEFAULTS: dict[str, Any] = {
     "glove": None, "baud_rate": 115200, "glove_rate": 100.0, "glove_mode": "stream", "status_byte": True,
     "glove_timeout": 0.5, "calibration": None, "host": "0.0.0.0", "port": protocol.DEFAULT_PORT,
     "rate": 25.0, "allow": [], "max_clients": 8, "idle_timeout": 30.0, "stall_timeout": 10.0,
+    "max_queued": 25, "send_buffer": 8192,
     "port_file": None, "log_level": "info",
 }
 
@@ -48,6 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-clients", type=int, help="clients served at once (default 8)")
     p.add_argument("--idle-timeout", type=float, help="[s] close a connection with no command this long")
     p.add_argument("--stall-timeout", type=float, help="[s] close a client that reads nothing this long")
+    p.add_argument("--max-queued", type=int, help="records queued per client before its samples drop (25)")
+    p.add_argument("--send-buffer", type=int, help="[bytes] kernel send buffer per client (default 8192)")
     p.add_argument("--port-file", help="write the bound port to this file once listening")
     p.add_argument("--log-level", choices=("debug", "info", "warning", "error"))
     return p
