@@ -81,7 +81,7 @@ LFD_SCHEMA = section({
         "max_gap": POSITIVE,
         "elbow_velocity": {"enum": ["joint_states", "differentiate"]},
         "min_duration": NON_NEGATIVE,
-    }),
+    }, optional=("min_duration",)),  # policy files written before it carry configurations without it
     "training": section({
         "preset": NAME,
         "duration_minutes": POSITIVE,
