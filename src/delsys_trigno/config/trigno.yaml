@@ -33,8 +33,9 @@ clock_window: 5.0            # window of the arrival-time minimum filter [s]
 max_slew: 0.0005             # how fast the time anchor may move later [s per s of data]
 catch_up_slew: 0.02          # how fast it may move earlier, when data arrives before predicted [s per s]
 latency: 0.0                 # known fixed transport latency subtracted from arrival times [s]
-emg_limit: 0.1               # |EMG| above this [V] cannot be real: the stream is misaligned
-aux_limit: 10000.0           # same for AUX values (g, deg/s, uT)
-realign_after: 2             # consecutive implausible reads before the session is restarted
+emg_range: 0.011             # [V] a Trigno EMG sensor's input range (+-11 mV; +-5.5 mV at RANGE LOW): a read
+                             # with |EMG| beyond it is withheld and counted, never published
+aux_limit: 10000.0           # |AUX| beyond this (g, deg/s, uT) no accelerometer, gyroscope or magnetometer reads
+realign_after: 2             # consecutive misaligned reads (NaN, absurdly tiny values) before the session restarts
 resume_after_stopped: true   # restart streaming when the TCU reports STOPPED
 diagnostics_period: 1.0      # [s]

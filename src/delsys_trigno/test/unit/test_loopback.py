@@ -351,3 +351,19 @@ def test_a_read_is_timed_after_every_frame_it_takes() -> None:
     clock = streamer.trackers["acc"].clock
     # The read says its last sample's frame ended no earlier than that frame was sent.
     assert clock.time_of(2 * AUX_SAMPLES_PER_FRAME) >= second_sent > woken + 2 * FRAME_INTERVAL
+
+
+def test_emg_beyond_the_sensor_range_is_withheld_and_counted_per_channel(streaming) -> None:
+    sim, streamer, collector = streaming
+    wait_for(lambda: collector.samples("emg") > 270, what="EMG before the fault")
+    sim.out_of_range([1, 2], 0.3, 1000.0)
+    wait_for(lambda: streamer.stats["emg"].out_of_range > 0, what="out-of-range samples counted")
+    before = collector.samples("emg")
+    wait_for(lambda: collector.samples("emg") > before + 540, what="EMG after the fault")
+    stats = streamer.stats["emg"]
+    assert stats.out_of_range > 0 and stats.out_of_range % 27 == 0  # whole frames read +-1000 V
+    assert stats.out_of_range_channels == {0: stats.out_of_range, 1: stats.out_of_range}
+    assert stats.misaligned == 0 and streamer.sessions == 1  # an aligned stream is not restarted
+    for _, rows, _, _, _ in collector.get("emg"):
+        assert np.max(np.abs(rows)) <= 0.011  # nothing beyond the range was ever handed out
+    check_counter(collector.get("emg"))

@@ -53,9 +53,11 @@ def test_a_streaming_base_station_reports_every_value() -> None:
     assert values["host"] == "tcu:50040" and values["sessions"] == "2" and values["connection errors"] == "1"
     assert values["banner"].startswith("Delsys Trigno")
     assert values["emg rate nominal [Hz]"] == "2000.000" and values["acc samples received"] == "296"
-    assert list(values)[-7:] == [f"emg {key}" for key in (
+    assert list(values)[-9:] == [f"emg {key}" for key in (
         "rate nominal [Hz]", "rate measured [Hz]", "samples received", "samples dropped", "gaps",
-        "samples misaligned", "partial-sample bytes discarded")]
+        "samples misaligned", "partial-sample bytes discarded", "samples out of range",
+        "out of range by channel")]
+    assert values["emg samples out of range"] == "0" and values["emg out of range by channel"] == "none"
 
 
 def test_rates_are_measured_between_reports() -> None:
@@ -77,3 +79,26 @@ def test_loss_recovered_from_is_named_without_raising_the_level() -> None:
     s.state, s.state_detail = STATE_DISCONNECTED, "retrying in 0.5 s"
     [status] = StatusReport(s)(11.0)
     assert (status.level, status.message) == (ERROR, "disconnected: retrying in 0.5 s")
+
+
+def test_out_of_range_samples_warn_with_the_count_and_the_channel_while_they_arrive() -> None:
+    s = streamer()
+    report = StatusReport(s)
+    s.stats["emg"].out_of_range = 54
+    s.stats["emg"].out_of_range_channels = {0: 54, 1: 54}
+    s.stats["acc"].out_of_range = 2
+    s.stats["acc"].out_of_range_channels = {13: 2}
+    [status] = report(10.0)
+    assert status.level == WARN
+    assert status.message == "2 acc samples out of range rejected (sensor 5 value 2: 2)"
+    values = dict(status.values)
+    assert values["emg samples out of range"] == "54"
+    assert values["emg out of range by channel"] == "sensor 1: 54, sensor 2: 54"
+    s.stats["acc"].out_of_range_channels = {}
+    s.stats["acc"].out_of_range = 2
+    [status] = report(11.0)  # none since: OK again, the counts stay
+    assert status.level == OK and "data lost earlier on acc, emg" in status.message
+    s.stats["emg"].out_of_range = 81
+    [status] = report(12.0)
+    assert (status.level, status.message) == (WARN, "27 emg samples out of range rejected "
+                                                    "(sensor 1: 54, sensor 2: 54)")

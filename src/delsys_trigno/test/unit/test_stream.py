@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from delsys_trigno.client.settings import StreamerConfig
-from delsys_trigno.client.stream import Batcher, SampleFramer, count_implausible
+from delsys_trigno.client.stream import Batcher, SampleFramer, count_implausible, out_of_range
 from delsys_trigno.protocol import AUX_SAMPLES_PER_FRAME, FRAME_INTERVAL
 
 RATE = 2000.0
@@ -62,13 +62,29 @@ def test_aux_and_big_endian_layouts() -> None:
 
 def test_misaligned_emg_is_implausible_and_aligned_emg_is_not() -> None:
     rows = emg_rows(200, seed=3)
-    assert count_implausible(rows, 0.1) == 0
+    assert count_implausible(rows) == 0 and out_of_range(rows, 0.011)[0] == 0
     data = rows.tobytes()
     for shift in (1, 2, 3):
         shifted = SampleFramer(16).feed(data[shift:])
-        assert count_implausible(shifted, 0.1) > 0.9 * len(shifted), shift
-    assert count_implausible(np.array([[np.nan] * 16], dtype=np.float32), 0.1) == 1
-    assert count_implausible(np.zeros((5, 16), dtype=np.float32), 0.1) == 0
+        rejected = [count_implausible(shifted[k : k + 1]) or out_of_range(shifted[k : k + 1], 0.011)[0]
+                    for k in range(len(shifted))]
+        assert all(rejected), shift  # every misaligned sample is withheld, one way or the other
+        for frame in range(0, len(shifted) - FRAME, FRAME):  # and every frame read is seen as misaligned
+            assert count_implausible(shifted[frame : frame + FRAME]) > 0, (shift, frame)
+    assert count_implausible(np.array([[np.nan] * 16], dtype=np.float32)) == 1
+    assert count_implausible(np.zeros((5, 16), dtype=np.float32)) == 0
+
+
+def test_emg_beyond_the_sensor_range_is_out_of_range_per_channel_not_misaligned() -> None:
+    rows = emg_rows(27, seed=4)
+    rows[::2, [0, 1]] = 1000.0
+    rows[1::2, [0, 1]] = -1000.0
+    rows[3, 5] = 0.0111  # just beyond +-11 mV
+    assert count_implausible(rows) == 0  # aligned: no session restart would help
+    samples, per_channel = out_of_range(rows, 0.011)
+    assert samples == 27
+    assert per_channel.tolist() == [27, 27, 0, 0, 0, 1] + [0] * 10
+    assert out_of_range(np.empty((0, 16), dtype=np.float32), 0.011)[0] == 0
 
 
 def test_clock_stamps_follow_the_counter_despite_jitter() -> None:

@@ -57,7 +57,7 @@ SCHEMA: dict = {
         **{name: POSITIVE for name in (
             "connect_timeout", "command_timeout", "start_timeout", "stop_timeout", "stall_timeout",
             "reconnect_after_stall", "backoff_initial", "backoff_max", "gap_threshold", "gap_confirm",
-            "clock_window", "emg_limit", "aux_limit", "diagnostics_period")},
+            "clock_window", "emg_range", "aux_limit", "diagnostics_period")},
         **{name: NON_NEGATIVE for name in ("max_slew", "catch_up_slew", "latency")},
         "realign_after": POSITIVE_INT,
         "resume_after_stopped": FLAG,
@@ -122,7 +122,7 @@ class StreamerConfig:
     # Nominal rates, used only when the server does not answer FRAME INTERVAL? / MAX SAMPLES.
     emg_rate: float = EMG_SAMPLES_PER_FRAME / FRAME_INTERVAL
     aux_rate: float = AUX_SAMPLES_PER_FRAME / FRAME_INTERVAL
-    emg_limit: float = _default("emg_limit")
+    emg_range: float = _default("emg_range")
     aux_limit: float = _default("aux_limit")
     realign_after: int = _default("realign_after")
     resume_after_stopped: bool = _default("resume_after_stopped")

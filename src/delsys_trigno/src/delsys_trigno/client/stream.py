@@ -16,7 +16,8 @@ from bento_common.sample_clock import SampleClock
 from delsys_trigno.protocol import BYTES_PER_VALUE
 
 # Smallest non-zero magnitude a real sample can have; float32 read at the wrong byte offset gives
-# values spread over the whole exponent range, mostly far below this or far above the range.
+# values spread over the whole exponent range, in nearly every read some far below this (the values
+# far above the sensor's range are rejected as out of range, see `out_of_range`).
 TINY_MAGNITUDE = 1e-30
 # Late reads arriving this many times faster than the sample rate are a backlog catching up.
 CATCH_UP_FACTOR = 1.5
@@ -61,14 +62,24 @@ class SampleFramer:
         return dropped
 
 
-def count_implausible(rows: np.ndarray, limit: float) -> int:
-    """Rows holding a value no sensor produces: non-finite, beyond `limit`, or absurdly tiny."""
+def count_implausible(rows: np.ndarray) -> int:
+    """Rows holding a value no float from a sensor is: non-finite or absurdly tiny (misaligned bytes)."""
     if rows.size == 0:
         return 0
     magnitude = np.abs(rows)
     with np.errstate(invalid="ignore"):
-        bad = ~np.isfinite(rows) | (magnitude > limit) | ((magnitude < TINY_MAGNITUDE) & (magnitude > 0))
+        bad = ~np.isfinite(rows) | ((magnitude < TINY_MAGNITUDE) & (magnitude > 0))
     return int(np.count_nonzero(bad.any(axis=1)))
+
+
+def out_of_range(rows: np.ndarray, limit: float) -> tuple[int, np.ndarray]:
+    """Rows holding a finite value beyond +-`limit` (the sensor's range), and per channel how many."""
+    channels = rows.shape[1] if rows.ndim == 2 else 0
+    if rows.size == 0:
+        return 0, np.zeros(channels, dtype=int)
+    with np.errstate(invalid="ignore"):
+        beyond = np.isfinite(rows) & (np.abs(rows) > limit)
+    return int(np.count_nonzero(beyond.any(axis=1))), np.count_nonzero(beyond, axis=0)
 
 
 class StreamTracker:

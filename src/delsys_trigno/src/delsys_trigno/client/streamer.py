@@ -1,8 +1,10 @@
 """A streaming session with the TCU that survives drops: connect, configure, START, read, recover.
 
 The streamer runs in its own thread and hands whole, counted, time-stamped samples to callbacks. It
-never publishes misaligned data: a read holding values no sensor can produce is counted, withheld,
-and if it persists the session is restarted, which realigns the stream.
+never publishes misaligned data: a read holding values no float from a sensor is (NaN, absurdly tiny)
+is counted, withheld, and if it persists the session is restarted, which realigns the stream. A read
+holding a value beyond the sensor's range (EMG beyond `emg_range`) is withheld the same way and
+counted per channel, without a restart: the stream is aligned, a sensor reads what it cannot.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ import contextlib
 import select
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -25,7 +27,7 @@ from delsys_trigno.client.command import (
 )
 from delsys_trigno.client.connection import DataConnection, DataPortClosedError, TrignoClient
 from delsys_trigno.client.settings import StreamerConfig
-from delsys_trigno.client.stream import StreamTracker, count_implausible
+from delsys_trigno.client.stream import StreamTracker, count_implausible, out_of_range
 from delsys_trigno.protocol import ASYNC_STOPPED, FRAME_INTERVAL, IMU_MODES, ORIENTATION_MODES, STREAMS
 
 STATE_CONNECTING = "connecting"
@@ -58,6 +60,8 @@ class StreamStats:
     dropped: int = 0
     gaps: int = 0
     misaligned: int = 0
+    out_of_range: int = 0  # samples withheld for a value beyond the sensor's range
+    out_of_range_channels: dict = field(default_factory=dict)  # channel (column) -> values beyond it
     partial_bytes: int = 0
     rate: float = 0.0
 
@@ -273,10 +277,10 @@ class TrignoStreamer:
         stats = self.stats[name]
         stats.received, stats.dropped, stats.gaps = tracker.received, tracker.dropped, tracker.gaps
         stats.rate = tracker.rate
-        limit = self.config.emg_limit if STREAMS[name].kind == "emg" else self.config.aux_limit
+        limit = self.config.emg_range if STREAMS[name].kind == "emg" else self.config.aux_limit
         for first, missed in releases:
             chunk = held.pop(0)
-            bad = count_implausible(chunk, limit)
+            bad = count_implausible(chunk)
             if bad:
                 stats.misaligned += bad
                 self._bad_reads[name] += 1
@@ -286,8 +290,20 @@ class TrignoStreamer:
                         f"{name} stream misaligned ({bad} implausible samples); restarting to realign"
                     )
                 continue
+            rows_beyond, beyond = out_of_range(chunk, limit)
+            if rows_beyond:
+                self._count_out_of_range(stats, rows_beyond, beyond)
+                continue
             self._bad_reads[name] = 0
             self.on_samples(name, first, chunk, tracker.stamp(first), missed)
+
+    @staticmethod
+    def _count_out_of_range(stats: StreamStats, rows: int, beyond: np.ndarray) -> None:
+        """A read with values beyond the range is withheld whole, as a misaligned one is."""
+        stats.out_of_range += rows
+        for channel in np.flatnonzero(beyond):
+            stats.out_of_range_channels[int(channel)] = (
+                stats.out_of_range_channels.get(int(channel), 0) + int(beyond[channel]))
 
     def _drain(self) -> None:
         """A session ends: take the whole samples still buffered, and count a partial last one."""

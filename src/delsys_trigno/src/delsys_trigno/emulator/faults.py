@@ -22,6 +22,12 @@ class FaultRequest:
     duration: float = 0.0
     size: int = 0
     reply: str = ""
+    sensors: tuple = ()
+    value: float = 0.0
+
+
+# What out_of_range makes a sensor read when no value is given [V]: far beyond any Trigno's +-11 mV.
+ABSURD_EMG = 1000.0
 
 
 def _close(sim: TrignoSim, req: FaultRequest) -> str:
@@ -64,6 +70,18 @@ def _trigger_stop(sim: TrignoSim, req: FaultRequest) -> str:
     return "streaming stopped, STOPPED pushed"
 
 
+def _out_of_range(sim: TrignoSim, req: FaultRequest) -> str:
+    if not req.duration > 0:
+        raise ValueError("out_of_range needs a positive duration")
+    sensors = tuple(req.sensors) or (1,)
+    bad = [s for s in sensors if not 1 <= s <= len(sim.sensors)]
+    if bad:
+        raise ValueError(f"sensors {bad} out of 1..{len(sim.sensors)}")
+    volts = abs(req.value) or ABSURD_EMG
+    sim.out_of_range(sensors, req.duration, volts)
+    return f"EMG of sensors {list(sensors)} at +-{volts:g} V for {req.duration:g} s"
+
+
 FAULTS: dict[str, Callable[[TrignoSim, FaultRequest], str]] = {
     "close": _close,
     "stall": _stall,
@@ -73,6 +91,7 @@ FAULTS: dict[str, Callable[[TrignoSim, FaultRequest], str]] = {
     "corrupt": _corrupt,
     "malformed_reply": _malformed_reply,
     "trigger_stop": _trigger_stop,
+    "out_of_range": _out_of_range,
 }
 
 

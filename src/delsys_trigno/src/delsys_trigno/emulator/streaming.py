@@ -71,6 +71,13 @@ class FrameStreaming:
     def _frame(self, emg_index: int, aux_index: int) -> dict[str, bytes]:
         paired = np.array([s.paired for s in self.sensors], dtype=float)
         emg = self.signal.emg(self.emg_samples_per_frame) * paired[None, :]
+        if self._absurd is not None:
+            until, sensors, volts = self._absurd
+            if time.time() < until:
+                signs = np.where(np.arange(len(emg)) % 2 == 0, 1.0, -1.0)
+                emg[:, [s - 1 for s in sensors]] = volts * signs[:, None]
+            else:
+                self._absurd = None
         t = (aux_index + np.arange(AUX_SAMPLES_PER_FRAME)) / self.aux_rate
         block = self.signal.aux(t)
         n = AUX_SAMPLES_PER_FRAME

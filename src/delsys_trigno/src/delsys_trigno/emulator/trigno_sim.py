@@ -111,6 +111,7 @@ class TrignoSim(CommandGrammar, FrameStreaming):
         self._corrupt: dict[str, int] = {}
         self._injected: list[bytes] = []
         self._close_at: int | None = None
+        self._absurd: tuple[float, tuple[int, ...], float] | None = None  # (until, sensors, volts)
 
     # -- lifecycle -----------------------------------------------------------------------------
     def start(self) -> TrignoSim:
@@ -227,6 +228,11 @@ class TrignoSim(CommandGrammar, FrameStreaming):
         """Lose `drop_bytes` bytes from the next write on `stream`: the stream stays misaligned."""
         with self._lock:
             self._corrupt[stream] = int(drop_bytes)
+
+    def out_of_range(self, sensors: Sequence[int], duration: float, volts: float) -> None:
+        """For `duration` s, the EMG of `sensors` reads +-`volts` in turn, beyond any sensor's range."""
+        with self._lock:
+            self._absurd = (time.time() + duration, tuple(int(s) for s in sensors), float(volts))
 
     def inject_reply(self, raw: bytes) -> None:
         """The next command is answered with exactly these bytes instead of its reply."""

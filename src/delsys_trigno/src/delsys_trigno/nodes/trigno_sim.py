@@ -64,7 +64,8 @@ class TrignoSimNode:
         return SetRollResponse(*control.set_roll(self.sim, req.sensor, req.roll, req.release))
 
     def on_inject_fault(self, req) -> InjectFaultResponse:
-        request = faults.FaultRequest(req.fault, req.stream or "emg", req.duration, req.size, req.reply)
+        request = faults.FaultRequest(req.fault, req.stream or "emg", req.duration, req.size, req.reply,
+                                      tuple(req.sensors), req.value)
         success, message = faults.inject(self.sim, request)
         if success:
             rospy.logwarn("trigno_sim: %s", message)
