@@ -173,6 +173,33 @@ class TestTrignoFaults(unittest.TestCase):
         wait_for(lambda: int(self.counts()["sessions"]) > sessions, "a new session", 30.0)
         self.wait_streaming()
 
+    def test_9_emg_beyond_the_sensor_range_is_never_published(self) -> None:
+        before = self.counts()
+        self.emg.clear()
+        start = rospy.get_time()
+        self.inject("out_of_range", sensors=[1, 2], duration=1.0, value=1000.0)
+
+        def warned():
+            return next((msg for level, msg, _ in trigno_statuses(self.diagnostics, start)
+                         if level == 1 and "out of range" in msg), None)
+
+        message = wait_for(warned, "WARN diagnostics naming the out-of-range samples", 30.0)
+        self.assertIn("sensor 1", message)
+        self.assertIn("sensor 2", message)
+        # Positive evidence that the fault is over: the count stops rising and EMG flows on after it.
+        wait_for(lambda: self.status()[0] == 0, "diagnostics OK again after the fault", 30.0)
+        after_fault = len(self.emg.items())
+        wait_for(lambda: len(self.emg.items()) >= after_fault + 10, "EMG after the fault", 30.0)
+        values = self.counts()
+        rejected = int(values["emg samples out of range"]) - int(before["emg samples out of range"])
+        self.assertGreater(rejected, 0)
+        self.assertIn("sensor 1:", values["emg out of range by channel"])
+        self.assertEqual(values["sessions"], before["sessions"], "an aligned stream is not restarted")
+        self.assertEqual(values["emg samples misaligned"], before["emg samples misaligned"])
+        msgs = self.emg.items()
+        self.assertLessEqual(max(np.max(np.abs(m.data)) for m in msgs), StreamerConfig().emg_range)
+        self.assert_contiguous(msgs)
+
 
 if __name__ == "__main__":
     rostest.rosrun("delsys_trigno", "trigno_faults", TestTrignoFaults)
