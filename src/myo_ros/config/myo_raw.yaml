@@ -24,5 +24,9 @@ max_slew: 0.0005      # [s/s]
 catch_up_slew: 0.02   # [s/s]
 min_rate_fraction: 0.9
 low_battery: 10       # [%]
+# The armband's orientation is a unit quaternion (myohw.h; sent as int16 / 16384): an IMU sample whose
+# quaternion norm is off 1 by more than this is rejected, counted and reported (WARN), never published.
+# Accelerometer (int16 / 2048 g) and gyroscope (int16 / 16 deg/s) cannot leave their range on the wire.
+quaternion_tolerance: 0.1
 diagnostics_period: 1.0
 queue_size: 400

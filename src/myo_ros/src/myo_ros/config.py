@@ -35,6 +35,7 @@ RAW_NODE_SCHEMA = {
         "gap_threshold": POSITIVE, "clock_window": POSITIVE,
         "max_slew": NON_NEGATIVE, "catch_up_slew": NON_NEGATIVE,
         "min_rate_fraction": FRACTION,
+        "quaternion_tolerance": POSITIVE,
         "low_battery": {"type": "integer", "minimum": 0, "maximum": 100},
         "diagnostics_period": POSITIVE,
         "queue_size": POSITIVE_INT,

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""myo_raw through myo_sim's faults: a dropped link, garbage, a 6-byte classifier, a silent dongle."""
+"""myo_raw through myo_sim's faults: a dropped link, garbage, a 6-byte classifier, a silent dongle,
+an impossible IMU orientation."""
 
 from __future__ import annotations
 
@@ -74,6 +75,25 @@ class TestMyoFaults(unittest.TestCase):
         self.myo.status(again, streaming, "streaming again after the silence", timeout=30.0)
         emg = self.myo.emg.mark()
         self.myo.emg.wait_count(200, "EMG after the silence", since=emg)
+
+    def test_5_an_impossible_orientation_is_rejected_and_reported(self) -> None:
+        def rejected(status) -> int:
+            return int(values(status)["IMU samples out of range"])
+
+        before = rejected(self.myo.status(self.myo.diagnostics.mark(), streaming))
+        mark = self.myo.diagnostics.mark()
+        imu = self.myo.imu.mark()
+        self.fault("imu_out_of_range", 5)
+        warned = self.myo.status(mark, lambda s: s.level == 1 and "out of range" in s.message,
+                                 "WARN naming the out-of-range IMU samples")
+        self.assertIn("quaternion", warned.message)
+        # The fault is over once OK comes back; the IMU messages since the fault are then complete.
+        self.myo.status(mark, lambda s: streaming(s) and rejected(s) >= before + 5,
+                        "OK again with the samples counted")
+        messages = self.myo.imu.wait_count(50, "IMU after the fault", since=imu)
+        self.assertEqual(rejected(self.myo.status(self.myo.diagnostics.mark(), streaming)), before + 5)
+        # The emulator's forearm rolls about x only: an orientation with y or z is the impossible one.
+        self.assertTrue(all(abs(m.orientation.y) < 1e-6 and abs(m.orientation.z) < 1e-6 for m in messages))
 
 
 if __name__ == "__main__":

@@ -105,10 +105,15 @@ class ImuSample:
     orientation: tuple  # (x, y, z, w), unit quaternion
     linear_acceleration: tuple  # m/s^2
     angular_velocity: tuple  # rad/s
+    quaternion_norm: float = 1.0  # of the quaternion as sent: the armband sends a unit quaternion
 
 
 def imu(value: bytes) -> ImuSample:
-    """20 bytes: quaternion w, x, y, z (/16384), accelerometer (/2048 g), gyroscope (/16 deg/s)."""
+    """20 bytes: quaternion w, x, y, z (/16384), accelerometer (/2048 g), gyroscope (/16 deg/s).
+
+    The orientation is normalised; `quaternion_norm` keeps the norm as sent, which a consumer checks
+    against 1 (the armband's orientation is a unit quaternion), as the session does.
+    """
     if len(value) != 20:
         raise ValueError(f"IMU value must be 20 bytes, got {len(value)}")
     raw = struct.unpack("<10h", value)
@@ -122,6 +127,7 @@ def imu(value: bytes) -> ImuSample:
         orientation=(x / norm, y / norm, z / norm, w / norm),
         linear_acceleration=tuple(v * g for v in raw[4:7]),
         angular_velocity=tuple(v * rad for v in raw[7:10]),
+        quaternion_norm=norm,
     )
 
 

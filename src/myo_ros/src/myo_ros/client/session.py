@@ -38,6 +38,7 @@ class SessionConfig:
     catch_up_slew: float = 0.02  # [s/s]
     min_rate_fraction: float = 0.9  # below this fraction of the nominal rate: a warning
     low_battery: int = 10  # [%]
+    quaternion_tolerance: float = 0.1  # |norm - 1| beyond this: an IMU sample no armband sends
 
 
 class Sink(Protocol):
@@ -64,6 +65,9 @@ class MyoSession:
         self.connects = 0
         self.battery: int | None = None
         self.bad_values = 0
+        self.imu_out_of_range = 0
+        self.imu_out_of_range_reported = 0
+        self.worst_quaternion_norm = 1.0
         self.emg_lost_reported = 0
         self._port = ""
         self._dongle: Dongle | None = None
@@ -178,6 +182,12 @@ class MyoSession:
     def on_imu(self, sample: myohw.ImuSample, arrival: float) -> None:
         self._last_data = time.monotonic()
         index, _ = self.imu_counter.push(1, arrival)
+        if abs(sample.quaternion_norm - 1.0) > self.config.quaternion_tolerance:
+            # Rejected like a malformed value, counted apart: its index stays used, so a consumer
+            # sees the gap.
+            self.imu_out_of_range += 1
+            self.worst_quaternion_norm = sample.quaternion_norm
+            return
         self.sink.imu(index, sample, self.imu_counter.stamp(index))
 
     def on_classifier(self, event: myohw.ClassifierEvent, arrival: float) -> None:
@@ -222,6 +232,7 @@ class MyoSession:
         status.add("EMG samples", self.emg.received).add("IMU samples", self.imu_counter.received)
         status.add("lost EMG samples", self.emg.lost).add("lost IMU samples", self.imu_counter.lost)
         status.add("malformed values", self.bad_values).add("connections", self.connects)
+        status.add("IMU samples out of range", self.imu_out_of_range)
         if framer is not None:
             status.add("skipped bytes", framer.skipped_bytes)
         if self.state != "streaming":
@@ -237,6 +248,11 @@ class MyoSession:
         if self.emg.lost > self.emg_lost_reported:
             status.escalate(WARN, f"{self.emg.lost - self.emg_lost_reported} EMG samples lost")
             self.emg_lost_reported = self.emg.lost
+        if self.imu_out_of_range > self.imu_out_of_range_reported:
+            new = self.imu_out_of_range - self.imu_out_of_range_reported
+            status.escalate(WARN, f"{new} IMU samples out of range rejected (orientation quaternion "
+                                  f"of norm {self.worst_quaternion_norm:.3g}, not 1)")
+            self.imu_out_of_range_reported = self.imu_out_of_range
         if self.battery is not None and self.battery < self.config.low_battery:
             status.escalate(WARN, f"battery at {self.battery} %")
         return [status]

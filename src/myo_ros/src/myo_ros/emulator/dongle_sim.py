@@ -9,7 +9,9 @@ leaves when its last sample exists, i.e. at session start + (n + 1) * samples / 
 
 Faults: `disconnect` (the link drops: a disconnected event, the armband advertises again),
 `silent` (the dongle answers nothing and sends nothing for a while), `garbage` (bytes that are no
-packet, between packets) and `classifier` (a pose event now, with a 3- or 6-byte payload).
+packet, between packets), `classifier` (a pose event now, with a 3- or 6-byte payload) and
+`imu_out_of_range` (the next IMU notifications carry an orientation no armband sends: every
+quaternion component at its largest, a norm near 4).
 """
 
 from __future__ import annotations
@@ -39,7 +41,8 @@ CONNECTION = 0
 SCAN_INTERVAL = 0.1  # [s] between advertisements while the host scans
 CONNECTED_FLAGS = 0x05  # connected | completed
 POSES = [1, 2, 3, 4, 5, 0]
-FAULTS = ("disconnect", "silent", "garbage", "garbage_rate", "classifier")
+FAULTS = ("disconnect", "silent", "garbage", "garbage_rate", "classifier", "imu_out_of_range")
+IMPOSSIBLE_QUATERNION = [32767] * 4  # w, x, y, z as sent (/16384): a norm of 4, not 1
 
 
 class DongleSim:
@@ -72,6 +75,7 @@ class DongleSim:
         self.connected = False
         self.silent_until = 0.0
         self._garbage_rate = 0.0
+        self._impossible_imu = 0  # IMU notifications still to send with an impossible orientation
         self._rng = random.Random(7)
         # Streaming state of the current connection.
         self.session_start: float | None = None  # time of this connection's first EMG and IMU sample
@@ -123,6 +127,9 @@ class DongleSim:
             if fault == "garbage_rate":
                 self._garbage_rate = value
                 return f"garbage after {value:g} of packets"
+            if fault == "imu_out_of_range":
+                self._impossible_imu = int(value) or 1
+                return f"the next {self._impossible_imu} IMU notifications with a quaternion of norm 4"
             if fault == "classifier":
                 if not (self.connected and self.model.classifier_streaming()):
                     return "classifier not enabled"
@@ -333,7 +340,11 @@ class DongleSim:
             self.sent["emg"] += 1
         while start + (self._imu_sent + 1) / IMU_RATE <= now:
             if m.imu_streaming():
-                self._notify(IMU_DATA, struct.pack("<10h", *self.source.imu(self.imu_index)))
+                values = self.source.imu(self.imu_index)
+                if self._impossible_imu > 0:
+                    self._impossible_imu -= 1
+                    values = IMPOSSIBLE_QUATERNION + list(values[4:])
+                self._notify(IMU_DATA, struct.pack("<10h", *values))
                 self.sent["imu"] += 1
             self.imu_index += 1
             self._imu_sent += 1
