@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from bento_common.diagnostics import ERROR, OK
+from bento_common.diagnostics import ERROR, OK, WARN
 from bento_common.waiting import wait_for
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleTimeoutError
@@ -221,3 +221,25 @@ def test_diagnostics_report_rates_battery_rssi_and_firmware(make_sim, make_sessi
     assert float(values["EMG rate [Hz]"]) == pytest.approx(200, rel=0.2)
     assert values["firmware"] == "1.5.1970.2" and values["RSSI [dBm]"] == "-57"
     assert values["battery [%]"] == "87" and values["lost EMG samples"] == "0"
+
+
+def test_an_imu_sample_of_impossible_orientation_is_rejected_counted_and_reported(make_sim, make_session,
+                                                                                  streaming):
+    sim = make_sim()
+    session, rec = make_session(sim.device)
+    streaming(rec)
+    session.statuses("myo")
+    first = rec.imu.wait_count(5, "IMU before the fault")[-1][0]
+    sim.inject("imu_out_of_range", 3)
+    after = rec.imu.wait_message(lambda s: s[0] > first + 10, "IMU after the fault")
+    imu = [s for s in rec.imu.items() if s[0] <= after[0]]
+    indices = [index for index, _, _ in imu]
+    # The counter signal's orientation is the identity: none of the three norm-4 samples came through,
+    # and their indices are missing from the published stream.
+    assert all(sample.orientation == (0.0, 0.0, 0.0, 1.0) for _, sample, _ in imu)
+    assert len(set(range(indices[0], indices[-1] + 1)) - set(indices)) == 3
+    (status,) = session.statuses("myo")
+    assert status.level == WARN
+    assert status.message == "3 IMU samples out of range rejected (orientation quaternion of norm 4, not 1)"
+    assert dict(status.values)["IMU samples out of range"] == "3"
+    assert session.imu_counter.lost == 0 and session.bad_values == 0

@@ -19,6 +19,9 @@ def test_imu_is_in_si_with_the_quaternion_as_x_y_z_w():
     assert (x, y) == (0.0, 0.0)
     assert z == pytest.approx(math.sqrt(0.5)) and w == pytest.approx(math.sqrt(0.5))
     assert math.isclose(x * x + y * y + z * z + w * w, 1.0, rel_tol=1e-12)  # normalised
+    assert sample.quaternion_norm == pytest.approx(1.0, abs=1e-4)  # as sent
+    impossible = myohw.imu(struct.pack("<10h", 32767, 32767, 32767, 32767, 0, 0, 2048, 0, 0, 0))
+    assert impossible.quaternion_norm == pytest.approx(4.0, abs=1e-3)  # kept for the session to refuse
     assert sample.linear_acceleration[2] == pytest.approx(9.80665)
     assert sample.angular_velocity[0] == pytest.approx(math.pi / 2)
     assert sample.angular_velocity[2] == pytest.approx(-math.pi / 4)
