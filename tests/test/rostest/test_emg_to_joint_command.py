@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""EMG control end to end: emulated muscle activation on the Trigno sensors moves the elbow command.
+"""EMG control end to end: emulated muscle activation on the Trigno sensors moves the elbow command,
+and EMG beyond the sensors' range does not.
 
 trigno_sim (the base station's TCP protocol) -> trigno -> /trigno/emg -> bento_trigno ->
 /bento/joint_command, with the thesis's placement: sensors 1-2 over the biceps, 3-4 over the triceps.
@@ -19,6 +20,7 @@ from dynamic_reconfigure.client import Client
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from emg_test_support import ACTIVE, BICEPS, ELBOW, TIMEOUT, TRICEPS, Latest, wait_for
 
+from bento_common.waiting import Inbox
 from bento_controller.msg import JointCommand
 from delsys_trigno.srv import InjectFault, Query, SetActivation
 
@@ -127,6 +129,28 @@ class TestEmgToJointCommand(unittest.TestCase):
         # The client drops the session that answered garbage and opens a new one: control resumes.
         wait_for(lambda: self.query(command="VERSION?").success, "queries answered again after the bad reply")
         self.elbow(lambda v: v > 0.1, "positive elbow velocity after the bad reply")
+
+    def test_7_absurd_emg_does_not_move_the_elbow(self):
+        self.elbow(lambda v: v == 0.0, "zero elbow velocity at rest before the fault")
+        commands = Inbox()
+        topic = "/bento/joint_command"
+        commands.subscriber = rospy.Subscriber(topic, JointCommand, commands, queue_size=1000)
+        commands.wait_count(5, "elbow commands recorded at rest")
+        self.inject("out_of_range", sensors=list(BICEPS), duration=2.0, value=1000.0)
+        level, message, values = wait_for(
+            lambda: self.status("trigno:") if "out of range" in self.status("trigno:")[1] else None,
+            "trigno diagnostics reporting the out-of-range EMG")
+        self.assertEqual(level, 1, message)
+        for sensor in BICEPS:
+            self.assertIn(f"sensor {sensor}:", values["emg out of range by channel"])
+        wait_for(lambda: self.status("trigno:")[0] == 0, "trigno diagnostics OK once the fault is over")
+        mark = commands.mark()
+        wait_for(lambda: (self.status("bento_trigno") or (None,))[0] == 0, "bento_trigno receiving EMG again")
+        commands.wait_count(5, "elbow commands after the fault", since=mark)
+        commands.subscriber.unregister()
+        velocities = [m.velocity[0] for m in commands.items() if list(m.name) == [ELBOW]]
+        # Rest EMG gives exactly zero; so did +-1000 V on the biceps, which never reached the mapping.
+        self.assertEqual(set(velocities), {0.0})
 
 
 if __name__ == "__main__":
