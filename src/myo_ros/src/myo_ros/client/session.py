@@ -67,7 +67,7 @@ class MyoSession:
         self.bad_values = 0
         self.imu_out_of_range = 0
         self.imu_out_of_range_reported = 0
-        self.worst_quaternion_norm = 1.0
+        self.last_bad_quaternion_norm = 1.0
         self.emg_lost_reported = 0
         self._port = ""
         self._dongle: Dongle | None = None
@@ -186,7 +186,7 @@ class MyoSession:
             # Rejected like a malformed value, counted apart: its index stays used, so a consumer
             # sees the gap.
             self.imu_out_of_range += 1
-            self.worst_quaternion_norm = sample.quaternion_norm
+            self.last_bad_quaternion_norm = sample.quaternion_norm
             return
         self.sink.imu(index, sample, self.imu_counter.stamp(index))
 
@@ -251,7 +251,7 @@ class MyoSession:
         if self.imu_out_of_range > self.imu_out_of_range_reported:
             new = self.imu_out_of_range - self.imu_out_of_range_reported
             status.escalate(WARN, f"{new} IMU samples out of range rejected (orientation quaternion "
-                                  f"of norm {self.worst_quaternion_norm:.3g}, not 1)")
+                                  f"of norm {self.last_bad_quaternion_norm:.3g}, not 1)")
             self.imu_out_of_range_reported = self.imu_out_of_range
         if self.battery is not None and self.battery < self.config.low_battery:
             status.escalate(WARN, f"battery at {self.battery} %")
