@@ -54,7 +54,7 @@ if [ -f /opt/ros/noetic/setup.bash ]; then
     ros-noetic-catkin ros-noetic-rospy ros-noetic-rosbag ros-noetic-roslaunch ros-noetic-rostest \
     ros-noetic-message-generation ros-noetic-message-runtime ros-noetic-dynamic-reconfigure \
     ros-noetic-std-msgs ros-noetic-sensor-msgs ros-noetic-diagnostic-msgs ros-noetic-std-srvs \
-    ros-noetic-cv-bridge python3-opencv \
+    ros-noetic-rosbash ros-noetic-cv-bridge python3-opencv \
     python3-distributed
 elif [ -f /etc/debian_version ] && grep -qE '^(12|bookworm)' /etc/debian_version; then
   log "ROS: no ROS installation found; using Debian bookworm's ROS 1 packages"
@@ -63,7 +63,7 @@ elif [ -f /etc/debian_version ] && grep -qE '^(12|bookworm)' /etc/debian_version
     python3-rostest python3-rosunit python3-rosnode python3-rostopic python3-rosservice python3-rosparam \
     python3-dynamic-reconfigure libdynamic-reconfigure-config-init-mutex-dev ros-message-generation \
     ros-message-runtime python3-std-msgs python3-sensor-msgs python3-diagnostic-msgs python3-std-srvs \
-    ros-std-srvs python3-opencv python3-cv-bridge \
+    ros-std-srvs rosbash python3-opencv python3-cv-bridge \
     python3-distributed
 else
   die "no ROS 1 installation found (expected /opt/ros/noetic/setup.bash) and this is not Debian bookworm; \
