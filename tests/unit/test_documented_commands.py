@@ -29,7 +29,10 @@ def test_the_docs_name_rosrun_commands():
     assert ("bento_controller", "check_config") in _documented_rosruns()
 
 
-@pytest.mark.parametrize("package,executable", [p for p in _documented_rosruns() if (ROOT / "src" / p[0]).is_dir()])
+WORKSPACE_ROSRUNS = [p for p in _documented_rosruns() if (ROOT / "src" / p[0]).is_dir()]
+
+
+@pytest.mark.parametrize("package,executable", WORKSPACE_ROSRUNS)
 def test_each_documented_rosrun_of_a_workspace_package_names_its_executable(package, executable):
     found = [ROOT / "src" / package / room / executable for room in ("nodes", "scripts")]
-    assert any(path.is_file() for path in found), f"`rosrun {package} {executable}`: no nodes/ or scripts/ file"
+    assert any(path.is_file() for path in found), f"`rosrun {package} {executable}`: no nodes/ or scripts/"

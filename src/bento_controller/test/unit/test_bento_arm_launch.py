@@ -122,3 +122,37 @@ def test_a_second_launch_on_the_same_roscore_keeps_nothing_of_the_first(tmp_path
         second = launch(good, tmp_path / "second.out")
         assert interrupt_once_up(second, str(tmp_path / "second.out"), "hold") == 0
         assert "comm_timout" not in read_text(str(tmp_path / "second.out"))
+
+
+def test_a_second_driver_on_the_port_of_a_running_one_exits_naming_it(tmp_path):
+    """One driver per port: the second exits with status 3 and names the first, which runs on unharmed."""
+    needs_package("bento_controller")
+    link = str(tmp_path / "ttyBENTO")
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with private_roscore(str(tmp_path)) as core:
+        first_out = str(tmp_path / "first.out")
+        with open(first_out, "w") as out:
+            first = subprocess.Popen(
+                ["roslaunch", "bento_controller", "bento_arm.launch", "sim:=true", f"sim_link:={link}"],
+                stdout=out, stderr=subprocess.STDOUT, env=core.env)
+        try:
+            assert wait_for_text(first_out, "shutdown behaviour: hold", START_TIMEOUT), read_text(first_out)
+            second = subprocess.run(
+                ["rosrun", "bento_controller", "bento_controller", "__name:=second_driver",
+                 f"_config_file:={shipped}", f"_port:={link}"],
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=core.env, timeout=START_TIMEOUT)
+            text = second.stdout.decode(errors="replace")
+            assert second.returncode == 3, text
+            assert f"{link} is in use by pid" in text, text
+            assert "bento_controller" in text.split("in use by pid", 1)[1], text
+            assert first.poll() is None, read_text(first_out)
+            first.send_signal(signal.SIGINT)
+            assert first.wait(timeout=STOP_TIMEOUT) == 0
+        finally:
+            if first.poll() is None:
+                first.kill()
+                first.wait()
+    text = read_text(first_out)
+    assert "shutdown (hold): holding every joint at its present position" in text, text
+    problems = [line for line in text.splitlines() if "[ERROR]" in line or "[WARN]" in line]
+    assert problems == [], text

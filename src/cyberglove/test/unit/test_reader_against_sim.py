@@ -7,13 +7,14 @@ import os
 
 import pytest
 
+from bento_common.ports.serial_lock import holder
 from bento_common.waiting import Inbox, wait_for
 from cyberglove.calibration import load_calibration
 from cyberglove.emulator.glove_sim import GloveSim
 from cyberglove.emulator.hand import HeldHand
 from cyberglove.glove.feed import GloveFeed
 from cyberglove.glove.protocol import GloveUnpluggedError, NoReplyError, ProtocolError, SampleError
-from cyberglove.glove.reader import GloveReader, ReaderSettings
+from cyberglove.glove.reader import GloveReader, PortBusyError, ReaderSettings
 from cyberglove.joints import GLOVE_18_JOINT_NAMES, joint_names
 from cyberglove.sample import GLOVE_OK, NO_GLOVE, SAMPLE_ERROR, UNPLUGGED
 
@@ -168,3 +169,37 @@ def test_feed_calibrates_and_reports_conditions(sim) -> None:
     finally:
         feed.stop()
         glove.close()
+
+
+def test_a_second_reader_on_the_port_of_a_running_one_is_refused_naming_the_holder(sim, reader):
+    glove = sim()
+    first = reader(glove.port)
+    first.open()
+    with pytest.raises(PortBusyError, match=rf"{glove.port} is in use by pid {os.getpid()} "):
+        GloveReader(ReaderSettings(glove.port, timeout=0.3), holder=holder).open()
+    with pytest.raises(PortBusyError, match=rf"{glove.port} is in use by another process: "):
+        reader(glove.port).open()  # the stand-alone bridge server's reader names no process
+    assert len(first.read().values) == 18  # the first reads on, undisturbed
+    first.close()
+    second = reader(glove.port)
+    second.open()  # released with the first
+    assert len(second.read().values) == 18
+
+
+def test_a_second_feed_on_the_port_of_a_running_reader_reports_the_holder(sim, reader):
+    glove = sim()
+    first = reader(glove.port)
+    first.open()
+    calibration = load_calibration(os.path.join(CONFIG, "calibration", "glove_sim.cal"))
+    samples, conditions = Inbox(), Inbox()
+    feed = GloveFeed(ReaderSettings(glove.port, timeout=0.3), calibration, samples,
+                     lambda c, t: conditions((c, t)), holder=holder)
+    feed.start()
+    try:
+        condition = conditions.wait_message(lambda c: c[0] == NO_GLOVE, "the second feed refused")
+        assert f"{glove.port} is in use by pid {os.getpid()} " in condition[1]
+        assert len(first.read().values) == 18  # the first reads on, undisturbed
+        first.close()
+        conditions.wait_message(lambda c: c[0] == GLOVE_OK, "the feed took the released port")
+    finally:
+        feed.stop()

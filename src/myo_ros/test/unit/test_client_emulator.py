@@ -6,11 +6,14 @@ that what arrived is exactly what was sent, in order, under the index the client
 
 from __future__ import annotations
 
+import os
 import time
+import types
 
 import pytest
 
 from bento_common.diagnostics import ERROR, OK
+from bento_common.ports.serial_lock import PortInUseError
 from bento_common.waiting import wait_for
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleTimeoutError
@@ -221,3 +224,26 @@ def test_diagnostics_report_rates_battery_rssi_and_firmware(make_sim, make_sessi
     assert float(values["EMG rate [Hz]"]) == pytest.approx(200, rel=0.2)
     assert values["firmware"] == "1.5.1970.2" and values["RSSI [dBm]"] == "-57"
     assert values["battery [%]"] == "87" and values["lost EMG samples"] == "0"
+
+
+def test_a_second_client_on_the_dongle_of_a_running_one_is_refused_naming_the_holder(make_sim):
+    sim = make_sim()
+    first = Dongle(sim.device)
+    first.open()
+    try:
+        second = Dongle(sim.device)
+        with pytest.raises(PortInUseError, match=rf"{sim.device} is in use by pid {os.getpid()} "):
+            second.open()
+        assert first.alive
+        batteries = []
+        listener = types.SimpleNamespace(on_battery=lambda level, stamp: batteries.append(level))
+        MyoLink(first, listener=listener, timeouts=Timeouts(command=2.0)).connect("raw")
+        assert len(batteries) == 1  # the first still connects through the dongle, to the battery read
+        second.close()  # a refused client's close leaves the first's lock alone
+        with pytest.raises(PortInUseError):
+            Dongle(sim.device).open()
+    finally:
+        first.close()
+    third = Dongle(sim.device)
+    third.open()  # released with the first
+    third.close()

@@ -29,6 +29,7 @@ from dynamixel_sdk import protocol2_packet_handler as sdk_p2
 from serial import SerialException
 
 from bento_common.errors import StartupError
+from bento_common.ports.serial_lock import PortLock
 from bento_controller import control_table as ct
 from bento_controller.config import ArmConfig
 from bento_controller.servo_errors import P1_ALARM_BITS, P2_ERROR_CODE_MASK
@@ -67,6 +68,7 @@ class ServoLink:
         self.tables = [ct.get_table(j.model, self.protocol) for j in arm.joints]
         self.ph = sdk.PacketHandler(self.protocol)
         self.port: sdk.PortHandler | None = None
+        self._lock = PortLock(arm.bus.port)
         self.read_stamp = 0.0  # wall-clock time the last state read went out [s since the epoch]
         self._port_factory = port_factory
         self._clock = clock
@@ -84,10 +86,16 @@ class ServoLink:
         return self.port is not None
 
     def open(self) -> None:
-        """Open the configured port; PORT_ERRORS when it is not there, StartupError for a bad baud."""
+        """Open the configured port; PORT_ERRORS when it is not there, StartupError for a bad baud or
+        when another process holds the port (PortInUseError names it)."""
+        self._lock.acquire()  # before the SDK opens (and flushes) the port another driver may be using
         port = self._port_factory(self.arm.bus.port)
-        if not port.setBaudRate(self.arm.bus.baud):
-            raise StartupError(f"baud {self.arm.bus.baud} is not supported by the serial driver")
+        try:
+            if not port.setBaudRate(self.arm.bus.baud):
+                raise StartupError(f"baud {self.arm.bus.baud} is not supported by the serial driver")
+        except BaseException:
+            self._lock.release()
+            raise
         sdk_timeout, sdk_read = port.setPacketTimeout, port.readPort
 
         def patient_timeout(packet_length: int) -> None:
@@ -113,6 +121,7 @@ class ServoLink:
             with contextlib.suppress(*PORT_ERRORS, AttributeError):
                 self.port.closePort()
         self.port = None
+        self._lock.release()
 
     def result_text(self, result: int) -> str:
         return self.ph.getTxRxResult(result)

@@ -26,8 +26,10 @@ ConditionCallback = Callable[[int, str], None]
 class GloveFeed:
     def __init__(self, settings: ReaderSettings, calibration: Calibration, on_sample: SampleCallback,
                  on_condition: ConditionCallback, on_open: Callable[[GloveInfo], None] | None = None,
-                 retry_initial: float = 0.2, retry_max: float = 2.0) -> None:
+                 retry_initial: float = 0.2, retry_max: float = 2.0,
+                 holder: Callable[[str], str | None] | None = None) -> None:
         self.settings = settings
+        self.holder = holder  # names the process holding a locked port (GloveReader's holder)
         self.calibration = calibration
         self.on_sample = on_sample
         self.on_condition = on_condition
@@ -54,7 +56,7 @@ class GloveFeed:
     def _run(self) -> None:
         delay = self.retry_initial
         while not self._stop.is_set():
-            reader = GloveReader(self.settings)
+            reader = GloveReader(self.settings, holder=self.holder)
             try:
                 info = reader.open()
                 bound = self._bind(info)

@@ -7,6 +7,7 @@ record, after which it has already re-synchronised on the next record.
 
 from __future__ import annotations
 
+import errno
 import time
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -17,6 +18,12 @@ from cyberglove.glove import protocol
 from cyberglove.glove.protocol import NoReplyError, ProtocolError, Record
 
 POLL, STREAM = "poll", "stream"
+# pyserial's `exclusive` lock (flock LOCK_EX | LOCK_NB) refused: another process holds the port
+_LOCK_REFUSED = (errno.EAGAIN, errno.EWOULDBLOCK)
+
+
+class PortBusyError(serial.SerialException):
+    """Another process holds the glove's serial port: one reader per port."""
 
 
 @dataclass(frozen=True)
@@ -46,8 +53,12 @@ class GloveInfo:
 
 class GloveReader:
     def __init__(self, settings: ReaderSettings, open_port: Callable[..., Any] = serial.serial_for_url,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+                 clock: Callable[[], float] = time.monotonic,
+                 holder: Callable[[str], str | None] | None = None) -> None:
+        """``holder(port)`` names the process holding a locked port (the ROS node passes
+        bento_common's lookup; the stand-alone bridge server has none and says "another process")."""
         self.settings = settings
+        self._holder = holder
         self._open_port = open_port
         self._clock = clock
         self._port: Any = None
@@ -60,7 +71,7 @@ class GloveReader:
     def open(self) -> GloveInfo:
         """Open the port, stop any stream left running, ask the sensor count and set period and status."""
         s = self.settings
-        self._port = self._open_port(s.port, baudrate=s.baud_rate, timeout=s.timeout, write_timeout=s.timeout)
+        self._port = self._open_exclusive()
         self._port.write(protocol.STOP)
         self._drain()
         sensors = protocol.parse_sensor_count(self._query(protocol.QUERY_SENSORS, 4))
@@ -75,6 +86,20 @@ class GloveReader:
             self._streaming = True
         self._next_poll = self._clock()
         return self.info
+
+    def _open_exclusive(self) -> Any:
+        """The port, locked against a second reader (pyserial's ``exclusive``; a URL is not locked)."""
+        s = self.settings
+        exclusive = {} if "://" in s.port else {"exclusive": True}
+        try:
+            return self._open_port(s.port, baudrate=s.baud_rate, timeout=s.timeout, write_timeout=s.timeout,
+                                   **exclusive)
+        except serial.SerialException as error:
+            if error.errno not in _LOCK_REFUSED:
+                raise
+            who = self._holder(s.port) if self._holder is not None else None
+            raise PortBusyError(f"{s.port} is in use by {who or 'another process'}: one glove reader per "
+                                f"port; stop it first, or give this reader another port") from None
 
     def close(self) -> None:
         """Stop a running stream and close the port; safe to call twice and after a lost port."""

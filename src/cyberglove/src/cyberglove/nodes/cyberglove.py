@@ -15,6 +15,7 @@ from sensor_msgs.msg import JointState
 
 from bento_common.diagnostics import to_diagnostic_array
 from bento_common.nodes.run import run_node
+from bento_common.ports import serial_lock
 from cyberglove.bridge.client import BridgeClient, ClientSettings
 from cyberglove.calibration import CalibrationError, load_calibration
 from cyberglove.clock import ClockMapper
@@ -47,7 +48,8 @@ class CybergloveNode:
             self.feed = GloveFeed(ReaderSettings(s.serial_port, s.baud_rate, s.glove_rate, s.glove_mode,
                                                  s.status_byte), load_calibration(s.calibration),
                                   self.on_glove_sample, self.on_condition, lambda info: self.on_event(
-                                      "session", f"{info.sensors} sensors at {1.0 / info.period:g} Hz"))
+                                      "session", f"{info.sensors} sensors at {1.0 / info.period:g} Hz"),
+                                  holder=serial_lock.holder)
         self.health = StreamHealth("cyberglove: glove stream", hardware, s.expected_rate, s.stale_timeout)
         rospy.Timer(rospy.Duration(s.diagnostics_period), lambda _: self.publish_diagnostics())
         rospy.on_shutdown(self.shutdown)

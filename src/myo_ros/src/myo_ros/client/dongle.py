@@ -16,6 +16,7 @@ from typing import Callable
 
 import serial
 
+from bento_common.ports.serial_lock import PortLock
 from myo_ros.client import bgapi
 from myo_ros.client.bgapi import Packet
 
@@ -59,6 +60,7 @@ class Dongle:
         self.clock = clock
         self.framer = bgapi.Framer()
         self._serial: serial.Serial | None = None
+        self._lock = PortLock(port)
         self._reader: threading.Thread | None = None
         self._running = threading.Event()
         self._cond = threading.Condition()
@@ -72,9 +74,11 @@ class Dongle:
 
     def open(self) -> None:
         try:
+            self._lock.acquire()  # PortInUseError (a StartupError) when another driver holds the dongle
             # The BLED112 is USB CDC: the baud rate is ignored; a pseudo-terminal ignores DTR/RTS.
             self._serial = serial.Serial(self.port, baudrate=115200, timeout=READ_TIMEOUT)
         except (serial.SerialException, OSError) as error:
+            self._lock.release()
             raise DongleError(f"cannot open {self.port}: {error}") from error
         self.failure = None
         self._running.set()
@@ -89,6 +93,7 @@ class Dongle:
             with contextlib.suppress(serial.SerialException, OSError):
                 self._serial.close()
         self._serial = None
+        self._lock.release()
         with self._cond:
             self.failure = self.failure or "closed"
             self._cond.notify_all()

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Protocol
 
 from bento_common.diagnostics import ERROR, OK, WARN, Status
+from bento_common.ports.serial_lock import PortInUseError
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleError, DongleTimeoutError
 from myo_ros.client.myo import Connection, MyoLink, Timeouts
@@ -112,7 +113,7 @@ class MyoSession:
                 self._watch()
             except DongleTimeoutError as error:
                 self._set_state("error", f"the dongle on {self._port} does not answer: {error}")
-            except (DongleError, ValueError) as error:
+            except (DongleError, PortInUseError, ValueError) as error:
                 self._set_state("error", str(error))
             finally:
                 self._close()

@@ -1,0 +1,1 @@
+"""Device ports shared by the drivers: one driver per serial port."""
