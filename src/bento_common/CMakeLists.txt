@@ -6,3 +6,6 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 
 catkin_package()
+
+catkin_install_python(PROGRAMS scripts/bento_launch
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

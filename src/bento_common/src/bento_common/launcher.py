@@ -217,3 +217,37 @@ def serve_until_stop_signal(banner: str, stop: Callable[[], None]) -> None:
         wait_for_stop_signal()
     finally:
         stop()
+
+
+# roslaunch's report of a required node's end, over two lines: the first names the node, the second
+# (which does not) its pid and exit code, or that it finished cleanly
+_REQUIRED_DIED = re.compile(r"REQUIRED process \[([^\]]+)\] has died!")
+_DIED = re.compile(r"process has died \[pid (\d+), exit code (-?\d+)")
+_FINISHED = "process has finished cleanly"
+
+
+class RequiredWatcher:
+    """Reads roslaunch's output line by line; ``ended`` is (node, pid, exit code) of the required node
+    whose end shut the launch down (pid None and code 0 for a clean finish), else None."""
+
+    def __init__(self) -> None:
+        self.ended: tuple | None = None
+        self._node: str | None = None
+
+    def feed(self, line: str) -> None:
+        if self.ended is not None:
+            return
+        if self._node is None:
+            required = _REQUIRED_DIED.search(line)
+            self._node = required.group(1) if required else None
+            return
+        died = _DIED.search(line)
+        if died:
+            self.ended = (self._node, int(died.group(1)), int(died.group(2)))
+        elif _FINISHED in line:
+            self.ended = (self._node, None, 0)
+
+
+def exit_status_of(code: int) -> int:
+    """A shell's exit status for a node's exit code as roslaunch gives it (-N: killed by signal N)."""
+    return 128 - code if code < 0 else min(code, 255)

@@ -156,3 +156,25 @@ def test_a_second_driver_on_the_port_of_a_running_one_exits_naming_it(tmp_path):
     assert "shutdown (hold): holding every joint at its present position" in text, text
     problems = [line for line in text.splitlines() if "[ERROR]" in line or "[WARN]" in line]
     assert problems == [], text
+
+
+@pytest.mark.parametrize("args, status, reason", [
+    (["config:={bad}"], 2, "bus.comm_timout: unknown key"),  # a bad configuration
+    (["port:={tmp}/ttyNONE", "connect_timeout:=0.5"], 3, "cannot open"),  # no arm on the port
+])
+def test_bento_launch_exits_with_the_status_of_the_required_driver(tmp_path, args, status, reason):
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with open(shipped) as stream:
+        data = yaml.safe_load(stream)
+    data["bus"]["comm_timout"] = 0.01
+    bad = tmp_path / "typo.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    with private_roscore(str(tmp_path)) as core:
+        done = subprocess.run(
+            ["rosrun", "bento_common", "bento_launch", "bento_controller", "bento_arm.launch",
+             *(a.format(bad=bad, tmp=tmp_path) for a in args)],
+            capture_output=True, env=core.env, timeout=START_TIMEOUT)
+    out, err = done.stdout.decode(errors="replace"), done.stderr.decode(errors="replace")
+    assert done.returncode == status, out + err
+    assert reason in out, out
+    assert "required node bento_controller-1 (pid " in err and f"with exit code {status}" in err, err

@@ -1,0 +1,1 @@
+"""bento_common's commands, one module each."""
