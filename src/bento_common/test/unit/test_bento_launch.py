@@ -59,6 +59,7 @@ def test_without_arguments_it_prints_its_usage(capsys):
     assert main(["--help"]) == 0
 
 
+@pytest.mark.ros
 def test_roslaunch_errors_keep_roslaunch_s_status(tmp_path):
     out, err = io.BytesIO(), io.StringIO()
     assert run([str(tmp_path / "none.launch")], out, err) != 0  # roslaunch's own refusal of the file

@@ -247,3 +247,17 @@ def test_a_second_client_on_the_dongle_of_a_running_one_is_refused_naming_the_ho
     third = Dongle(sim.device)
     third.open()  # released with the first
     third.close()
+
+
+def test_a_second_session_on_a_streaming_dongle_reports_the_holder_and_takes_over_when_free(
+        make_sim, make_session, streaming):
+    sim = make_sim()
+    first, first_rec = make_session(sim.device)
+    streaming(first_rec)
+    _, second_rec = make_session(sim.device, backoff_initial=0.1, backoff_max=0.2)
+    _, detail = second_rec.states.wait_message(lambda s: s[0] == "error", "the second session refused")
+    assert f"{sim.device} is in use by pid {os.getpid()} " in detail
+    first_rec.emg.wait_count(200, "the first session's EMG after the refusal", since=first_rec.emg.mark())
+    assert first.connects == 1
+    first.stop()
+    streaming(second_rec, since=second_rec.states.mark())  # the dongle is free: the second connects
