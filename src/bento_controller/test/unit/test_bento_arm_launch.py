@@ -178,3 +178,24 @@ def test_bento_launch_exits_with_the_status_of_the_required_driver(tmp_path, arg
     assert done.returncode == status, out + err
     assert reason in out, out
     assert "required node bento_controller-1 (pid " in err and f"with exit code {status}" in err, err
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_bento_launch_stops_a_running_launch_cleanly_with_status_0(tmp_path, signum):
+    needs_package("bento_controller")
+    output = str(tmp_path / "bento_launch.out")
+    with private_roscore(str(tmp_path)) as core, open(output, "w") as out:
+        proc = subprocess.Popen(["rosrun", "bento_common", "bento_launch", "bento_controller",
+                                 "bento_arm.launch", "sim:=true", f"sim_link:={tmp_path / 'ttyBENTO'}"],
+                                stdout=out, stderr=subprocess.STDOUT, env=core.env)
+        try:
+            assert wait_for_text(output, "shutdown behaviour: hold", START_TIMEOUT), read_text(output)
+            proc.send_signal(signum)
+            assert proc.wait(timeout=STOP_TIMEOUT) == 0, read_text(output)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    text = read_text(output)
+    assert "shutdown (hold): holding every joint at its present position" in text, text
+    assert "dynamixel_sim: stopping after" in text, text

@@ -24,7 +24,9 @@ def run(args: Sequence[str], out=None, err=None) -> int:
     out = out or sys.stdout.buffer
     err = err or sys.stderr
     env = dict(os.environ, PYTHONUNBUFFERED="1")  # roslaunch's lines as they come, not at its end
-    proc = subprocess.Popen(["roslaunch", *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    # roslaunch in a session of its own: a Ctrl-C in the terminal reaches it once, through stop()
+    proc = subprocess.Popen(["roslaunch", *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                            start_new_session=True)
 
     def stop(_signum: int, _frame: object) -> None:
         proc.send_signal(signal.SIGINT)  # roslaunch's clean shutdown
