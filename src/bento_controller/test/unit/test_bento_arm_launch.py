@@ -62,11 +62,13 @@ def wait_for_text(path: str, text: str, timeout: float) -> bool:
     return wait_for(lambda: text in read_text(path), f"{text!r} in {path}", timeout, interval=0.2)
 
 
-def interrupt_once_up(proc: subprocess.Popen, output: str, behaviour: str) -> int:
-    """Ctrl-C to a launch once its driver reports it runs; its exit status (killed if it hangs)."""
+def interrupt_once_up(proc: subprocess.Popen, output: str, behaviour: str,
+                      signum: int = signal.SIGINT) -> int:
+    """Ctrl-C (or ``signum``) to a launch once its driver reports it runs; its exit status (killed if it
+    hangs)."""
     try:
         assert wait_for_text(output, f"shutdown behaviour: {behaviour}", START_TIMEOUT), read_text(output)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signum)
         return proc.wait(timeout=STOP_TIMEOUT)
     finally:
         if proc.poll() is None:
@@ -146,12 +148,9 @@ def test_a_second_driver_on_the_port_of_a_running_one_exits_naming_it(tmp_path):
             assert f"{link} is in use by pid" in text, text
             assert "bento_controller" in text.split("in use by pid", 1)[1], text
             assert first.poll() is None, read_text(first_out)
-            first.send_signal(signal.SIGINT)
-            assert first.wait(timeout=STOP_TIMEOUT) == 0
         finally:
-            if first.poll() is None:
-                first.kill()
-                first.wait()
+            status = interrupt_once_up(first, first_out, "hold")
+    assert status == 0
     text = read_text(first_out)
     assert "shutdown (hold): holding every joint at its present position" in text, text
     problems = [line for line in text.splitlines() if "[ERROR]" in line or "[WARN]" in line]
@@ -188,14 +187,7 @@ def test_bento_launch_stops_a_running_launch_cleanly_with_status_0(tmp_path, sig
         proc = subprocess.Popen(["rosrun", "bento_common", "bento_launch", "bento_controller",
                                  "bento_arm.launch", "sim:=true", f"sim_link:={tmp_path / 'ttyBENTO'}"],
                                 stdout=out, stderr=subprocess.STDOUT, env=core.env)
-        try:
-            assert wait_for_text(output, "shutdown behaviour: hold", START_TIMEOUT), read_text(output)
-            proc.send_signal(signum)
-            assert proc.wait(timeout=STOP_TIMEOUT) == 0, read_text(output)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait()
+        assert interrupt_once_up(proc, output, "hold", signum) == 0, read_text(output)
     text = read_text(output)
     assert "shutdown (hold): holding every joint at its present position" in text, text
     assert "dynamixel_sim: stopping after" in text, text
