@@ -6,11 +6,14 @@ that what arrived is exactly what was sent, in order, under the index the client
 
 from __future__ import annotations
 
+import os
 import time
+import types
 
 import pytest
 
 from bento_common.diagnostics import ERROR, OK, WARN
+from bento_common.ports.serial_lock import PortInUseError
 from bento_common.waiting import wait_for
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleTimeoutError
@@ -243,3 +246,40 @@ def test_an_imu_sample_of_impossible_orientation_is_rejected_counted_and_reporte
     assert status.message == "3 IMU samples out of range rejected (orientation quaternion of norm 4, not 1)"
     assert dict(status.values)["IMU samples out of range"] == "3"
     assert session.imu_counter.lost == 0 and session.bad_values == 0
+
+
+def test_a_second_client_on_the_dongle_of_a_running_one_is_refused_naming_the_holder(make_sim):
+    sim = make_sim()
+    first = Dongle(sim.device)
+    first.open()
+    try:
+        second = Dongle(sim.device)
+        with pytest.raises(PortInUseError, match=rf"{sim.device} is in use by pid {os.getpid()} "):
+            second.open()
+        assert first.alive
+        batteries = []
+        listener = types.SimpleNamespace(on_battery=lambda level, stamp: batteries.append(level))
+        MyoLink(first, listener=listener, timeouts=Timeouts(command=2.0)).connect("raw")
+        assert len(batteries) == 1  # the first still connects through the dongle, to the battery read
+        second.close()  # a refused client's close leaves the first's lock alone
+        with pytest.raises(PortInUseError):
+            Dongle(sim.device).open()
+    finally:
+        first.close()
+    third = Dongle(sim.device)
+    third.open()  # released with the first
+    third.close()
+
+
+def test_a_second_session_on_a_streaming_dongle_reports_the_holder_and_takes_over_when_free(
+        make_sim, make_session, streaming):
+    sim = make_sim()
+    first, first_rec = make_session(sim.device)
+    streaming(first_rec)
+    _, second_rec = make_session(sim.device, backoff_initial=0.1, backoff_max=0.2)
+    _, detail = second_rec.states.wait_message(lambda s: s[0] == "error", "the second session refused")
+    assert f"{sim.device} is in use by pid {os.getpid()} " in detail
+    first_rec.emg.wait_count(200, "the first session's EMG after the refusal", since=first_rec.emg.mark())
+    assert first.connects == 1
+    first.stop()
+    streaming(second_rec, since=second_rec.states.mark())  # the dongle is free: the second connects
