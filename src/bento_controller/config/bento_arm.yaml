@@ -13,6 +13,8 @@ bus:
   return_delay_us: 0            # factory 500 us caps the bus near 250 cycles/s; written only if different
   shutdown: hold                # hold | torque_off (torque_off drops the arm: support the gripper first)
   watchdog_timeout: 0.25        # VELOCITY commands expire after this [s]
+  velocity_horizon: 0.1         # a VELOCITY goal leads the position by |v| x this: a stalled driver
+                                # leaves goals the servos stop at within it (<= 0.18 rad at 1.79 rad/s)
   # At the defaults of bento_controller.config, so set only to change them: diagnostics_rate,
   # torque_on_start (a safe torque-on at start-up), torque_on_speed, temperature_warn,
   # temperature_error, comm_timeout (the SDK's own reply timeout, about 34 ms), reconnect_backoff.

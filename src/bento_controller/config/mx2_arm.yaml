@@ -10,6 +10,7 @@ bus:
   return_delay_us: 0
   shutdown: hold
   watchdog_timeout: 0.25
+  velocity_horizon: 0.1
 joints:
   - {name: shoulder_rotation, id: 1, model: MX-64, min: 1028, max: 3073, direction: 1, offset: 0.0,
      max_velocity: 1.79, default_speed: 0.80, tolerance: 0.02}

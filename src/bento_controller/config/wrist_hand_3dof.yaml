@@ -9,6 +9,7 @@ bus:
   return_delay_us: 0
   shutdown: hold
   watchdog_timeout: 0.25
+  velocity_horizon: 0.1
 joints:
   - {name: wrist_rotation, id: 3, model: MX-28, min: 1028, max: 3073, direction: 1, offset: 0.0,
      max_velocity: 1.79, default_speed: 1.07, tolerance: 0.02}

@@ -18,6 +18,8 @@ Schema (units in brackets; keys marked * are optional, with the default shown)::
                                   #   (or null in a file) to keep the servos' own
       shutdown: hold              # what the arm does when the driver stops: hold | torque_off
       watchdog_timeout: 0.25      # a VELOCITY command older than this is replaced by a hold [s]
+      velocity_horizon: 0.1       # * a VELOCITY goal leads the present position by |v| x this [s],
+                                  #   so a stalled driver leaves goals the servos stop at within it
       torque_on_start: true       # * do a safe torque-on at start-up and after a reconnect
       torque_on_speed: 0.06       # * speed of the goal = present position step of a safe torque-on [rad/s]
       temperature_warn: 65        # * diagnostics WARN at or above [degC]
@@ -69,6 +71,8 @@ ID_MAX = 252
 # The bound every learner and mapping in the stack respects; a configuration may only narrow it.
 VELOCITY_BOUND = 2.0  # [rad/s]
 RETURN_DELAY_MAX_US = 508
+# How far ahead of the present position a VELOCITY goal may lead, in time at the commanded speed [s].
+VELOCITY_HORIZON_RANGE = (0.02, 1.0)
 
 @dataclass(frozen=True)
 class BusConfig:
@@ -87,6 +91,7 @@ class BusConfig:
     temperature_error: float = 80.0
     comm_timeout: float | None = None
     reconnect_backoff: tuple[float, float] = (0.1, 2.0)
+    velocity_horizon: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -164,6 +169,9 @@ BUS_SCHEMA: dict[str, Any] = {
         "temperature_error": NUMBER,
         "comm_timeout": {"type": ["number", "null"], "exclusiveMinimum": 0,
                          "message": "{value!r} must be null or a positive number of seconds"},
+        "velocity_horizon": {"type": "number", "minimum": VELOCITY_HORIZON_RANGE[0],
+                             "maximum": VELOCITY_HORIZON_RANGE[1],
+                             "message": "{value!r} must be %g-%g s" % VELOCITY_HORIZON_RANGE},
         "reconnect_backoff": {"type": "array", "minItems": 2, "maxItems": 2, "items": POSITIVE,
                               "message": "{value!r} must be [first, longest] seconds, both positive"},
     },
@@ -216,6 +224,10 @@ def _bus_rules(data: Any) -> Iterator[Problem]:
     loop, publish = bus.get("loop_rate"), bus.get("publish_rate")
     if _real(loop) and _real(publish) and publish > loop:
         yield Problem(("bus", "publish_rate"), f"{publish} is above loop_rate {loop}")
+    horizon = bus.get("velocity_horizon", BUS_DEFAULTS["velocity_horizon"])
+    if _real(loop) and loop > 0 and _real(horizon) and horizon < 2.0 / loop:
+        yield Problem(("bus", "velocity_horizon"), f"{horizon} s is shorter than two bus cycles at "
+                      f"loop_rate {loop}: the joints would stop between goal refreshes")
     warn = bus.get("temperature_warn", BUS_DEFAULTS["temperature_warn"])
     error = bus.get("temperature_error", BUS_DEFAULTS["temperature_error"])
     if _real(warn) and _real(error) and warn > error:
@@ -306,7 +318,8 @@ def load_arm_config(source: str | os.PathLike | Mapping[str, Any], name: str | N
             temperature_warn=float(bus["temperature_warn"]),
             temperature_error=float(bus["temperature_error"]),
             comm_timeout=None if timeout is None else float(timeout),
-            reconnect_backoff=(float(backoff[0]), float(backoff[1]))),
+            reconnect_backoff=(float(backoff[0]), float(backoff[1])),
+            velocity_horizon=float(bus["velocity_horizon"])),
         joints=tuple(
             JointConfig(
                 name=j["name"], id=int(j["id"]), model=control_table.normalize_model(j["model"]),

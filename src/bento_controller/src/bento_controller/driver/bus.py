@@ -28,7 +28,7 @@ from bento_controller.config import ArmConfig
 from bento_controller.driver import startup
 from bento_controller.driver.bus_state import BusSnapshot, ServoState
 from bento_controller.driver.commands import CommandState
-from bento_controller.driver.cycle_timing import PublishSchedule, RateMeter
+from bento_controller.driver.cycle_timing import PublishSchedule, RateMeter, StallMeter
 from bento_controller.driver.servo_link import PORT_ERRORS, ServoLink, StateReply
 from bento_controller.units import rad_s_per_unit
 
@@ -83,6 +83,7 @@ class ServoBusDriver:
         self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
         self._period = 1.0 / arm.bus.loop_rate
         self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
+        self.stalls = StallMeter(arm.bus.velocity_horizon)
         self._torque_wanted = False
 
     def can_reconfigure(self, arm: ArmConfig) -> bool:
@@ -103,6 +104,7 @@ class ServoBusDriver:
             self.commands.reconfigure(arm, self._present())
             self._period = 1.0 / arm.bus.loop_rate
             self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
+            self.stalls.threshold = arm.bus.velocity_horizon
             return True, "configuration reloaded; every joint holds"
 
         return self._call(action)
@@ -213,6 +215,7 @@ class ServoBusDriver:
         while not self._stop.is_set():
             if not self.connected:
                 self._reconnect()
+                self.stalls.restart()
                 next_cycle = self._clock()
                 continue
             with self.lock:
@@ -252,6 +255,11 @@ class ServoBusDriver:
 
     def _cycle(self, scheduled: float) -> None:
         """One state read + sync write; ``scheduled`` is when the loop meant it to start."""
+        gap = self.stalls.tick(self._clock())
+        if gap is not None:
+            LOG.warning("the control loop was stalled for %.1f s (no goal written for that long; VELOCITY "
+                        "joints stopped on their own within the %.2f s horizon); stall %d",
+                        gap, self.arm.bus.velocity_horizon, self.stalls.count)
         self._read_state()
         self._update_alarms()
         self._write_goals()
@@ -274,6 +282,7 @@ class ServoBusDriver:
             connected=self.connected, loop_rate=self.loop_rate, cycles=self.cycles,
             reconnects=self.reconnects, rejected=self.commands.rejected,
             last_rejection=self.commands.last_rejection, watchdog_expiries=self.commands.watchdog_expiries,
+            stalls=self.stalls.count, last_stall=self.stalls.last, longest_stall=self.stalls.longest,
             port=self.arm.bus.port, protocol=self.protocol, shutdown=self.arm.bus.shutdown,
             last_error=self.last_error)
 

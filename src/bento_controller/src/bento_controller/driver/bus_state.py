@@ -115,3 +115,6 @@ class BusSnapshot:
     protocol: float
     shutdown: str
     last_error: str = ""
+    stalls: int = 0  # bus-cycle gaps longer than the velocity horizon
+    last_stall: float = 0.0  # [s]
+    longest_stall: float = 0.0  # [s]

@@ -4,9 +4,15 @@ The servos run in joint mode, so every command ends up as a Goal Position inside
 plus a goal speed (Moving Speed on Protocol 1.0, Profile Velocity on 2.0), as brachIOplexus does it:
 
 * POSITION: goal = the clamped target, at the joint's default speed.
-* VELOCITY: goal = the limit in v's direction, at |v|; v = 0 holds the present position. The command
-  expires after the watchdog timeout and the joint then holds where it is.
+* VELOCITY: goal = the present position plus |v| x ``velocity_horizon`` (rounded up, plus one tick
+  for the encoder's rounding) in v's direction, clipped to the limits, at |v|; recomputed from the
+  present position every cycle, so the joint runs on at |v| while the bus loop runs and stops on its
+  own within the horizon when it stalls (a frozen process runs no watchdog). v = 0 holds the present
+  position. The command expires after the watchdog timeout and the joint then holds where it is.
 * POSITION_VELOCITY: goal = the clamped target at the clamped |v|.
+
+POSITION and POSITION_VELOCITY goals are bounded without a horizon: the goal is the position the
+command named, so a stalled driver leaves the joint going where it was told to and stopping there.
 
 A goal speed of 0 means "full speed, no control" to the firmware, so it is never produced. A command
 that is malformed in any part is rejected whole, so bad input never moves a joint.
@@ -20,6 +26,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from bento_controller.config import ArmConfig, JointConfig
+from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.units import rad_to_ticks, speed_to_units, ticks_to_rad
 
 # bento_controller/JointCommand mode constants (the message is the contract; the core cannot import it).
@@ -88,6 +95,7 @@ class JointGoal:
     mode: int = HOLD
     goal: int | None = None
     speed: int = 1
+    velocity: float = 0.0  # the VELOCITY command's joint velocity [rad/s]
     velocity_stamp: float = 0.0
     latched: bool = False
 
@@ -158,10 +166,19 @@ class CommandState:
         elif request.velocity == 0.0:
             self._hold(goal, joint, present, self._units(joint, joint.default_speed))
         else:
-            ticks_up = request.velocity * joint.direction > 0
-            goal.mode, goal.goal = VELOCITY, joint.max if ticks_up else joint.min
+            goal.mode, goal.velocity = VELOCITY, request.velocity
             goal.speed = self._units(joint, request.velocity)
             goal.velocity_stamp = now
+            self._lead(goal, joint, present)
+
+    def _lead(self, goal: JointGoal, joint: JointConfig, present: int | None) -> None:
+        """A VELOCITY goal: |v| x the horizon ahead of ``present`` (kept as it was if there is none)."""
+        if present is None:
+            return
+        speed = min(abs(goal.velocity), joint.max_velocity)
+        lead = math.ceil(speed * self.arm.bus.velocity_horizon / RAD_PER_TICK) + 1
+        ticks_up = goal.velocity * joint.direction > 0
+        goal.goal = self._clamp(joint, present + lead if ticks_up else present - lead)
 
     def _hold(self, goal: JointGoal, joint: JointConfig, present: int | None, speed: int) -> None:
         goal.mode = HOLD
@@ -196,6 +213,8 @@ class CommandState:
                 if goal.mode == VELOCITY and now - goal.velocity_stamp > self.watchdog_timeout:
                     self.watchdog_expiries += 1
                     self._hold(goal, joint, ticks, self._units(joint, joint.default_speed))
+                if goal.mode == VELOCITY:
+                    self._lead(goal, joint, ticks)
                 if goal.mode == HOLD and goal.goal is None and ticks is not None:
                     goal.goal = self._clamp(joint, ticks)
                 out.append(None if goal.goal is None else (goal.goal, goal.speed))

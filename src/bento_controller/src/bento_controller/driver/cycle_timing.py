@@ -53,3 +53,33 @@ class RateMeter:
         if len(window) < 2:
             return 0.0
         return (len(window) - 1) / max(window[-1] - window[0], 1e-9)
+
+
+class StallMeter:
+    """Gaps between bus cycles longer than ``threshold`` [s]: times the control loop was stalled.
+
+    A stalled loop (the process stopped, swapped out or starved) refreshes no goal; the VELOCITY
+    goals' horizon makes the servos stop on their own, and this makes the gap visible afterwards.
+    """
+
+    def __init__(self, threshold: float):
+        self.threshold = threshold
+        self.count = 0
+        self.longest = 0.0
+        self.last = 0.0
+        self._previous: float | None = None
+
+    def tick(self, now: float) -> float | None:
+        """A cycle started at ``now``; returns the gap since the previous one if it was a stall."""
+        previous, self._previous = self._previous, now
+        if previous is None or now - previous <= self.threshold:
+            return None
+        gap = now - previous
+        self.count += 1
+        self.last = gap
+        self.longest = max(self.longest, gap)
+        return gap
+
+    def restart(self) -> None:
+        """The loop starts again on purpose (a reconnect): the gap before the next cycle is no stall."""
+        self._previous = None

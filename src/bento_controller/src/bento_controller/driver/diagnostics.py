@@ -54,6 +54,8 @@ def bus_status(snap: BusSnapshot, arm: ArmConfig) -> Status:
             ("loop rate [Hz]", f"{snap.loop_rate:.1f}"), ("loop rate target [Hz]", arm.bus.loop_rate),
             ("cycles", snap.cycles), ("reconnects", snap.reconnects), ("rejected commands", snap.rejected),
             ("last rejection", snap.last_rejection or "none"), ("watchdog expiries", snap.watchdog_expiries),
+            ("control loop stalls", snap.stalls), ("last stall [s]", f"{snap.last_stall:.2f}"),
+            ("longest stall [s]", f"{snap.longest_stall:.2f}"),
             ("shutdown behaviour", snap.shutdown)):
         status.add(key, value)
     return status
