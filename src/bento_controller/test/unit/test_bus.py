@@ -87,13 +87,14 @@ def test_position_command_reaches_the_target(rig, config: str) -> None:
     assert sim.bus.servo(2).goal_speed == round(0.54 / (bus.speed_unit))
 
 
-def test_velocity_runs_to_the_limit_direction_then_watchdog_holds(rig) -> None:
+def test_velocity_runs_in_its_direction_then_watchdog_holds(rig) -> None:
     sim, bus = rig(BENTO, watchdog_timeout=0.3)
     servo = sim.bus.servo(4)
+    start = servo.present_position
 
     def moving_up() -> bool:  # repeated: a stalled bus thread may let one command expire unsent
         bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
-        return servo.goal_position == 3328
+        return servo.present_position > start + 20 and servo.goal_position > servo.present_position
 
     assert wait_for(moving_up, "moving_up")
     # Never repeated from here on: the watchdog stops the joint short of the limit.

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import math
 import os
 import re
 
@@ -16,11 +17,18 @@ from bento_controller.driver.commands import (
     CommandState,
     parse_command,
 )
+from bento_controller.control_table import RAD_PER_TICK
+from bento_controller.emulator.servo_model import SimulatedServo
 from bento_controller.units import rad_s_per_unit, rad_to_ticks
 
 ARM = load_arm_config(os.path.join(os.path.dirname(__file__), "..", "..", "config", "bento_arm.yaml"))
 UNIT = rad_s_per_unit(control_table.get_table("MX-64", 1.0))
 PRESENT = [2048, 2200, 2048, 2000, 2300]
+
+
+def _lead(speed: float) -> int:
+    """How far [ticks] a VELOCITY goal leads the present position at ``speed`` [rad/s]."""
+    return math.ceil(speed * ARM.bus.velocity_horizon / RAD_PER_TICK) + 1
 
 
 def _state() -> CommandState:
@@ -38,12 +46,31 @@ def test_position_goes_to_clamped_target_at_default_speed() -> None:
     assert targets[0] == (2048, round(0.80 / UNIT))  # untouched joints hold
 
 
-def test_velocity_goes_to_the_limit_in_its_direction() -> None:
+def test_velocity_leads_the_present_position_by_the_horizon_in_its_direction() -> None:
     state = _state()
     state.submit(["wrist_flexion", "wrist_rotation"], [VELOCITY, VELOCITY], [], [0.5, -0.7], 0.0, PRESENT)
     targets = state.targets(0.1, PRESENT)
-    assert targets[3] == (3328, round(0.5 / UNIT))
-    assert targets[2] == (1028, round(0.7 / UNIT))
+    assert targets[3] == (2000 + _lead(0.5), round(0.5 / UNIT))
+    assert targets[2] == (2048 - _lead(0.7), round(0.7 / UNIT))
+    moved = list(PRESENT)
+    moved[3] = 2100
+    assert state.targets(0.11, moved)[3][0] == 2100 + _lead(0.5)  # refreshed from every cycle's position
+
+
+def test_velocity_goal_is_clipped_to_the_limit() -> None:
+    state = _state()
+    near = list(PRESENT)
+    near[3] = 3320
+    state.submit(["wrist_flexion"], [VELOCITY], [], [0.5], 0.0, near)
+    assert state.targets(0.0, near)[3][0] == 3328
+
+
+def test_velocity_goal_kept_while_the_position_is_unknown() -> None:
+    state = _state()
+    state.submit(["wrist_flexion"], [VELOCITY], [], [0.5], 0.0, PRESENT)
+    unknown = list(PRESENT)
+    unknown[3] = None
+    assert state.targets(0.01, unknown)[3][0] == 2000 + _lead(0.5)
 
 
 def test_velocity_respects_direction_flip() -> None:
@@ -54,18 +81,44 @@ def test_velocity_respects_direction_flip() -> None:
     state = CommandState(arm, UNIT, 1023, 0.25)
     state.hold(PRESENT)
     state.submit(["wrist_flexion"], [VELOCITY], [], [0.5], 0.0, PRESENT)
-    assert state.targets(0.0, PRESENT)[3][0] == 790
+    assert state.targets(0.0, PRESENT)[3][0] == 2000 - _lead(0.5)
 
 
 def test_velocity_capped_and_zero_holds_present() -> None:
     state = _state()
     state.submit(["hand"], [VELOCITY], [], [9.0], 0.0, PRESENT)
-    assert state.targets(0.0, PRESENT)[4] == (2800, round(2.0 / UNIT))
+    assert state.targets(0.0, PRESENT)[4] == (2300 + _lead(2.0), round(2.0 / UNIT))
     moved = list(PRESENT)
     moved[4] = 2500
     state.submit(["hand"], [VELOCITY], [], [0.0], 0.05, moved)
     assert state.targets(0.06, moved)[4][0] == 2500
     assert state.mode_name(4) == "HOLD"
+
+
+@pytest.mark.parametrize("speed", [0.01, 0.1, 1.0])
+def test_a_stalled_driver_leaves_a_goal_the_servo_stops_at_within_the_horizon(speed: float) -> None:
+    """The issue's case: a VELOCITY stream on the shoulder, then no cycle for 13 s (a frozen driver)."""
+    state = _state()
+    servo = SimulatedServo("MX-64", servo_id=1, protocol=1.0, min_position=1028, max_position=3073,
+                           position=2549)
+    servo.set_torque(True)
+    now, dt = 0.0, 0.005
+    while now < 0.5:  # the bus loop at 200 Hz with a fresh command every cycle
+        present = [servo.present_position, *PRESENT[1:]]
+        state.submit(["shoulder_rotation"], [VELOCITY], [], [speed], now, present)
+        servo.set_goal(*state.targets(now, present)[0])
+        servo.advance(dt)
+        now += dt
+    assert servo.position > 2549 + 0.45 * speed / RAD_PER_TICK - 2  # it ran at the commanded speed
+    frozen_at = servo.position
+    # Stopped within the horizon, plus the two ticks of rounding in the lead at the servo's speed.
+    for _ in range(math.ceil((ARM.bus.velocity_horizon + 2 * RAD_PER_TICK / speed) / dt) + 1):
+        servo.advance(dt)
+    stopped_at = servo.position
+    assert stopped_at - frozen_at <= speed * ARM.bus.velocity_horizon / RAD_PER_TICK + 2
+    for _ in range(round(13.0 / dt)):
+        servo.advance(dt)
+    assert servo.position == stopped_at < 3073
 
 
 def test_position_velocity_clamps_speed_and_never_sends_zero() -> None:
@@ -81,7 +134,7 @@ def test_position_velocity_clamps_speed_and_never_sends_zero() -> None:
 def test_watchdog_expires_velocity_and_holds_where_the_joint_is() -> None:
     state = _state()
     state.submit(["elbow_flexion"], [VELOCITY], [], [0.4], 1.0, PRESENT)
-    assert state.targets(1.2, PRESENT)[1][0] == 2570
+    assert state.targets(1.2, PRESENT)[1][0] == 2200 + _lead(0.4)
     moved = list(PRESENT)
     moved[1] = 2400
     assert state.targets(1.26, moved)[1][0] == 2400
