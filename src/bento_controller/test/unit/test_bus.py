@@ -16,7 +16,7 @@ from bento_controller.config import load_arm_config
 from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.driver.bus import ServoBusDriver
 from bento_controller.driver.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
-from bento_controller.driver.cycle_timing import PublishSchedule
+from bento_controller.driver.cycle_timing import PublishSchedule, StallMeter
 from bento_controller.driver.servo_link import wire_limit
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.units import rad_to_ticks
@@ -335,3 +335,12 @@ def test_publish_schedule_keeps_the_publish_rate_when_cycles_run_late() -> None:
     assert published([k * 0.011 for k in range(9)]) == [0.0, 0.022, 0.044, 0.066, 0.088]
     # After a 1 s stall the schedule restarts instead of publishing a burst.
     assert published([0.0, 0.02, 1.02, 1.025, 1.03, 1.035, 1.04]) == [0.0, 0.02, 1.02, 1.04]
+
+
+def test_stall_meter_counts_gaps_longer_than_its_threshold() -> None:
+    meter = StallMeter(0.1)
+    gaps = [meter.tick(t) for t in (0.0, 0.005, 0.01, 13.01, 13.015, 13.2)]
+    assert [None if g is None else round(g, 3) for g in gaps] == [None, None, None, 13.0, None, 0.185]
+    assert (meter.count, round(meter.longest, 3), round(meter.last, 3)) == (2, 13.0, 0.185)
+    meter.restart()  # a reconnect: the wait before the next cycle is not a stall
+    assert meter.tick(20.0) is None and meter.count == 2

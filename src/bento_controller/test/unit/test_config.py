@@ -118,6 +118,8 @@ def test_missing_and_unknown_fields() -> None:
     ("return_delay_us", 3, "bus.return_delay_us: 3 must be null or an even number of microseconds in 0-508"),
     ("publish_rate", 500, "bus.publish_rate: 500 is above loop_rate 200"),
     ("watchdog_timeout", 0, "bus.watchdog_timeout: must be above 0, got 0"),
+    ("velocity_horizon", 5.0, "bus.velocity_horizon: 5.0 must be 0.02-1 s"),
+    ("velocity_horizon", 0.01, "bus.velocity_horizon: 0.01 must be 0.02-1 s"),
     ("temperature_warn", 90, "bus.temperature_warn: 90 is above temperature_error 80"),
     ("reconnect_backoff", [2.0, 0.1], "bus.reconnect_backoff: first 2.0 is above longest 0.1"),
 ])
@@ -126,6 +128,15 @@ def test_bad_bus_values(field: str, value, expected: str) -> None:
     data["bus"][field] = value
     problems = _problems(data)
     assert len(problems) == 1 and problems[0].startswith(expected), problems
+
+
+def test_velocity_horizon_defaults_and_spans_two_bus_cycles() -> None:
+    data = _bento()
+    del data["bus"]["velocity_horizon"]
+    assert load_arm_config(data).bus.velocity_horizon == 0.1
+    data["bus"].update(loop_rate=50, publish_rate=50, velocity_horizon=0.03)
+    assert _problems(data) == ["bus.velocity_horizon: 0.03 s is shorter than two bus cycles at loop_rate 50: "
+                               "the joints would stop between goal refreshes"]
 
 
 def test_every_problem_reported_at_once() -> None:

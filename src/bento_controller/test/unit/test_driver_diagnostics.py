@@ -58,3 +58,9 @@ def test_values_carry_the_error_names_of_the_protocol() -> None:
     assert p1["errors"] == "overload" and p2["errors"] == "overload"
     assert p1["goal [ticks]"] == "2048" and p1["load"] == "+0.000"
     assert dict(driver_statuses(snapshot(servo()), ARM)[0].values)["shutdown behaviour"] == "hold"
+
+
+def test_control_loop_stalls_are_counted() -> None:
+    values = dict(driver_statuses(snapshot(stalls=2, last_stall=13.04, longest_stall=13.04), ARM)[0].values)
+    assert (values["control loop stalls"], values["last stall [s]"], values["longest stall [s]"]) == \
+        ("2", "13.04", "13.04")
