@@ -258,15 +258,15 @@ def test_torque_off_at_shutdown_leaves_every_goal_at_the_present_position(rig) -
 
     def moving() -> bool:  # slowly: a loaded machine may take a while between the read and torque off
         bus.submit(["shoulder_rotation", "wrist_flexion"], [VELOCITY, VELOCITY], [], [0.2, -0.2])
-        return servos[0].goal_position == 3073 and servos[1].goal_position == 790 and all(
-            s.moving for s in servos)
+        return servos[0].goal_position > servos[0].present_position and \
+            servos[1].goal_position < servos[1].present_position and all(s.moving for s in servos)
 
     wait_for(moving, "two joints moving towards their limits")
     bus.stop()
     for servo, joint in zip(sim.bus.servos, bus.arm.joints):
         assert not servo.torque_enabled
         # The goal is the position read just before it was written: within the joint's tolerance of
-        # where it stopped, instead of at the limit (hundreds of ticks away) it was heading for.
+        # where it stopped, instead of the VELOCITY goal (a horizon's travel ahead) it was heading for.
         reach = joint.tolerance / RAD_PER_TICK
         assert abs(servo.goal_position - servo.present_position) <= reach, (
             joint.name, servo.goal_position, servo.present_position)
