@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,7 @@ from acrl_lfd.demonstrations.mapping import DemonstrationMapping, quaternion_rol
 from acrl_lfd.subject.joint_servo import SimulatedArm
 from acrl_lfd.subject.virtual_subject import VirtualSubject
 from bento_controller.config import load_arm_config
+from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.units import rad_s_per_unit, speed_to_units
 from cyberglove.joints import GLOVE_18_JOINT_NAMES
 
@@ -95,19 +98,25 @@ def test_same_seed_same_session_and_gain_scales_emg(configs):
 
 
 def test_the_subjects_arm_follows_the_drivers_command_semantics():
-    """VELOCITY: the limit at |v| (capped at max_velocity); 0 holds where it is, at the default speed."""
+    """VELOCITY: |v| x the driver's horizon ahead, at |v| (capped); 0 holds where it is, at the default speed."""
     arm_config = load_arm_config(package_config_path("bento_controller", "bento_arm.yaml"))
     elbow = arm_config.joint("elbow_flexion")
     arm = SimulatedArm(arm_config, ["elbow_flexion", "hand"], {"elbow_flexion": 0.0, "hand": 0.5})
     servo = arm.servos["elbow_flexion"]
     unit = rad_s_per_unit(servo.table)
+
+    def lead(speed: float) -> int:
+        return math.ceil(speed * arm_config.bus.velocity_horizon / RAD_PER_TICK) + 1
+
     arm.command({"elbow_flexion": 0.5}, {}, now=0.0)
+    before = servo.present_position
     arm.advance(0.0, 0.0135)
-    assert servo.goal_position == elbow.max and servo.goal_speed == round(0.5 / unit)
+    assert servo.goal_position == before + lead(0.5) and servo.goal_speed == round(0.5 / unit)
     assert arm.velocity("elbow_flexion") == pytest.approx(0.5, rel=0.02)
     arm.command({"elbow_flexion": -50.0}, {}, now=0.02)
+    before = servo.present_position
     arm.advance(0.02, 0.0135)
-    assert servo.goal_position == elbow.min
+    assert servo.goal_position == before - lead(elbow.max_velocity)
     assert servo.goal_speed == speed_to_units(elbow.max_velocity, unit, 1023)
     arm.command({"elbow_flexion": 0.0}, {}, now=0.04)
     arm.advance(0.04, 0.0135)

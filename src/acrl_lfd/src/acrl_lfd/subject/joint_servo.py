@@ -1,8 +1,9 @@
 """The virtual subject's Bento: bento_controller's simulated MX servos, commanded by the driver's own code.
 
 The Bento driver turns every JointCommand into per-servo goals with ``bento_controller.driver.commands``'s
-``CommandState`` (VELOCITY: the limit in the command's direction at |v|, 0 holds the present position;
-POSITION: the clamped target at the joint's default speed) and writes them to the servos every bus cycle.
+``CommandState`` (VELOCITY: a goal |v| x the horizon ahead in the command's direction, refreshed every
+cycle, at |v|; 0 holds the present position; POSITION: the clamped target at the joint's default speed)
+and writes them to the servos every bus cycle.
 This arm submits its commands to the same ``CommandState`` and writes the goals it gives to
 ``bento_controller.emulator.servo_model``'s ``SimulatedServo``, so the synthesized elbow moves exactly as the
 driver would move it, and a change of the driver's command semantics reaches the subject too.
