@@ -98,7 +98,7 @@ def test_same_seed_same_session_and_gain_scales_emg(configs):
 
 
 def test_the_subjects_arm_follows_the_drivers_command_semantics():
-    """VELOCITY: |v| x the driver's horizon ahead, at |v| (capped); 0 holds where it is, at the default speed."""
+    """VELOCITY: |v| x the driver's horizon ahead, at |v| (capped); 0 holds, at the default speed."""
     arm_config = load_arm_config(package_config_path("bento_controller", "bento_arm.yaml"))
     elbow = arm_config.joint("elbow_flexion")
     arm = SimulatedArm(arm_config, ["elbow_flexion", "hand"], {"elbow_flexion": 0.0, "hand": 0.5})

@@ -171,7 +171,8 @@ BUS_SCHEMA: dict[str, Any] = {
                          "message": "{value!r} must be null or a positive number of seconds"},
         "velocity_horizon": {"type": "number", "minimum": VELOCITY_HORIZON_RANGE[0],
                              "maximum": VELOCITY_HORIZON_RANGE[1],
-                             "message": "{value!r} must be %g-%g s" % VELOCITY_HORIZON_RANGE},
+                             "message": "{value!r} must be "
+                             f"{VELOCITY_HORIZON_RANGE[0]:g}-{VELOCITY_HORIZON_RANGE[1]:g} s"},
         "reconnect_backoff": {"type": "array", "minItems": 2, "maxItems": 2, "items": POSITIVE,
                               "message": "{value!r} must be [first, longest] seconds, both positive"},
     },

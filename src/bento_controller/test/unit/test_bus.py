@@ -338,9 +338,9 @@ def test_publish_schedule_keeps_the_publish_rate_when_cycles_run_late() -> None:
 
 
 def test_stall_meter_counts_gaps_longer_than_its_threshold() -> None:
-    meter = StallMeter(0.1)
-    gaps = [meter.tick(t) for t in (0.0, 0.005, 0.01, 13.01, 13.015, 13.2)]
+    meter = StallMeter()
+    gaps = [meter.tick(t, 0.1) for t in (0.0, 0.005, 0.01, 13.01, 13.015, 13.2)]
     assert [None if g is None else round(g, 3) for g in gaps] == [None, None, None, 13.0, None, 0.185]
     assert (meter.count, round(meter.longest, 3), round(meter.last, 3)) == (2, 13.0, 0.185)
     meter.restart()  # a reconnect: the wait before the next cycle is not a stall
-    assert meter.tick(20.0) is None and meter.count == 2
+    assert meter.tick(20.0, 0.1) is None and meter.count == 2

@@ -8,6 +8,7 @@ import pytest
 
 from bento_controller import control_table
 from bento_controller.config import load_arm_config
+from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.driver.commands import (
     HOLD,
     POSITION,
@@ -17,7 +18,6 @@ from bento_controller.driver.commands import (
     CommandState,
     parse_command,
 )
-from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.emulator.servo_model import SimulatedServo
 from bento_controller.units import rad_s_per_unit, rad_to_ticks
 

@@ -63,6 +63,10 @@ bus.stop(shutdown="hold")
 """
 
 
+def _collect(stream, sink: list) -> None:
+    sink.extend(iter(stream.readline, ""))
+
+
 class _Driver:
     """The driver process, its stdout lines and its stderr (the log) collected by threads."""
 
@@ -73,7 +77,7 @@ class _Driver:
         self.out: list[str] = []
         self.log: list[str] = []
         for stream, sink in ((self.proc.stdout, self.out), (self.proc.stderr, self.log)):
-            threading.Thread(target=lambda s=stream, k=sink: k.extend(iter(s.readline, "")), daemon=True).start()
+            threading.Thread(target=_collect, args=(stream, sink), daemon=True).start()
 
     def send(self, word: str) -> None:
         self.proc.stdin.write(word + "\n")

@@ -83,7 +83,7 @@ class ServoBusDriver:
         self._max_torque = [ct.P1_MAX_TORQUE_LIMIT] * len(arm.joints)
         self._period = 1.0 / arm.bus.loop_rate
         self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
-        self.stalls = StallMeter(arm.bus.velocity_horizon)
+        self.stalls = StallMeter()
         self._torque_wanted = False
 
     def can_reconfigure(self, arm: ArmConfig) -> bool:
@@ -104,7 +104,6 @@ class ServoBusDriver:
             self.commands.reconfigure(arm, self._present())
             self._period = 1.0 / arm.bus.loop_rate
             self._publishing = PublishSchedule(1.0 / arm.bus.publish_rate, self._period)
-            self.stalls.threshold = arm.bus.velocity_horizon
             return True, "configuration reloaded; every joint holds"
 
         return self._call(action)
@@ -255,11 +254,7 @@ class ServoBusDriver:
 
     def _cycle(self, scheduled: float) -> None:
         """One state read + sync write; ``scheduled`` is when the loop meant it to start."""
-        gap = self.stalls.tick(self._clock())
-        if gap is not None:
-            LOG.warning("the control loop was stalled for %.1f s (no goal written for that long; VELOCITY "
-                        "joints stopped on their own within the %.2f s horizon); stall %d",
-                        gap, self.arm.bus.velocity_horizon, self.stalls.count)
+        self.stalls.tick(self._clock(), self.arm.bus.velocity_horizon)
         self._read_state()
         self._update_alarms()
         self._write_goals()

@@ -7,6 +7,9 @@ list of times instead of a running bus.
 from __future__ import annotations
 
 import collections
+import logging
+
+LOG = logging.getLogger("bento_controller.driver.cycle_timing")
 
 # The loop rate is measured over this window [s].
 RATE_WINDOW_S = 1.0
@@ -56,28 +59,30 @@ class RateMeter:
 
 
 class StallMeter:
-    """Gaps between bus cycles longer than ``threshold`` [s]: times the control loop was stalled.
+    """Gaps between bus cycles longer than the velocity horizon: times the control loop was stalled.
 
     A stalled loop (the process stopped, swapped out or starved) refreshes no goal; the VELOCITY
-    goals' horizon makes the servos stop on their own, and this makes the gap visible afterwards.
+    goals' horizon makes the servos stop on their own, and this makes the gap visible afterwards:
+    counted, and logged by the first cycle after it.
     """
 
-    def __init__(self, threshold: float):
-        self.threshold = threshold
+    def __init__(self) -> None:
         self.count = 0
         self.longest = 0.0
         self.last = 0.0
         self._previous: float | None = None
 
-    def tick(self, now: float) -> float | None:
+    def tick(self, now: float, horizon: float) -> float | None:
         """A cycle started at ``now``; returns the gap since the previous one if it was a stall."""
         previous, self._previous = self._previous, now
-        if previous is None or now - previous <= self.threshold:
+        if previous is None or now - previous <= horizon:
             return None
         gap = now - previous
         self.count += 1
         self.last = gap
         self.longest = max(self.longest, gap)
+        LOG.warning("the control loop was stalled for %.1f s (no goal written for that long; VELOCITY joints "
+                    "stopped on their own within the %.2f s horizon); stall %d", gap, horizon, self.count)
         return gap
 
     def restart(self) -> None:
