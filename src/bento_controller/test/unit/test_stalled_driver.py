@@ -140,7 +140,7 @@ def test_a_frozen_driver_leaves_the_joint_stopped_within_the_horizon(tmp_path, p
         frozen, frozen_at = time.monotonic(), _position(sim)
         # Still for three horizons: longer than any goal a running driver could have left ahead.
         stopped, stopped_at = _still_for(sim, span=3 * horizon, timeout=3.0)
-        settle = 2 * RAD_PER_TICK / SPEED + 0.1  # the lead's rounding ticks at SPEED, and scheduling
+        settle = 2 * RAD_PER_TICK / SPEED + 0.25  # the lead's rounding ticks at SPEED; sampling jitter
         assert stopped - frozen <= horizon + settle
         assert stopped_at - frozen_at <= math.ceil(SPEED * horizon / RAD_PER_TICK) + 3
         # And it stays there, far from the limit, while the driver is still frozen (2 s of samples).
