@@ -88,6 +88,15 @@ class _Driver:
                  timeout=10.0)
         return next(line for line in self.out if line.startswith(prefix))
 
+    def stats(self) -> dict | None:
+        """The bus's stall figures once it has counted one (a loaded machine may add short ones)."""
+        asked = len([line for line in self.out if line.startswith("{")])
+        self.send("stats")
+        wait_for(lambda: len([line for line in self.out if line.startswith("{")]) > asked, "the stats reply",
+                 timeout=10.0)
+        stats = json.loads([line for line in self.out if line.startswith("{")][-1])
+        return stats if stats["stalls"] >= 1 else None
+
     def close(self) -> None:
         if self.proc.poll() is None:
             os.kill(self.proc.pid, signal.SIGCONT)
@@ -150,11 +159,11 @@ def test_a_frozen_driver_leaves_the_joint_stopped_within_the_horizon(tmp_path, p
         os.kill(driver.proc.pid, signal.SIGCONT)
         driver.send("stop")
         driver.reply("stopped")
-        driver.send("stats")
-        stats = json.loads(driver.reply("{"))
-        assert stats["stalls"] >= 1  # a loaded machine may add short ones of its own
+        # The bus thread logs and counts the stall at its first cycle after the resume: ask until it has.
+        stats = wait_for(driver.stats, "the driver counting the stall", timeout=10.0)
         assert stalled_for - 0.5 < stats["longest_stall"] < stalled_for + 1.0
-        assert any("control loop was stalled for" in line for line in driver.log), "".join(driver.log)
+        assert wait_for(lambda: any("control loop was stalled for" in line for line in driver.log),
+                        "the stall in the driver's log", timeout=10.0)
     finally:
         driver.close()
         sim.stop()
