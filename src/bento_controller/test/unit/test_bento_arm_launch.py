@@ -62,11 +62,13 @@ def wait_for_text(path: str, text: str, timeout: float) -> bool:
     return wait_for(lambda: text in read_text(path), f"{text!r} in {path}", timeout, interval=0.2)
 
 
-def interrupt_once_up(proc: subprocess.Popen, output: str, behaviour: str) -> int:
-    """Ctrl-C to a launch once its driver reports it runs; its exit status (killed if it hangs)."""
+def interrupt_once_up(proc: subprocess.Popen, output: str, behaviour: str,
+                      signum: int = signal.SIGINT) -> int:
+    """Ctrl-C (or ``signum``) to a launch once its driver reports it runs; its exit status (killed if it
+    hangs)."""
     try:
         assert wait_for_text(output, f"shutdown behaviour: {behaviour}", START_TIMEOUT), read_text(output)
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signum)
         return proc.wait(timeout=STOP_TIMEOUT)
     finally:
         if proc.poll() is None:
@@ -144,3 +146,70 @@ def test_a_relative_config_is_read_from_the_folder_roslaunch_runs_in(tmp_path):
             stdout=out, stderr=subprocess.STDOUT, env=env, cwd=str(folder))
     assert interrupt_once_up(proc, output, "torque_off") == 0
     assert "cannot read it" not in read_text(output)
+
+
+def test_a_second_driver_on_the_port_of_a_running_one_exits_naming_it(tmp_path):
+    """One driver per port: the second exits with status 3 and names the first, which runs on unharmed."""
+    needs_package("bento_controller")
+    link = str(tmp_path / "ttyBENTO")
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with private_roscore(str(tmp_path)) as core:
+        first_out = str(tmp_path / "first.out")
+        with open(first_out, "w") as out:
+            first = subprocess.Popen(
+                ["roslaunch", "bento_controller", "bento_arm.launch", "sim:=true", f"sim_link:={link}"],
+                stdout=out, stderr=subprocess.STDOUT, env=core.env)
+        try:
+            assert wait_for_text(first_out, "shutdown behaviour: hold", START_TIMEOUT), read_text(first_out)
+            second = subprocess.run(
+                ["rosrun", "bento_controller", "bento_controller", "__name:=second_driver",
+                 f"_config_file:={shipped}", f"_port:={link}"],
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=core.env, timeout=START_TIMEOUT)
+            text = second.stdout.decode(errors="replace")
+            assert second.returncode == 3, text
+            assert f"{link} is in use by pid" in text, text
+            assert "bento_controller" in text.split("in use by pid", 1)[1], text
+            assert first.poll() is None, read_text(first_out)
+        finally:
+            status = interrupt_once_up(first, first_out, "hold")
+    assert status == 0
+    text = read_text(first_out)
+    assert "shutdown (hold): holding every joint at its present position" in text, text
+    problems = [line for line in text.splitlines() if "[ERROR]" in line or "[WARN]" in line]
+    assert problems == [], text
+
+
+@pytest.mark.parametrize("args, status, reason", [
+    (["config:={bad}"], 2, "bus.comm_timout: unknown key"),  # a bad configuration
+    (["port:={tmp}/ttyNONE", "connect_timeout:=0.5"], 3, "cannot open"),  # no arm on the port
+])
+def test_bento_launch_exits_with_the_status_of_the_required_driver(tmp_path, args, status, reason):
+    shipped = os.path.join(os.path.dirname(LAUNCH), "..", "config", "bento_arm.yaml")
+    with open(shipped) as stream:
+        data = yaml.safe_load(stream)
+    data["bus"]["comm_timout"] = 0.01
+    bad = tmp_path / "typo.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    with private_roscore(str(tmp_path)) as core:
+        done = subprocess.run(
+            ["rosrun", "bento_common", "bento_launch", "bento_controller", "bento_arm.launch",
+             *(a.format(bad=bad, tmp=tmp_path) for a in args)],
+            capture_output=True, env=core.env, timeout=START_TIMEOUT)
+    out, err = done.stdout.decode(errors="replace"), done.stderr.decode(errors="replace")
+    assert done.returncode == status, out + err
+    assert reason in out, out
+    assert "required node bento_controller-1 (pid " in err and f"with exit code {status}" in err, err
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_bento_launch_stops_a_running_launch_cleanly_with_status_0(tmp_path, signum):
+    needs_package("bento_controller")
+    output = str(tmp_path / "bento_launch.out")
+    with private_roscore(str(tmp_path)) as core, open(output, "w") as out:
+        proc = subprocess.Popen(["rosrun", "bento_common", "bento_launch", "bento_controller",
+                                 "bento_arm.launch", "sim:=true", f"sim_link:={tmp_path / 'ttyBENTO'}"],
+                                stdout=out, stderr=subprocess.STDOUT, env=core.env)
+        assert interrupt_once_up(proc, output, "hold", signum) == 0, read_text(output)
+    text = read_text(output)
+    assert "shutdown (hold): holding every joint at its present position" in text, text
+    assert "dynamixel_sim: stopping after" in text, text

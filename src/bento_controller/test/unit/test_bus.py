@@ -16,7 +16,7 @@ from bento_controller.config import load_arm_config
 from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.driver.bus import ServoBusDriver
 from bento_controller.driver.commands import POSITION, POSITION_VELOCITY, VELOCITY, CommandRejectedError
-from bento_controller.driver.cycle_timing import PublishSchedule
+from bento_controller.driver.cycle_timing import PublishSchedule, StallMeter
 from bento_controller.driver.servo_link import wire_limit
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.units import rad_to_ticks
@@ -87,13 +87,14 @@ def test_position_command_reaches_the_target(rig, config: str) -> None:
     assert sim.bus.servo(2).goal_speed == round(0.54 / (bus.speed_unit))
 
 
-def test_velocity_runs_to_the_limit_direction_then_watchdog_holds(rig) -> None:
+def test_velocity_runs_in_its_direction_then_watchdog_holds(rig) -> None:
     sim, bus = rig(BENTO, watchdog_timeout=0.3)
     servo = sim.bus.servo(4)
+    start = servo.present_position
 
     def moving_up() -> bool:  # repeated: a stalled bus thread may let one command expire unsent
         bus.submit(["wrist_flexion"], [VELOCITY], [], [1.0])
-        return servo.goal_position == 3328
+        return servo.present_position > start + 20 and servo.goal_position > servo.present_position
 
     assert wait_for(moving_up, "moving_up")
     # Never repeated from here on: the watchdog stops the joint short of the limit.
@@ -257,15 +258,15 @@ def test_torque_off_at_shutdown_leaves_every_goal_at_the_present_position(rig) -
 
     def moving() -> bool:  # slowly: a loaded machine may take a while between the read and torque off
         bus.submit(["shoulder_rotation", "wrist_flexion"], [VELOCITY, VELOCITY], [], [0.2, -0.2])
-        return servos[0].goal_position == 3073 and servos[1].goal_position == 790 and all(
-            s.moving for s in servos)
+        return servos[0].goal_position > servos[0].present_position and \
+            servos[1].goal_position < servos[1].present_position and all(s.moving for s in servos)
 
     wait_for(moving, "two joints moving towards their limits")
     bus.stop()
     for servo, joint in zip(sim.bus.servos, bus.arm.joints):
         assert not servo.torque_enabled
         # The goal is the position read just before it was written: within the joint's tolerance of
-        # where it stopped, instead of at the limit (hundreds of ticks away) it was heading for.
+        # where it stopped, instead of the VELOCITY goal (a horizon's travel ahead) it was heading for.
         reach = joint.tolerance / RAD_PER_TICK
         assert abs(servo.goal_position - servo.present_position) <= reach, (
             joint.name, servo.goal_position, servo.present_position)
@@ -334,3 +335,12 @@ def test_publish_schedule_keeps_the_publish_rate_when_cycles_run_late() -> None:
     assert published([k * 0.011 for k in range(9)]) == [0.0, 0.022, 0.044, 0.066, 0.088]
     # After a 1 s stall the schedule restarts instead of publishing a burst.
     assert published([0.0, 0.02, 1.02, 1.025, 1.03, 1.035, 1.04]) == [0.0, 0.02, 1.02, 1.04]
+
+
+def test_stall_meter_counts_gaps_longer_than_its_threshold() -> None:
+    meter = StallMeter()
+    gaps = [meter.tick(t, 0.1) for t in (0.0, 0.005, 0.01, 13.01, 13.015, 13.2)]
+    assert [None if g is None else round(g, 3) for g in gaps] == [None, None, None, 13.0, None, 0.185]
+    assert (meter.count, round(meter.longest, 3), round(meter.last, 3)) == (2, 13.0, 0.185)
+    meter.restart()  # a reconnect: the wait before the next cycle is not a stall
+    assert meter.tick(20.0, 0.1) is None and meter.count == 2

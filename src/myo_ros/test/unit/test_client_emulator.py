@@ -6,11 +6,14 @@ that what arrived is exactly what was sent, in order, under the index the client
 
 from __future__ import annotations
 
+import os
 import time
+import types
 
 import pytest
 
-from bento_common.diagnostics import ERROR, OK
+from bento_common.diagnostics import ERROR, OK, WARN
+from bento_common.ports.serial_lock import PortInUseError
 from bento_common.waiting import wait_for
 from myo_ros.client import myohw
 from myo_ros.client.dongle import Dongle, DongleTimeoutError
@@ -221,3 +224,62 @@ def test_diagnostics_report_rates_battery_rssi_and_firmware(make_sim, make_sessi
     assert float(values["EMG rate [Hz]"]) == pytest.approx(200, rel=0.2)
     assert values["firmware"] == "1.5.1970.2" and values["RSSI [dBm]"] == "-57"
     assert values["battery [%]"] == "87" and values["lost EMG samples"] == "0"
+
+
+def test_an_imu_sample_of_impossible_orientation_is_rejected_counted_and_reported(make_sim, make_session,
+                                                                                  streaming):
+    sim = make_sim()
+    session, rec = make_session(sim.device)
+    streaming(rec)
+    session.statuses("myo")
+    first = rec.imu.wait_count(5, "IMU before the fault")[-1][0]
+    sim.inject("imu_out_of_range", 3)
+    after = rec.imu.wait_message(lambda s: s[0] > first + 10, "IMU after the fault")
+    imu = [s for s in rec.imu.items() if s[0] <= after[0]]
+    indices = [index for index, _, _ in imu]
+    # The counter signal's orientation is the identity: none of the three norm-4 samples came through,
+    # and their indices are missing from the published stream.
+    assert all(sample.orientation == (0.0, 0.0, 0.0, 1.0) for _, sample, _ in imu)
+    assert len(set(range(indices[0], indices[-1] + 1)) - set(indices)) == 3
+    (status,) = session.statuses("myo")
+    assert status.level == WARN
+    assert status.message == "3 IMU samples out of range rejected (orientation quaternion of norm 4, not 1)"
+    assert dict(status.values)["IMU samples out of range"] == "3"
+    assert session.imu_counter.lost == 0 and session.bad_values == 0
+
+
+def test_a_second_client_on_the_dongle_of_a_running_one_is_refused_naming_the_holder(make_sim):
+    sim = make_sim()
+    first = Dongle(sim.device)
+    first.open()
+    try:
+        second = Dongle(sim.device)
+        with pytest.raises(PortInUseError, match=rf"{sim.device} is in use by pid {os.getpid()} "):
+            second.open()
+        assert first.alive
+        batteries = []
+        listener = types.SimpleNamespace(on_battery=lambda level, stamp: batteries.append(level))
+        MyoLink(first, listener=listener, timeouts=Timeouts(command=2.0)).connect("raw")
+        assert len(batteries) == 1  # the first still connects through the dongle, to the battery read
+        second.close()  # a refused client's close leaves the first's lock alone
+        with pytest.raises(PortInUseError):
+            Dongle(sim.device).open()
+    finally:
+        first.close()
+    third = Dongle(sim.device)
+    third.open()  # released with the first
+    third.close()
+
+
+def test_a_second_session_on_a_streaming_dongle_reports_the_holder_and_takes_over_when_free(
+        make_sim, make_session, streaming):
+    sim = make_sim()
+    first, first_rec = make_session(sim.device)
+    streaming(first_rec)
+    _, second_rec = make_session(sim.device, backoff_initial=0.1, backoff_max=0.2)
+    _, detail = second_rec.states.wait_message(lambda s: s[0] == "error", "the second session refused")
+    assert f"{sim.device} is in use by pid {os.getpid()} " in detail
+    first_rec.emg.wait_count(200, "the first session's EMG after the refusal", since=first_rec.emg.mark())
+    assert first.connects == 1
+    first.stop()
+    streaming(second_rec, since=second_rec.states.mark())  # the dongle is free: the second connects
