@@ -125,8 +125,9 @@ def test_a_silent_half_open_client_is_closed_after_the_idle_timeout(fed_server) 
 
 
 def test_a_client_that_stops_reading_is_dropped_and_closed_without_slowing_the_other(fed_server) -> None:
-    # 200 samples fed at once: a send buffer that holds a burst, so the reader that reads loses none
-    fed = fed_server(rate=1000.0, max_queued=5, stall_timeout=0.5, send_buffer=65536)
+    # 200 samples fed at once, under a loaded machine: a send buffer that holds many bursts, so the reader
+    # that reads loses none while the one that does not fills its buffer and is closed
+    fed = fed_server(rate=1000.0, max_queued=5, stall_timeout=0.5, send_buffer=1 << 20)
     slow, _ = start_stream(fed, rcvbuf=2048)
     slow.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 2048)
     fast, _ = start_stream(fed)
