@@ -97,7 +97,7 @@ def test_velocity_capped_and_zero_holds_present() -> None:
 
 @pytest.mark.parametrize("speed", [0.01, 0.1, 1.0])
 def test_a_stalled_driver_leaves_a_goal_the_servo_stops_at_within_the_horizon(speed: float) -> None:
-    """The issue's case: a VELOCITY stream on the shoulder, then no cycle for 13 s (a frozen driver)."""
+    """A VELOCITY stream on the shoulder, then no cycle for 13 s: a frozen driver as a lab saw it."""
     state = _state()
     servo = SimulatedServo("MX-64", servo_id=1, protocol=1.0, min_position=1028, max_position=3073,
                            position=2549)

@@ -25,7 +25,7 @@ from bento_controller.control_table import RAD_PER_TICK
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 
 CONFIG_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "config")
-SPEED = 0.1  # [rad/s], the stream
+SPEED = 0.1  # [rad/s], the stream of the stall a lab reported
 SHOULDER = 1  # servo id; its Goal Position limit in both presets is 3073
 LIMIT = 3073
 
