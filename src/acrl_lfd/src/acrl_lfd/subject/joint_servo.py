@@ -42,12 +42,8 @@ class SimulatedArm:
             self.servos[name] = servo
         # The speed unit and goal-speed ceiling the driver's bus loop gives its command state.
         reference = control_table.get_table(arm.joints[0].model, arm.bus.protocol)
-        max_units = (
-            control_table.P1_MAX_MOVING_SPEED
-            if arm.bus.protocol == control_table.PROTOCOL_1
-            else int(reference["velocity_limit"].default or control_table.P1_MAX_MOVING_SPEED)
-        )
-        self.commands = CommandState(arm, rad_s_per_unit(reference), max_units, arm.bus.watchdog_timeout)
+        self.commands = CommandState(arm, rad_s_per_unit(reference), reference.goal_speed_limit,
+                                     arm.bus.watchdog_timeout)
         self._velocity = dict.fromkeys(self.servos, 0.0)
 
     def position(self, name: str) -> float:
