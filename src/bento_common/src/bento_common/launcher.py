@@ -188,25 +188,39 @@ def raise_stop_requested(signum: int, _frame: object) -> None:
     raise StopRequest(signal.Signals(signum).name)
 
 
+class StopSignals:
+    """SIGINT and SIGTERM recorded from ``with`` on (so one that comes while a command line is still
+    starting is not lost), the previous handlers back on leaving.
+
+    The handler only records the signal: taking a lock inside a signal handler (``Event.set``) can
+    deadlock against the main thread holding it, so :meth:`wait` polls the record instead.
+    """
+
+    def __init__(self) -> None:
+        self.received: list = []
+        self._previous: dict = {}
+
+    def __enter__(self) -> StopSignals:
+        self._previous = on_signals(lambda signum, _frame: self.received.append(signum))
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        restore(self._previous)
+
+    def wait(self, poll: float = 0.1) -> int:
+        """Block until a signal has come (at once if one already has); return the first."""
+        while not self.received:
+            time.sleep(poll)
+        return self.received[0]
+
+
 def wait_for_stop_signal(poll: float = 0.1) -> int:
     """Block until SIGINT or SIGTERM arrives (a command line's Ctrl-C, a launcher's stop); return it.
 
-    The handler only records the signal: taking a lock inside a signal handler (``Event.set``) can
-    deadlock against the main thread holding it, so the wait polls the record every ``poll`` s instead.
     The previous handlers are back on return, so the caller's clean-up runs as if no signal came.
     """
-    received: list = []
-
-    def handler(signum: int, _frame: object) -> None:
-        received.append(signum)
-
-    previous = on_signals(handler)
-    try:
-        while not received:
-            time.sleep(poll)
-    finally:
-        restore(previous)
-    return received[0]
+    with StopSignals() as signals:
+        return signals.wait(poll)
 
 
 def serve_until_stop_signal(banner: str, stop: Callable[[], None]) -> None:

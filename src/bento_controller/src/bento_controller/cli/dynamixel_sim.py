@@ -12,12 +12,11 @@ from __future__ import annotations
 
 import argparse
 import logging
-import signal
 import sys
-import time
 from typing import Sequence
 
 from bento_common.errors import EXIT_BAD_CONFIG, EXIT_STARTUP_FAILED
+from bento_common.launcher import StopSignals
 from bento_controller.emulator.dynamixel_sim import DynamixelSim
 from bento_controller.emulator.faults import parse_fault
 
@@ -66,29 +65,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, OSError, KeyError) as exc:
         print(f"dynamixel_sim: {exc}", file=sys.stderr)
         return EXIT_BAD_CONFIG
-    # The handlers only record the signal: taking a lock in a handler (Event.set) can deadlock
-    # against the very wait it interrupts.
-    signals: list[int] = []
-    signal.signal(signal.SIGINT, lambda signum, _frame: signals.append(signum))
-    signal.signal(signal.SIGTERM, lambda signum, _frame: signals.append(signum))
-    try:
-        port = sim.start()
-    except OSError as exc:
-        print(f"dynamixel_sim: {exc}", file=sys.stderr)
-        return EXIT_STARTUP_FAILED
-    ids = ", ".join(f"{s.id}:{s.model}" for s in sim.bus.servos)
-    print(f"dynamixel_sim: Protocol {sim.bus.protocol:.1f} at {sim.bus.baud} bps, servos {ids}", flush=True)
-    for fault in faults:  # in effect before PORT is printed, so a script waiting for it can rely on them
-        print(f"dynamixel_sim: {sim.inject(**fault)}", flush=True)
-    print(f"PORT {port}", flush=True)
-    try:
-        while not signals:
-            time.sleep(0.2)
-    finally:
-        sim.stop()
-        print(f"dynamixel_sim: {sim.timing_report()}", flush=True)
+    with StopSignals() as stop:  # from before the start: a signal while it starts still stops it
+        try:
+            port = sim.start()
+        except OSError as exc:
+            print(f"dynamixel_sim: {exc}", file=sys.stderr)
+            return EXIT_STARTUP_FAILED
+        ids = ", ".join(f"{s.id}:{s.model}" for s in sim.bus.servos)
+        print(f"dynamixel_sim: Protocol {sim.bus.protocol:.1f} at {sim.bus.baud} bps, servos {ids}",
+              flush=True)
+        for fault in faults:  # in effect before PORT is printed, so a script waiting for it can rely on them
+            print(f"dynamixel_sim: {sim.inject(**fault)}", flush=True)
+        print(f"PORT {port}", flush=True)
+        try:
+            stop.wait(0.2)
+        finally:
+            sim.stop()
+            print(f"dynamixel_sim: {sim.timing_report()}", flush=True)
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main())
