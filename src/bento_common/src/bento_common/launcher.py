@@ -170,8 +170,32 @@ class PrivateMaster:
         return Child(name, argv, os.path.join(self.log_dir, name + ".log"), self.env)
 
     def stop(self) -> None:
-        if self.core is not None:
-            self.core.stop(timeout=15.0)
+        """Stop roscore, and its rosmaster with it: roslaunch runs the master in a session of its own, out
+        of roscore's process group, so a roscore that had to be killed would leave the master serving."""
+        if self.core is None:
+            return
+        pid = self._master_pid()
+        self.core.stop(timeout=15.0)
+        if pid is not None and not self._offline_within(5.0):
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGKILL)
+            self._offline_within(5.0)
+
+    def _master_pid(self) -> int | None:
+        import rosgraph
+
+        try:
+            return int(rosgraph.Master("/bento_launcher", master_uri=self.uri).getPid())
+        except (OSError, rosgraph.MasterException):  # no master answering: nothing of it to stop
+            return None
+
+    def _offline_within(self, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while self.online():
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.05)
+        return True
 
 
 def on_signals(handler: Callable[[int, object], None]) -> dict:
